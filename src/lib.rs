@@ -1,0 +1,7 @@
+//! RingPack: piston ring pack dynamics and blow-by, as an FMI 2.0 Co-Simulation FMU.
+//!
+//! Three seams, each one direction only: [`model`] (pure physics), [`solver`] (stiff
+//! integrator on a trait), [`fmi2`] (the C boundary). [`variables`] is the one table of
+//! value references from which `modelDescription.xml`, get/set and start values come.
+
+pub mod solver;

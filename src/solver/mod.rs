@@ -1,0 +1,552 @@
+//! Adaptive, L-stable, linearly implicit one-step integrator (Rosenbrock-Wanner W-method
+//! ROS34PW2, Rang & Angermann 2005: 4 stages, order 3, embedded order 2, stiffly accurate).
+//!
+//! Knows nothing of rings or FMI. It works on [`OdeSystem`]: a stiff *core* of `NC` states
+//! that feed back into the right-hand side, plus `NQ` *quadratures* (running integrals such
+//! as cumulative blow-by) whose rates depend on the core but never feed back. The split
+//! keeps the LU factorisation at `NC x NC` while the quadratures ride along in the same
+//! stages, so linear invariants such as mass conservation (core masses + integrated
+//! boundary flows) hold to round-off, not just to tolerance.
+//!
+//! Why a W-method: its order conditions hold for any approximation of the Jacobian, so the
+//! solver may keep a Jacobian (and its LU) for several steps. Consequence: a Jacobian is
+//! re-evaluated only after a rejected step, when it is `jacobian_max_age` steps old, or on
+//! request ([`Rosenbrock::invalidate_jacobian`], e.g. after the inputs jump); the LU is
+//! refactored only when the step size moves by more than `lu_reuse_ratio`.
+//!
+//! The complete integrator state is [`SolverState`]: plain `Copy` data, so an FMU state
+//! copy is a copy and a restored run repeats bit for bit.
+
+use nalgebra::{SMatrix, SVector};
+
+#[cfg(test)]
+mod tests;
+
+/// A system `dx/dt = f(t, x)` split into a stiff core and non-feeding quadratures.
+pub trait OdeSystem<const NC: usize, const NQ: usize> {
+    /// Rates of the core and of the quadratures at `(t, core)`.
+    fn rhs(&self, t: f64, core: &SVector<f64, NC>) -> (SVector<f64, NC>, SVector<f64, NQ>);
+
+    /// Typical magnitude of each core state (used for absolute tolerances and for the
+    /// finite-difference increments of the Jacobian). Must be positive.
+    fn core_scale(&self) -> SVector<f64, NC>;
+
+    /// Typical magnitude of each quadrature.
+    fn quadrature_scale(&self) -> SVector<f64, NQ>;
+
+    /// Whether a core state is physically admissible (e.g. no negative gas mass). A step
+    /// that lands outside is rejected and retried with a smaller step.
+    fn admissible(&self, _core: &SVector<f64, NC>) -> bool {
+        true
+    }
+}
+
+/// Numerical knobs, one `Copy` struct. Defaults are chosen for the ring-pack model at
+/// 1-degree communication steps; each says what it costs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolverSettings {
+    /// Relative tolerance of the local error. Halving it costs about 26 % more steps
+    /// (third-order method: steps scale as tol^(-1/3)).
+    pub relative_tolerance: f64,
+    /// Absolute tolerance as a fraction of each state's typical magnitude.
+    pub absolute_tolerance_factor: f64,
+    /// Smallest step before the solver gives up (s).
+    pub min_step: f64,
+    /// Largest step (s); also the first step's upper bound.
+    pub max_step: f64,
+    /// Accepted steps a Jacobian may serve before it is re-evaluated. 1 = every step
+    /// (a plain Rosenbrock method, most robust, about 2.5x the RHS evaluations).
+    pub jacobian_max_age: u32,
+    /// The LU is kept while the step stays within this ratio of the step it was built for.
+    pub lu_reuse_ratio: f64,
+    /// Steps allowed inside one `advance_to` before it reports failure.
+    pub max_steps_per_call: u32,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        Self {
+            relative_tolerance: 1e-4,
+            absolute_tolerance_factor: 1e-4,
+            min_step: 1e-14,
+            max_step: 1e-3,
+            jacobian_max_age: 8,
+            lu_reuse_ratio: 1.25,
+            max_steps_per_call: 200_000,
+        }
+    }
+}
+
+/// Counters, for benchmarks and diagnostics.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SolverStatistics {
+    pub accepted_steps: u64,
+    pub rejected_steps: u64,
+    pub rhs_evaluations: u64,
+    pub jacobian_evaluations: u64,
+    pub lu_factorisations: u64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum SolverError {
+    /// The step size fell below `min_step` while the error test kept failing.
+    StepTooSmall { time: f64, step: f64 },
+    /// `max_steps_per_call` steps did not reach the target time.
+    TooManySteps { time: f64, target: f64 },
+    /// The iteration matrix is singular.
+    SingularMatrix { time: f64 },
+    /// The right-hand side returned NaN or infinity at the start of a step.
+    NonFiniteRhs { time: f64 },
+}
+
+impl std::fmt::Display for SolverError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SolverError::StepTooSmall { time, step } => write!(
+                f,
+                "solver step fell to {step:e} s at t = {time} s without meeting the tolerance"
+            ),
+            SolverError::TooManySteps { time, target } => {
+                write!(f, "solver needed too many steps between t = {time} s and t = {target} s")
+            }
+            SolverError::SingularMatrix { time } => {
+                write!(f, "singular iteration matrix at t = {time} s")
+            }
+            SolverError::NonFiniteRhs { time } => {
+                write!(f, "the model's rates are not finite at t = {time} s")
+            }
+        }
+    }
+}
+
+/// Everything the integrator carries from step to step. Plain data.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolverState<const NC: usize, const NQ: usize> {
+    pub time: f64,
+    pub core: SVector<f64, NC>,
+    pub quadrature: SVector<f64, NQ>,
+    /// Step the controller proposes next (s); 0 = not yet chosen.
+    pub next_step: f64,
+    /// Core Jacobian `d f_core / d core`.
+    pub jacobian_core: SMatrix<f64, NC, NC>,
+    /// Quadrature Jacobian `d f_quad / d core`.
+    pub jacobian_quadrature: SMatrix<f64, NQ, NC>,
+    /// Time derivative of the rates at the Jacobian's point.
+    pub time_derivative_core: SVector<f64, NC>,
+    pub time_derivative_quadrature: SVector<f64, NQ>,
+    /// Accepted steps since the Jacobian was evaluated; `u32::MAX` = no valid Jacobian.
+    pub jacobian_age: u32,
+    pub statistics: SolverStatistics,
+}
+
+impl<const NC: usize, const NQ: usize> SolverState<NC, NQ> {
+    pub fn new(time: f64, core: SVector<f64, NC>, quadrature: SVector<f64, NQ>) -> Self {
+        Self {
+            time,
+            core,
+            quadrature,
+            next_step: 0.0,
+            jacobian_core: SMatrix::zeros(),
+            jacobian_quadrature: SMatrix::zeros(),
+            time_derivative_core: SVector::zeros(),
+            time_derivative_quadrature: SVector::zeros(),
+            jacobian_age: u32::MAX,
+            statistics: SolverStatistics::default(),
+        }
+    }
+}
+
+/// The ROS34PW2 coefficients in the transformed form of Hairer & Wanner (IV.7.25):
+/// `(1/(h gamma) - J) u_i = f(t + alpha_i h, x + sum a_ij u_j) + sum c_ij/h u_j + gamma_i h f_t`,
+/// `x_new = x + sum m_i u_i`, error estimate `sum e_i u_i`.
+#[derive(Clone, Copy, Debug)]
+struct Tableau {
+    gamma: f64,
+    a: [[f64; 4]; 4],
+    c: [[f64; 4]; 4],
+    m: [f64; 4],
+    e: [f64; 4],
+    alpha_sum: [f64; 4],
+    gamma_sum: [f64; 4],
+}
+
+const STAGES: usize = 4;
+
+impl Tableau {
+    /// Rang & Angermann (2005), BIT 45, 761-787, method ROS34PW2.
+    fn ros34pw2() -> Self {
+        let gamma = 4.358_665_215_084_590e-1;
+        let alpha = [
+            [0.0, 0.0, 0.0, 0.0],
+            [8.717_330_430_169_180_1e-1, 0.0, 0.0, 0.0],
+            [8.445_706_001_536_942_3e-1, -1.129_906_423_648_418_5e-1, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0],
+        ];
+        let gamma_full = [
+            [gamma, 0.0, 0.0, 0.0],
+            [-8.717_330_430_169_180_1e-1, gamma, 0.0, 0.0],
+            [-9.033_805_701_304_408_2e-1, 5.418_067_238_809_532_6e-2, gamma, 0.0],
+            [
+                2.421_238_070_609_534_6e-1,
+                -1.223_250_583_904_514_7,
+                5.452_602_553_351_021_4e-1,
+                gamma,
+            ],
+        ];
+        let b = [
+            2.421_238_070_609_534_6e-1,
+            -1.223_250_583_904_514_7,
+            1.545_260_255_335_102_0,
+            4.358_665_215_084_590_0e-1,
+        ];
+        let b_embedded = [
+            3.781_090_314_581_936_9e-1,
+            -9.604_229_221_242_317_8e-2,
+            0.5,
+            2.179_332_607_542_295_0e-1,
+        ];
+        Self::transform(gamma, &alpha, &gamma_full, &b, &b_embedded)
+    }
+
+    fn transform(
+        gamma: f64,
+        alpha: &[[f64; 4]; 4],
+        gamma_full: &[[f64; 4]; 4],
+        b: &[f64; 4],
+        b_embedded: &[f64; 4],
+    ) -> Self {
+        // Inverse of the lower-triangular Gamma by forward substitution.
+        let mut inverse = [[0.0; 4]; 4];
+        for column in 0..STAGES {
+            for row in 0..STAGES {
+                let mut sum = if row == column { 1.0 } else { 0.0 };
+                for k in 0..row {
+                    sum -= gamma_full[row][k] * inverse[k][column];
+                }
+                inverse[row][column] = sum / gamma_full[row][row];
+            }
+        }
+        let mut a = [[0.0; 4]; 4];
+        let mut c = [[0.0; 4]; 4];
+        let mut m = [0.0; 4];
+        let mut e = [0.0; 4];
+        for i in 0..STAGES {
+            for j in 0..STAGES {
+                a[i][j] = (0..STAGES).map(|k| alpha[i][k] * inverse[k][j]).sum();
+                c[i][j] = if i == j { 1.0 / gamma } else { 0.0 } - inverse[i][j];
+            }
+            m[i] = (0..STAGES).map(|k| b[k] * inverse[k][i]).sum();
+            let m_embedded: f64 = (0..STAGES).map(|k| b_embedded[k] * inverse[k][i]).sum();
+            e[i] = m[i] - m_embedded;
+        }
+        let alpha_sum = std::array::from_fn(|i| alpha[i].iter().sum());
+        let gamma_sum = std::array::from_fn(|i| gamma_full[i].iter().sum());
+        Self { gamma, a, c, m, e, alpha_sum, gamma_sum }
+    }
+}
+
+/// The integrator: settings, tableau and the LU cache. The LU is derived data, rebuilt
+/// deterministically from [`SolverState`] when missing, so it is not part of the state.
+pub struct Rosenbrock<const NC: usize, const NQ: usize> {
+    pub settings: SolverSettings,
+    tableau: Tableau,
+    lu: Option<(DenseLu<NC>, f64)>,
+}
+
+impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
+    pub fn new(settings: SolverSettings) -> Self {
+        Self { settings, tableau: Tableau::ros34pw2(), lu: None }
+    }
+
+    /// Forget the Jacobian and LU: the next step evaluates a fresh one. Call after the
+    /// state was replaced from outside (restore, reset).
+    pub fn invalidate_jacobian(&mut self, state: &mut SolverState<NC, NQ>) {
+        state.jacobian_age = u32::MAX;
+        self.lu = None;
+    }
+
+    /// Drop only the cached LU (it is rebuilt from the state's Jacobian): after a restore
+    /// this makes the continuation repeat bit for bit.
+    pub fn forget_factorisation(&mut self) {
+        self.lu = None;
+    }
+
+    /// Advance `state` to `target_time` exactly, sub-stepping with error control.
+    pub fn advance_to<S: OdeSystem<NC, NQ>>(
+        &mut self,
+        system: &S,
+        state: &mut SolverState<NC, NQ>,
+        target_time: f64,
+    ) -> Result<(), SolverError> {
+        let core_scale = system.core_scale();
+        let quadrature_scale = system.quadrature_scale();
+        let mut steps = 0u32;
+        while state.time < target_time {
+            let remaining = target_time - state.time;
+            if state.next_step <= 0.0 {
+                state.next_step = (remaining * 0.1).min(self.settings.max_step);
+            }
+            let mut step = state.next_step.min(self.settings.max_step);
+            // Land exactly on the target; stretch a step that would leave a sliver.
+            let hits_target = step >= remaining * 0.999_999;
+            if hits_target {
+                step = remaining;
+            } else if step > 0.5 * remaining {
+                step = 0.5 * remaining;
+            }
+            if step < self.settings.min_step {
+                return Err(SolverError::StepTooSmall { time: state.time, step });
+            }
+            steps += 1;
+            if steps > self.settings.max_steps_per_call {
+                return Err(SolverError::TooManySteps { time: state.time, target: target_time });
+            }
+            let (f0_core, f0_quad) = system.rhs(state.time, &state.core);
+            state.statistics.rhs_evaluations += 1;
+            if !all_finite(&f0_core) || !all_finite(&f0_quad) {
+                return Err(SolverError::NonFiniteRhs { time: state.time });
+            }
+            if state.jacobian_age >= self.settings.jacobian_max_age {
+                self.evaluate_jacobian(system, state, &f0_core, &f0_quad, &core_scale, step);
+            }
+            match self.try_step(system, state, step, &f0_core, &f0_quad, &core_scale, &quadrature_scale)? {
+                StepOutcome::Accepted { error_norm } => {
+                    state.time = if hits_target { target_time } else { state.time + step };
+                    state.statistics.accepted_steps += 1;
+                    state.jacobian_age = state.jacobian_age.saturating_add(1);
+                    let factor = step_factor(error_norm);
+                    let proposed = step * factor;
+                    // A step that was cut short to hit the target should not shrink the
+                    // next one.
+                    let base = if hits_target { state.next_step.max(proposed) } else { proposed };
+                    state.next_step = base.min(self.settings.max_step);
+                }
+                StepOutcome::Rejected { error_norm } => {
+                    state.statistics.rejected_steps += 1;
+                    let factor = if error_norm.is_finite() { step_factor(error_norm).min(0.5) } else { 0.25 };
+                    state.next_step = step * factor;
+                    if state.jacobian_age > 0 {
+                        // A stale Jacobian is the first suspect.
+                        state.jacobian_age = u32::MAX;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn evaluate_jacobian<S: OdeSystem<NC, NQ>>(
+        &mut self,
+        system: &S,
+        state: &mut SolverState<NC, NQ>,
+        f0_core: &SVector<f64, NC>,
+        f0_quad: &SVector<f64, NQ>,
+        core_scale: &SVector<f64, NC>,
+        step: f64,
+    ) {
+        let sqrt_eps = f64::EPSILON.sqrt();
+        let mut perturbed = state.core;
+        for column in 0..NC {
+            let original = perturbed[column];
+            let increment = sqrt_eps * original.abs().max(core_scale[column]);
+            perturbed[column] = original + increment;
+            let actual = perturbed[column] - original;
+            let (f_core, f_quad) = system.rhs(state.time, &perturbed);
+            perturbed[column] = original;
+            state
+                .jacobian_core
+                .set_column(column, &((f_core - f0_core) / actual));
+            state
+                .jacobian_quadrature
+                .set_column(column, &((f_quad - f0_quad) / actual));
+        }
+        let time_increment = sqrt_eps * state.time.abs().max(step);
+        let (f_core, f_quad) = system.rhs(state.time + time_increment, &state.core);
+        state.time_derivative_core = (f_core - f0_core) / time_increment;
+        state.time_derivative_quadrature = (f_quad - f0_quad) / time_increment;
+        state.statistics.rhs_evaluations += NC as u64 + 1;
+        state.statistics.jacobian_evaluations += 1;
+        state.jacobian_age = 0;
+        self.lu = None;
+    }
+
+    fn factorise(&mut self, state: &mut SolverState<NC, NQ>, step: f64) -> Result<(), SolverError> {
+        let reusable = match &self.lu {
+            Some((_, built_for)) => {
+                let ratio = step / built_for;
+                ratio <= self.settings.lu_reuse_ratio && ratio >= 1.0 / self.settings.lu_reuse_ratio
+            }
+            None => false,
+        };
+        if !reusable {
+            let diagonal = 1.0 / (step * self.tableau.gamma);
+            let matrix = SMatrix::<f64, NC, NC>::from_diagonal_element(diagonal) - state.jacobian_core;
+            let lu = DenseLu::factorise(matrix).ok_or(SolverError::SingularMatrix { time: state.time })?;
+            self.lu = Some((lu, step));
+            state.statistics.lu_factorisations += 1;
+        }
+        Ok(())
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn try_step<S: OdeSystem<NC, NQ>>(
+        &mut self,
+        system: &S,
+        state: &mut SolverState<NC, NQ>,
+        step: f64,
+        f0_core: &SVector<f64, NC>,
+        f0_quad: &SVector<f64, NQ>,
+        core_scale: &SVector<f64, NC>,
+        quadrature_scale: &SVector<f64, NQ>,
+    ) -> Result<StepOutcome, SolverError> {
+        self.factorise(state, step)?;
+        let tableau = self.tableau;
+        let (lu, built_for) = self.lu.as_ref().expect("factorised above");
+        // The quadrature block of the iteration matrix is diagonal, 1/(h gamma), taken
+        // with the same step the core LU was built for so that the whole matrix is one
+        // consistent W.
+        let quadrature_diagonal = built_for * tableau.gamma;
+        let mut stages_core = [SVector::<f64, NC>::zeros(); STAGES];
+        let mut stages_quad = [SVector::<f64, NQ>::zeros(); STAGES];
+        for i in 0..STAGES {
+            let (mut rhs_core, mut rhs_quad) = if i == 0 {
+                (*f0_core, *f0_quad)
+            } else {
+                let mut stage_state = state.core;
+                for j in 0..i {
+                    stage_state += stages_core[j] * tableau.a[i][j];
+                }
+                if !system.admissible(&stage_state) {
+                    return Ok(StepOutcome::Rejected { error_norm: f64::INFINITY });
+                }
+                state.statistics.rhs_evaluations += 1;
+                system.rhs(state.time + tableau.alpha_sum[i] * step, &stage_state)
+            };
+            for j in 0..i {
+                rhs_core += stages_core[j] * (tableau.c[i][j] / step);
+                rhs_quad += stages_quad[j] * (tableau.c[i][j] / step);
+            }
+            rhs_core += state.time_derivative_core * (tableau.gamma_sum[i] * step);
+            rhs_quad += state.time_derivative_quadrature * (tableau.gamma_sum[i] * step);
+            let u_core = lu.solve(&rhs_core);
+            let u_quad = (rhs_quad + state.jacobian_quadrature * u_core) * quadrature_diagonal;
+            stages_core[i] = u_core;
+            stages_quad[i] = u_quad;
+        }
+        let mut new_core = state.core;
+        let mut new_quad = state.quadrature;
+        let mut error_core = SVector::<f64, NC>::zeros();
+        let mut error_quad = SVector::<f64, NQ>::zeros();
+        for i in 0..STAGES {
+            new_core += stages_core[i] * tableau.m[i];
+            new_quad += stages_quad[i] * tableau.m[i];
+            error_core += stages_core[i] * tableau.e[i];
+            error_quad += stages_quad[i] * tableau.e[i];
+        }
+        if !all_finite(&new_core) || !all_finite(&new_quad) || !system.admissible(&new_core) {
+            return Ok(StepOutcome::Rejected { error_norm: f64::INFINITY });
+        }
+        let rtol = self.settings.relative_tolerance;
+        let atol = self.settings.absolute_tolerance_factor;
+        let mut sum = 0.0;
+        for k in 0..NC {
+            let scale = atol * core_scale[k] + rtol * state.core[k].abs().max(new_core[k].abs());
+            sum += (error_core[k] / scale).powi(2);
+        }
+        for k in 0..NQ {
+            let scale = atol * quadrature_scale[k] + rtol * state.quadrature[k].abs().max(new_quad[k].abs());
+            sum += (error_quad[k] / scale).powi(2);
+        }
+        let error_norm = (sum / (NC + NQ) as f64).sqrt();
+        if error_norm <= 1.0 {
+            state.core = new_core;
+            state.quadrature = new_quad;
+            Ok(StepOutcome::Accepted { error_norm })
+        } else {
+            Ok(StepOutcome::Rejected { error_norm })
+        }
+    }
+}
+
+enum StepOutcome {
+    Accepted { error_norm: f64 },
+    Rejected { error_norm: f64 },
+}
+
+/// Step-size factor from the error norm (embedded order 2: exponent 1/3), with a safety
+/// factor and limits that keep the controller from oscillating.
+fn step_factor(error_norm: f64) -> f64 {
+    if error_norm <= 1e-10 {
+        return 4.0;
+    }
+    (0.9 * error_norm.powf(-1.0 / 3.0)).clamp(0.2, 4.0)
+}
+
+fn all_finite<const N: usize>(vector: &SVector<f64, N>) -> bool {
+    vector.iter().all(|value| value.is_finite())
+}
+
+/// LU factorisation with partial pivoting of a small dense matrix, in place. nalgebra's own
+/// `LU` needs `DimMin` bounds that const-generic code cannot state; this is the same
+/// Doolittle algorithm on its fixed-size storage, with no allocation.
+#[derive(Clone, Copy, Debug)]
+struct DenseLu<const N: usize> {
+    factors: SMatrix<f64, N, N>,
+    pivots: [usize; N],
+}
+
+impl<const N: usize> DenseLu<N> {
+    fn factorise(mut a: SMatrix<f64, N, N>) -> Option<Self> {
+        let mut pivots = [0usize; N];
+        for k in 0..N {
+            let mut pivot_row = k;
+            let mut pivot_value = a[(k, k)].abs();
+            for row in (k + 1)..N {
+                if a[(row, k)].abs() > pivot_value {
+                    pivot_value = a[(row, k)].abs();
+                    pivot_row = row;
+                }
+            }
+            if !(pivot_value > 0.0) || !pivot_value.is_finite() {
+                return None;
+            }
+            pivots[k] = pivot_row;
+            if pivot_row != k {
+                a.swap_rows(k, pivot_row);
+            }
+            let inverse_pivot = 1.0 / a[(k, k)];
+            for row in (k + 1)..N {
+                let factor = a[(row, k)] * inverse_pivot;
+                a[(row, k)] = factor;
+                if factor != 0.0 {
+                    for column in (k + 1)..N {
+                        a[(row, column)] -= factor * a[(k, column)];
+                    }
+                }
+            }
+        }
+        Some(Self { factors: a, pivots })
+    }
+
+    fn solve(&self, rhs: &SVector<f64, N>) -> SVector<f64, N> {
+        let mut x = *rhs;
+        for k in 0..N {
+            x.swap_rows(k, self.pivots[k]);
+        }
+        for row in 0..N {
+            let mut sum = x[row];
+            for column in 0..row {
+                sum -= self.factors[(row, column)] * x[column];
+            }
+            x[row] = sum;
+        }
+        for row in (0..N).rev() {
+            let mut sum = x[row];
+            for column in (row + 1)..N {
+                sum -= self.factors[(row, column)] * x[column];
+            }
+            x[row] = sum / self.factors[(row, row)];
+        }
+        x
+    }
+}

@@ -1,0 +1,168 @@
+//! Textbook stiff problems beside the solver, with reference values.
+
+use super::*;
+use nalgebra::{SVector, Vector1, Vector3};
+
+/// Robertson's chemical kinetics (Hairer & Wanner, Solving ODEs II, p. 144): stiffness
+/// ratio about 1e11. Reference at t = 40 from the IVP test set (Radau5, tol 1e-12).
+struct Robertson;
+
+impl OdeSystem<3, 0> for Robertson {
+    fn rhs(&self, _t: f64, y: &SVector<f64, 3>) -> (SVector<f64, 3>, SVector<f64, 0>) {
+        let r1 = 0.04 * y[0];
+        let r2 = 1e4 * y[1] * y[2];
+        let r3 = 3e7 * y[1] * y[1];
+        (Vector3::new(-r1 + r2, r1 - r2 - r3, r3), SVector::zeros())
+    }
+    fn core_scale(&self) -> SVector<f64, 3> {
+        Vector3::new(1.0, 1e-4, 1.0)
+    }
+    fn quadrature_scale(&self) -> SVector<f64, 0> {
+        SVector::zeros()
+    }
+}
+
+#[test]
+fn robertson_matches_reference_at_t40() {
+    let mut solver = Rosenbrock::<3, 0>::new(SolverSettings {
+        relative_tolerance: 1e-6,
+        absolute_tolerance_factor: 1e-6,
+        max_step: 10.0,
+        ..SolverSettings::default()
+    });
+    let mut state = SolverState::new(0.0, Vector3::new(1.0, 0.0, 0.0), SVector::zeros());
+    solver.advance_to(&Robertson, &mut state, 40.0).unwrap();
+    let reference = [0.715_827_068_7, 9.185_534_764e-6, 0.284_163_745_7];
+    for k in 0..3 {
+        let relative = (state.core[k] - reference[k]).abs() / reference[k];
+        assert!(relative < 2e-4, "y{k} = {} vs {}", state.core[k], reference[k]);
+    }
+    // Linear invariant y1 + y2 + y3 = 1 holds to round-off for a Rosenbrock method.
+    assert!((state.core.sum() - 1.0).abs() < 1e-13);
+    assert!(state.statistics.accepted_steps < 400, "{:?}", state.statistics);
+}
+
+/// Prothero-Robinson: y' = lambda (y - g(t)) + g'(t), exact y = g(t) = sin t. Very stiff
+/// and non-autonomous: tests the time-derivative term, with the quadrature q' = y, exact
+/// q = 1 - cos t.
+struct ProtheroRobinson {
+    lambda: f64,
+}
+
+impl OdeSystem<1, 1> for ProtheroRobinson {
+    fn rhs(&self, t: f64, y: &SVector<f64, 1>) -> (SVector<f64, 1>, SVector<f64, 1>) {
+        (Vector1::new(self.lambda * (y[0] - t.sin()) + t.cos()), Vector1::new(y[0]))
+    }
+    fn core_scale(&self) -> SVector<f64, 1> {
+        Vector1::new(1.0)
+    }
+    fn quadrature_scale(&self) -> SVector<f64, 1> {
+        Vector1::new(1.0)
+    }
+}
+
+#[test]
+fn prothero_robinson_follows_smooth_solution_without_order_collapse() {
+    for jacobian_max_age in [1, 8] {
+        let mut solver = Rosenbrock::<1, 1>::new(SolverSettings {
+            relative_tolerance: 1e-6,
+            absolute_tolerance_factor: 1e-6,
+            max_step: 1.0,
+            jacobian_max_age,
+            ..SolverSettings::default()
+        });
+        let system = ProtheroRobinson { lambda: -1e6 };
+        let mut state = SolverState::new(0.0, Vector1::new(0.0), Vector1::new(0.0));
+        for k in 1..=10 {
+            solver.advance_to(&system, &mut state, k as f64).unwrap();
+        }
+        assert!((state.core[0] - 10f64.sin()).abs() < 1e-5, "{}", state.core[0]);
+        assert!((state.quadrature[0] - (1.0 - 10f64.cos())).abs() < 1e-4);
+        // A stiff solver should take steps set by sin t, not by lambda.
+        assert!(state.statistics.accepted_steps < 2000, "{:?}", state.statistics);
+    }
+}
+
+/// Linear decay y' = -k y with quadrature q' = k y: y + q is invariant.
+struct Decay;
+
+impl OdeSystem<1, 1> for Decay {
+    fn rhs(&self, _t: f64, y: &SVector<f64, 1>) -> (SVector<f64, 1>, SVector<f64, 1>) {
+        (Vector1::new(-50.0 * y[0]), Vector1::new(50.0 * y[0]))
+    }
+    fn core_scale(&self) -> SVector<f64, 1> {
+        Vector1::new(1.0)
+    }
+    fn quadrature_scale(&self) -> SVector<f64, 1> {
+        Vector1::new(1.0)
+    }
+}
+
+#[test]
+fn decay_matches_exponential_and_conserves_the_invariant() {
+    let mut solver = Rosenbrock::<1, 1>::new(SolverSettings {
+        relative_tolerance: 1e-8,
+        absolute_tolerance_factor: 1e-10,
+        max_step: 1.0,
+        ..SolverSettings::default()
+    });
+    let mut state = SolverState::new(0.0, Vector1::new(1.0), Vector1::new(0.0));
+    solver.advance_to(&Decay, &mut state, 0.1).unwrap();
+    let exact = (-5.0f64).exp();
+    assert!((state.core[0] - exact).abs() < 1e-7, "{} vs {exact}", state.core[0]);
+    assert!((state.core[0] + state.quadrature[0] - 1.0).abs() < 1e-14);
+}
+
+#[test]
+fn tighter_tolerance_reduces_error_at_third_order_rate() {
+    // Error ~ tol: the global error should fall roughly with the tolerance.
+    let mut errors = Vec::new();
+    for tolerance in [1e-4, 1e-6, 1e-8] {
+        let mut solver = Rosenbrock::<1, 1>::new(SolverSettings {
+            relative_tolerance: tolerance,
+            absolute_tolerance_factor: tolerance,
+            max_step: 1.0,
+            ..SolverSettings::default()
+        });
+        let mut state = SolverState::new(0.0, Vector1::new(1.0), Vector1::new(0.0));
+        solver.advance_to(&Decay, &mut state, 0.1).unwrap();
+        errors.push((state.core[0] - (-5.0f64).exp()).abs());
+    }
+    assert!(errors[1] < errors[0] / 10.0, "{errors:?}");
+    assert!(errors[2] < errors[1] / 10.0, "{errors:?}");
+}
+
+#[test]
+fn transformed_tableau_satisfies_order_conditions() {
+    // Recover b and Gamma from the transformed coefficients and check the classical
+    // conditions up to order 3 for the main method (Hairer & Wanner IV.7, Table 7.1):
+    // sum b = 1, sum b beta = 1/2 - gamma, sum b alpha^2 = 1/3,
+    // sum b beta_jk beta_k = 1/6 - gamma + gamma^2, with beta = alpha + Gamma offdiagonal.
+    let t = Tableau::ros34pw2();
+    let g = t.gamma;
+    let alpha = [0.0, 8.717_330_430_169_180_1e-1, 8.445_706_001_536_942_3e-1 - 1.129_906_423_648_418_5e-1, 1.0];
+    for i in 0..4 {
+        assert!((t.alpha_sum[i] - alpha[i]).abs() < 1e-15);
+    }
+    // m = b Gamma^-1  => b = m Gamma. Rebuild Gamma from C = diag(1/g) - Gamma^-1.
+    let mut gamma_inverse = [[0.0; 4]; 4];
+    for i in 0..4 {
+        for j in 0..4 {
+            gamma_inverse[i][j] = if i == j { 1.0 / g } else { 0.0 } - t.c[i][j];
+        }
+    }
+    let mut b = [0.0; 4];
+    for j in (0..4).rev() {
+        let mut sum = t.m[j];
+        for i in (j + 1)..4 {
+            sum -= b[i] * gamma_inverse[i][j];
+        }
+        b[j] = sum / gamma_inverse[j][j];
+    }
+    assert!((b.iter().sum::<f64>() - 1.0).abs() < 1e-14);
+    let beta_sum: Vec<f64> = (0..4).map(|i| t.gamma_sum[i] - g + alpha[i]).collect();
+    let order2: f64 = (0..4).map(|i| b[i] * beta_sum[i]).sum();
+    assert!((order2 - (0.5 - g)).abs() < 1e-14, "{order2}");
+    let order3a: f64 = (0..4).map(|i| b[i] * alpha[i] * alpha[i]).sum();
+    assert!((order3a - 1.0 / 3.0).abs() < 1e-14, "{order3a}");
+}

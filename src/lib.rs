@@ -5,3 +5,5 @@
 //! value references from which `modelDescription.xml`, get/set and start values come.
 
 pub mod solver;
+pub mod model;
+pub mod reference;

@@ -63,6 +63,7 @@ pub struct SolverSettings {
     pub max_steps_per_call: u32,
 }
 
+
 impl Default for SolverSettings {
     fn default() -> Self {
         Self {
@@ -283,6 +284,11 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         let mut steps = 0u32;
         while state.time < target_time {
             let remaining = target_time - state.time;
+            if remaining < self.settings.min_step {
+                // A sliver left by round-off: nothing to integrate.
+                state.time = target_time;
+                break;
+            }
             if state.next_step <= 0.0 {
                 state.next_step = (remaining * 0.1).min(self.settings.max_step);
             }
@@ -458,6 +464,18 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
             sum += (error_quad[k] / scale).powi(2);
         }
         let error_norm = (sum / (NC + NQ) as f64).sqrt();
+        if error_norm > 1.0 {
+            let mut worst = 0; let mut worst_value = 0.0;
+            for k in 0..NC {
+                let scale = atol * core_scale[k] + rtol * state.core[k].abs().max(new_core[k].abs());
+                if (error_core[k] / scale).abs() > worst_value { worst_value = (error_core[k] / scale).abs(); worst = k; }
+            }
+            for k in 0..NQ {
+                let scale = atol * quadrature_scale[k] + rtol * state.quadrature[k].abs().max(new_quad[k].abs());
+                if (error_quad[k] / scale).abs() > worst_value { worst_value = (error_quad[k] / scale).abs(); worst = NC + k; }
+            }
+            DEBUG_WORST[worst].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        }
         if error_norm <= 1.0 {
             state.core = new_core;
             state.quadrature = new_quad;
@@ -550,3 +568,5 @@ impl<const N: usize> DenseLu<N> {
         x
     }
 }
+
+pub static DEBUG_WORST: [std::sync::atomic::AtomicU64; 16] = [const { std::sync::atomic::AtomicU64::new(0) }; 16];

@@ -24,10 +24,12 @@ impl OdeSystem<3, 0> for Robertson {
 
 #[test]
 fn robertson_matches_reference_at_t40() {
+  for jacobian_max_age in [1, 8] {
     let mut solver = Rosenbrock::<3, 0>::new(SolverSettings {
         relative_tolerance: 1e-6,
         absolute_tolerance_factor: 1e-6,
         max_step: 10.0,
+        jacobian_max_age,
         ..SolverSettings::default()
     });
     let mut state = SolverState::new(0.0, Vector3::new(1.0, 0.0, 0.0), SVector::zeros());
@@ -40,6 +42,7 @@ fn robertson_matches_reference_at_t40() {
     // Linear invariant y1 + y2 + y3 = 1 holds to round-off for a Rosenbrock method.
     assert!((state.core.sum() - 1.0).abs() < 1e-13);
     assert!(state.statistics.accepted_steps < 400, "{:?}", state.statistics);
+  }
 }
 
 /// Prothero-Robinson: y' = lambda (y - g(t)) + g'(t), exact y = g(t) = sin t. Very stiff
@@ -116,12 +119,14 @@ fn decay_matches_exponential_and_conserves_the_invariant() {
 #[test]
 fn tighter_tolerance_reduces_error_at_third_order_rate() {
     // Error ~ tol: the global error should fall roughly with the tolerance.
+  for jacobian_max_age in [1, 8] {
     let mut errors = Vec::new();
     for tolerance in [1e-4, 1e-6, 1e-8] {
         let mut solver = Rosenbrock::<1, 1>::new(SolverSettings {
             relative_tolerance: tolerance,
             absolute_tolerance_factor: tolerance,
             max_step: 1.0,
+            jacobian_max_age,
             ..SolverSettings::default()
         });
         let mut state = SolverState::new(0.0, Vector1::new(1.0), Vector1::new(0.0));
@@ -130,6 +135,7 @@ fn tighter_tolerance_reduces_error_at_third_order_rate() {
     }
     assert!(errors[1] < errors[0] / 10.0, "{errors:?}");
     assert!(errors[2] < errors[1] / 10.0, "{errors:?}");
+  }
 }
 
 #[test]
@@ -165,4 +171,45 @@ fn transformed_tableau_satisfies_order_conditions() {
     assert!((order2 - (0.5 - g)).abs() < 1e-14, "{order2}");
     let order3a: f64 = (0..4).map(|i| b[i] * alpha[i] * alpha[i]).sum();
     assert!((order3a - 1.0 / 3.0).abs() < 1e-14, "{order3a}");
+}
+
+/// Fixed-step convergence on a smooth non-autonomous linear problem
+/// y' = -2 y + cos t + 2 sin t (exact y = sin t + C e^(-2t)): halving the step must cut the
+/// error by about 2^3 for both third-order schemes.
+struct Forced;
+
+impl OdeSystem<1, 0> for Forced {
+    fn rhs(&self, t: f64, y: &SVector<f64, 1>) -> (SVector<f64, 1>, SVector<f64, 0>) {
+        (Vector1::new(-2.0 * y[0] + t.cos() + 2.0 * t.sin()), SVector::zeros())
+    }
+    fn core_scale(&self) -> SVector<f64, 1> {
+        Vector1::new(1.0)
+    }
+    fn quadrature_scale(&self) -> SVector<f64, 0> {
+        SVector::zeros()
+    }
+}
+
+#[test]
+fn fixed_step_convergence_is_third_order() {
+    for jacobian_max_age in [1, 8] {
+        let mut errors = Vec::new();
+        for steps in [20, 40, 80] {
+            let mut solver = Rosenbrock::<1, 0>::new(SolverSettings {
+                relative_tolerance: 1e3,
+                absolute_tolerance_factor: 1e3,
+                max_step: 1.0 / steps as f64,
+                    jacobian_max_age: 1,
+                ..SolverSettings::default()
+            });
+            let mut state = SolverState::new(0.0, Vector1::new(1.0), SVector::zeros());
+            for k in 1..=steps {
+                solver.advance_to(&Forced, &mut state, k as f64 / steps as f64).unwrap();
+            }
+            let exact = 1f64.sin() + (-2.0f64).exp();
+            errors.push((state.core[0] - exact).abs());
+        }
+        let order = (errors[1] / errors[2]).log2();
+        assert!((2.7..3.5).contains(&order), "age {jacobian_max_age}: observed order {order}, errors {errors:?}");
+    }
 }

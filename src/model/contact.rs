@@ -1,0 +1,157 @@
+//! Greenwood-Tripp asperity contact (paper Eqs. 22-24, 26-27, canonical form of MODEL.md
+//! 2.7) and the flank hard stop and oil squeeze film of MODEL.md 2.5.
+
+/// `16 sqrt(2) pi / 15`.
+pub const GREENWOOD_TRIPP_CONSTANT: f64 = 16.0 * std::f64::consts::SQRT_2 * std::f64::consts::PI / 15.0;
+/// Film ratio above which `F_5/2` vanishes (Eq. 23).
+pub const F52_CUTOFF: f64 = 2.224;
+/// Film ratio above which `F_2` vanishes (Eq. 27).
+pub const F2_CUTOFF: f64 = 2.295;
+
+/// Statistical function `F_5/2(lambda)`, the fifth-order fit of Eq. 23.
+pub fn f_five_halves(lambda: f64) -> f64 {
+    if lambda > F52_CUTOFF {
+        return 0.0;
+    }
+    ((((-0.0046 * lambda + 0.0574) * lambda - 0.2958) * lambda + 0.7844) * lambda - 1.0776) * lambda + 0.6167
+}
+
+/// Statistical function `F_2(lambda)`, Eq. 27 (for the contact area).
+pub fn f_two(lambda: f64) -> f64 {
+    if lambda > F2_CUTOFF {
+        return 0.0;
+    }
+    ((((-0.0018 * lambda + 0.0281) * lambda - 0.1728) * lambda + 0.5258) * lambda - 0.8043) * lambda + 0.5003
+}
+
+/// Equivalent modulus `E'` (Eq. 24): `1/E' = (1 - nu1^2)/E1 + (1 - nu2^2)/E2`.
+pub fn equivalent_modulus(e1: f64, nu1: f64, e2: f64, nu2: f64) -> f64 {
+    1.0 / ((1.0 - nu1 * nu1) / e1 + (1.0 - nu2 * nu2) / e2)
+}
+
+/// Greenwood-Tripp contact law for one surface pair, with the hard stop below zero gap.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AsperityContact {
+    /// Composite roughness `sigma` (m).
+    pub roughness: f64,
+    /// `K (sigma beta xi)^2 sqrt(sigma/beta) E'` (Pa): the pressure scale of Eq. 22.
+    pub pressure_scale: f64,
+    /// Hard-stop slope below zero gap, in units of `pressure_scale / sigma`.
+    pub penalty_slope: f64,
+}
+
+impl AsperityContact {
+    pub fn new(roughness: f64, roughness_density: f64, asperity_slope: f64, modulus: f64, penalty_factor: f64) -> Self {
+        Self {
+            roughness,
+            pressure_scale: GREENWOOD_TRIPP_CONSTANT
+                * roughness_density
+                * roughness_density
+                * asperity_slope.sqrt()
+                * modulus,
+            // |dF_5/2 / d lambda| at lambda = 0 is 1.0776.
+            penalty_slope: penalty_factor * 1.0776,
+        }
+    }
+
+    /// Asperity pressure (Pa) at gap `h` (m). Eq. 22 with `F_5/2` shifted by its tiny
+    /// residual at the cutoff (0.0011, 0.2 % of its value at contact) so the pressure is
+    /// continuous where contact begins: a jump there stalls an adaptive solver. Below
+    /// `h = 0`, where Greenwood-Tripp saturates, a linear hard stop keeps it growing.
+    pub fn pressure(&self, gap: f64) -> f64 {
+        let lambda = gap / self.roughness;
+        if lambda >= F52_CUTOFF {
+            0.0
+        } else if lambda >= 0.0 {
+            self.pressure_scale * (f_five_halves(lambda) - f_five_halves(F52_CUTOFF)).max(0.0)
+        } else {
+            self.pressure_scale * (f_five_halves(0.0) - f_five_halves(F52_CUTOFF) - self.penalty_slope * lambda)
+        }
+    }
+
+    /// Gap (m) at which contact begins.
+    pub fn onset_gap(&self) -> f64 {
+        F52_CUTOFF * self.roughness
+    }
+}
+
+/// Smallest gap the squeeze law is evaluated at (m): keeps `1/h^3` finite for a ring
+/// pressed into its flank, where the hard stop already governs.
+pub const SQUEEZE_MIN_GAP: f64 = 0.1e-6;
+
+/// Oil squeeze-film force (N) on a flank of gap `h` closing at `h_rate` (m/s), MODEL.md
+/// 2.5: `eta pi D L^3 (1/h^3 - 1/h_oil^3) |h_rate|` while the gap closes and is below the
+/// oil layer `h_oil`; a separating film cavitates and does not pull. Returns the force
+/// pushing the two surfaces apart (>= 0). `geometric_coefficient` is `pi D L^3`.
+pub fn squeeze_force(gap: f64, gap_rate: f64, viscosity: f64, geometric_coefficient: f64, oil_layer: f64) -> f64 {
+    if gap_rate >= 0.0 || gap >= oil_layer {
+        return 0.0;
+    }
+    let h = gap.max(SQUEEZE_MIN_GAP);
+    viscosity * geometric_coefficient * (1.0 / (h * h * h) - 1.0 / (oil_layer * oil_layer * oil_layer)) * (-gap_rate)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn f_five_halves_matches_polynomial_by_hand() {
+        assert_eq!(f_five_halves(0.0), 0.6167);
+        // lambda = 1: -0.0046 + 0.0574 - 0.2958 + 0.7844 - 1.0776 + 0.6167 = 0.0805.
+        assert!((f_five_halves(1.0) - 0.0805).abs() < 1e-12);
+        // lambda = 2: -0.1472 + 0.9184 - 2.3664 + 3.1376 - 2.1552 + 0.6167 = 0.0039.
+        assert!((f_five_halves(2.0) - 0.0039).abs() < 1e-12);
+        assert_eq!(f_five_halves(2.3), 0.0);
+        assert!((f_two(1.0) - (-0.0018 + 0.0281 - 0.1728 + 0.5258 - 0.8043 + 0.5003)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn equivalent_modulus_of_equal_steels() {
+        // 1/E' = 2 * 0.91 / 110e9 -> E' = 60.44 GPa.
+        let e = equivalent_modulus(110e9, 0.3, 110e9, 0.3);
+        assert!((e - 110e9 / 1.82).abs() < 1.0);
+    }
+
+    #[test]
+    fn greenwood_tripp_load_on_top_ring_flank_at_contact() {
+        // MODEL.md 2.5: saturation about 7 kN on ring 1's flank (pi D a = pi 78 mm 3.2 mm).
+        // K (0.04)^2 sqrt(0.001) E' F(0) = 4.73908 * 0.0016 * 0.031623 * 60.44e9 * (0.6167 - 0.0011).
+        let modulus = equivalent_modulus(110e9, 0.3, 110e9, 0.3);
+        let contact = AsperityContact::new(0.5e-6, 0.04, 0.001, modulus, 10.0);
+        let by_hand = 4.739_08 * 0.0016 * 0.031_623 * 60.44e9 * (0.6167 - f_five_halves(F52_CUTOFF));
+        assert!((contact.pressure(0.0) - by_hand).abs() < 1e-4 * by_hand);
+        let force = contact.pressure(0.0) * std::f64::consts::PI * 0.078 * 3.2e-3;
+        assert!((6.5e3..7.5e3).contains(&force), "{force}");
+    }
+
+    #[test]
+    fn contact_is_continuous_and_monotone_through_onset_and_hard_stop() {
+        let contact = AsperityContact::new(0.5e-6, 0.04, 0.001, 60e9, 10.0);
+        let onset = contact.onset_gap();
+        assert_eq!(contact.pressure(onset), 0.0);
+        assert!(contact.pressure(onset * (1.0 - 1e-9)) < 1e-6 * contact.pressure(0.0));
+        assert!((contact.pressure(1e-15) - contact.pressure(-1e-15)).abs() < 1e-6 * contact.pressure(0.0));
+        let mut previous = f64::INFINITY;
+        for k in -20..=23 {
+            let p = contact.pressure(k as f64 * 0.05e-6);
+            assert!(p <= previous, "not monotone at {k}");
+            previous = p;
+        }
+        assert!(contact.pressure(-0.5e-6) > 5.0 * contact.pressure(0.0));
+    }
+
+    #[test]
+    fn squeeze_film_pushes_only_while_closing_and_is_continuous_at_the_layer() {
+        let coefficient = std::f64::consts::PI * 0.078 * 3.2e-3f64.powi(3);
+        assert_eq!(squeeze_force(2e-6, 0.01, 0.004, coefficient, 5e-6), 0.0);
+        assert_eq!(squeeze_force(5e-6, -0.01, 0.004, coefficient, 5e-6), 0.0);
+        let near_layer = squeeze_force(5e-6 * (1.0 - 1e-9), -0.01, 0.004, coefficient, 5e-6);
+        assert!(near_layer < 1e-9 * squeeze_force(2e-6, -0.01, 0.004, coefficient, 5e-6));
+        // By hand at h = 2 um: 0.004 * 8.0302e-9 * (1.25e17 - 8e15) * 0.01 = 37.58 kN: the film
+        // all but stops a ring a few microns from its flank.
+        let force = squeeze_force(2e-6, -0.01, 0.004, coefficient, 5e-6);
+        assert!((force - 0.004 * coefficient * (1.0 / 8e-18 - 1.0 / 125e-18) * 0.01).abs() < 1e-9);
+        assert!((force - 37.58e3).abs() < 10.0, "{force}");
+    }
+}

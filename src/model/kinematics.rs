@@ -1,0 +1,123 @@
+//! Slider-crank kinematics with pin offset (paper Eqs. 5-7, corrected as in MODEL.md 2.1).
+//!
+//! `y(theta) = r cos(theta) + sqrt(l^2 - (r sin(theta) - delta)^2)`: piston pin height above
+//! the crank centre (m), positive towards the head. Velocity and acceleration are the exact
+//! time derivatives, `v = y' omega`, `a = y'' omega^2 + y' omega_dot` (the paper's Eq. 7
+//! prints tan(phi) for tan(alpha) and drops the `omega_dot` term).
+
+/// Crank geometry: crank radius `r`, rod length `l`, pin offset `delta` (m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CrankGeometry {
+    pub crank_radius: f64,
+    pub rod_length: f64,
+    pub pin_offset: f64,
+}
+
+/// Pin height and its first two derivatives with respect to crank angle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PinPosition {
+    /// `y` (m).
+    pub height: f64,
+    /// `dy/dtheta` (m/rad).
+    pub first_derivative: f64,
+    /// `d2y/dtheta2` (m/rad2).
+    pub second_derivative: f64,
+}
+
+/// Piston motion at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PistonMotion {
+    /// Pin height (m).
+    pub position: f64,
+    /// Velocity (m/s), positive towards the head.
+    pub velocity: f64,
+    /// Acceleration (m/s2).
+    pub acceleration: f64,
+}
+
+impl CrankGeometry {
+    /// Pin height and derivatives at crank angle `theta` (rad).
+    pub fn pin_position(&self, theta: f64) -> PinPosition {
+        let (sin, cos) = theta.sin_cos();
+        let r = self.crank_radius;
+        let offset_arm = r * sin - self.pin_offset;
+        let offset_arm_rate = r * cos;
+        let root = (self.rod_length * self.rod_length - offset_arm * offset_arm).sqrt();
+        let first_derivative = -r * sin - offset_arm * offset_arm_rate / root;
+        let second_derivative = -r * cos
+            - (offset_arm_rate * offset_arm_rate - offset_arm * r * sin) / root
+            - (offset_arm * offset_arm_rate).powi(2) / (root * root * root);
+        PinPosition { height: r * cos + root, first_derivative, second_derivative }
+    }
+
+    /// Piston motion at crank angle `theta` (rad), speed `omega` (rad/s) and crank
+    /// acceleration `omega_dot` (rad/s2).
+    pub fn motion(&self, theta: f64, omega: f64, omega_dot: f64) -> PistonMotion {
+        let pin = self.pin_position(theta);
+        PistonMotion {
+            position: pin.height,
+            velocity: pin.first_derivative * omega,
+            acceleration: pin.second_derivative * omega * omega + pin.first_derivative * omega_dot,
+        }
+    }
+
+    /// Highest pin position (m), at the top dead centre of the offset crank:
+    /// crank and rod in line, `sqrt((l + r)^2 - delta^2)`.
+    pub fn top_dead_centre_height(&self) -> f64 {
+        ((self.rod_length + self.crank_radius).powi(2) - self.pin_offset.powi(2)).sqrt()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn geometry(pin_offset: f64) -> CrankGeometry {
+        CrankGeometry { crank_radius: 0.062_57 / 2.0, rod_length: 0.104, pin_offset }
+    }
+
+    #[test]
+    fn derivatives_match_central_differences() {
+        for offset in [0.0, 0.8e-3, -1.2e-3] {
+            let crank = geometry(offset);
+            let step = 1e-4;
+            for k in 0..72 {
+                let theta = k as f64 * 0.1 + 0.05;
+                let pin = crank.pin_position(theta);
+                let before = crank.pin_position(theta - step);
+                let after = crank.pin_position(theta + step);
+                let first = (after.height - before.height) / (2.0 * step);
+                let second = (after.height - 2.0 * pin.height + before.height) / (step * step);
+                let second_from_first = (after.first_derivative - before.first_derivative) / (2.0 * step);
+                let scale = crank.crank_radius;
+                assert!((pin.first_derivative - first).abs() < 1e-6 * scale, "theta {theta}");
+                assert!((pin.second_derivative - second_from_first).abs() < 1e-6 * scale, "theta {theta}");
+                assert!((pin.second_derivative - second).abs() < 1e-4 * scale, "theta {theta}");
+            }
+        }
+    }
+
+    #[test]
+    fn centred_crank_has_textbook_dead_centres() {
+        let crank = geometry(0.0);
+        let r = crank.crank_radius;
+        let l = crank.rod_length;
+        let top = crank.pin_position(0.0);
+        assert!((top.height - (r + l)).abs() < 1e-15);
+        assert!(top.first_derivative.abs() < 1e-15);
+        // y'' at TDC = -r (1 + r/l): the classical first+second-order inertia term.
+        assert!((top.second_derivative + r * (1.0 + r / l)).abs() < 1e-12);
+        let bottom = crank.pin_position(std::f64::consts::PI);
+        assert!((bottom.height - (l - r)).abs() < 1e-15);
+        assert!((crank.top_dead_centre_height() - (r + l)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn crank_acceleration_term_adds_velocity_over_omega() {
+        let crank = geometry(0.5e-3);
+        let steady = crank.motion(1.0, 377.0, 0.0);
+        let accelerating = crank.motion(1.0, 377.0, 1000.0);
+        let pin = crank.pin_position(1.0);
+        assert!((accelerating.acceleration - steady.acceleration - 1000.0 * pin.first_derivative).abs() < 1e-9);
+    }
+}

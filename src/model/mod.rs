@@ -1,0 +1,13 @@
+//! Model core: pure physics, no FMI, no `unsafe`, no allocation in the right-hand side.
+//! One file per sub-model, each with its equations, units and hand-calculation tests.
+
+pub mod contact;
+pub mod gas;
+pub mod kinematics;
+pub mod oil;
+pub mod pack;
+pub mod parameters;
+pub mod simulation;
+
+pub use parameters::{Parameters, RING_COUNT};
+pub use simulation::{Input, Inputs, Simulation};

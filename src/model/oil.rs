@@ -1,0 +1,71 @@
+//! Lubricant properties (paper Eqs. 1-4, canonical form of MODEL.md 2.2).
+
+use super::parameters::OilParameters;
+
+/// `ln(eta0 / eta_inf)` offset of Roelands' law: `ln eta_inf = -9.67` (eta_inf = 6.31e-5 Pa s).
+const ROELANDS_LOG_OFFSET: f64 = 9.67;
+/// Roelands' reference pressure (Pa).
+const ROELANDS_PRESSURE: f64 = 1.96e8;
+/// Roelands' temperature asymptote (K).
+const ROELANDS_TEMPERATURE: f64 = 138.0;
+
+/// Roelands viscosity (Pa s) at temperature `t` (K) and gauge pressure `p` (Pa), Eqs. 2-4:
+/// `eta = eta0 exp((ln eta0 + 9.67)(((T - 138)/(T0 - 138))^(-S0) (1 + p/1.96e8)^Z - 1))`.
+pub fn roelands_viscosity(oil: &OilParameters, t: f64, p: f64) -> f64 {
+    let eta0 = oil.reference_viscosity;
+    let log_ratio = eta0.ln() + ROELANDS_LOG_OFFSET;
+    let pressure_index = oil.pressure_viscosity_coefficient * ROELANDS_PRESSURE / log_ratio;
+    let temperature_index =
+        oil.temperature_viscosity_coefficient * (oil.reference_temperature - ROELANDS_TEMPERATURE) / log_ratio;
+    let temperature_term = ((t - ROELANDS_TEMPERATURE) / (oil.reference_temperature - ROELANDS_TEMPERATURE))
+        .powf(-temperature_index);
+    let pressure_term = (1.0 + p.max(0.0) / ROELANDS_PRESSURE).powf(pressure_index);
+    eta0 * (log_ratio * (temperature_term * pressure_term - 1.0)).exp()
+}
+
+/// Dowson-Higginson density (kg/m3) at temperature `t` (K) and gauge pressure `p` (Pa), Eq. 1.
+pub fn dowson_higginson_density(oil: &OilParameters, t: f64, p: f64) -> f64 {
+    oil.reference_density
+        * (1.0 - oil.thermal_expansion * (t - oil.reference_temperature))
+        * (1.0 + 0.6e-9 * p / (1.0 + 1.7e-9 * p))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::parameters::Parameters;
+
+    #[test]
+    fn roelands_returns_reference_viscosity_at_reference_point() {
+        let oil = Parameters::default().oil;
+        let eta = roelands_viscosity(&oil, oil.reference_temperature, 0.0);
+        assert!((eta - oil.reference_viscosity).abs() < 1e-15);
+    }
+
+    #[test]
+    fn roelands_gives_sae_15w40_at_100_c() {
+        // SAE J300: 15W-40 kinematic viscosity 12.5-16.3 cSt at 100 C; 11.9 mPa s target.
+        let oil = Parameters::default().oil;
+        let eta = roelands_viscosity(&oil, 373.15, 0.0);
+        assert!((eta - 0.0119).abs() < 0.05 * 0.0119, "{eta}");
+    }
+
+    #[test]
+    fn roelands_pressure_term_approaches_barus_at_low_pressure() {
+        // d ln(eta)/dp at p = 0 equals alpha0 at T0 (Roelands' Z is defined so).
+        let oil = Parameters::default().oil;
+        let t = oil.reference_temperature;
+        let dp = 1e5;
+        let slope = (roelands_viscosity(&oil, t, dp).ln() - roelands_viscosity(&oil, t, 0.0).ln()) / dp;
+        assert!((slope - oil.pressure_viscosity_coefficient).abs() < 1e-3 * oil.pressure_viscosity_coefficient);
+    }
+
+    #[test]
+    fn dowson_higginson_by_hand() {
+        let oil = Parameters::default().oil;
+        assert!((dowson_higginson_density(&oil, oil.reference_temperature, 0.0) - 870.0).abs() < 1e-12);
+        // 1 GPa: 1 + 0.6 / 2.7 = 1.22222; at T0 + 100 K: 1 - 0.064.
+        let rho = dowson_higginson_density(&oil, oil.reference_temperature + 100.0, 1e9);
+        assert!((rho - 870.0 * 0.936 * (1.0 + 0.6 / 2.7)).abs() < 1e-9);
+    }
+}

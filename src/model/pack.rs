@@ -1,0 +1,367 @@
+//! The ring pack as one ODE system: gas network (MODEL.md 2.4) and axial ring dynamics
+//! (MODEL.md 2.5), assembled from the sub-model functions.
+//!
+//! Control volumes, top to bottom: cylinder (input), groove 1, land 2, groove 2, land 3,
+//! groove 3, crankcase (input). Ring `i` has region `U` above (cylinder, land 2, land 3),
+//! its groove `G_i` behind, region `B` below (land 2, land 3, crankcase) and three flow
+//! paths, positive downward: upper flank `U -> G_i`, lower flank `G_i -> B`, end gap
+//! `U -> B`.
+//!
+//! Choices where MODEL.md is silent: flank contact and squeeze use the ring/liner `E'`
+//! pair of the contact parameters; the flank gaps and contact use the sealing edges of the
+//! static twist, while the gas force keeps the flat-ring mean-pressure rule (twist
+//! dynamics come with MODEL.md 2.6); oil viscosity for the squeeze film is Roelands at
+//! the liner temperature and zero pressure, evaluated once per communication step.
+
+use nalgebra::SVector;
+
+use super::contact::{squeeze_force, AsperityContact, equivalent_modulus};
+use super::gas::{flank_flow, sutherland_viscosity, OrificeLaw};
+use super::kinematics::CrankGeometry;
+use super::parameters::{Parameters, RING_COUNT};
+use crate::solver::OdeSystem;
+
+/// Core (stiff, feeding back) states.
+pub const GROOVE1_MASS: usize = 0;
+pub const LAND2_MASS: usize = 1;
+pub const GROOVE2_MASS: usize = 2;
+pub const LAND3_MASS: usize = 3;
+pub const GROOVE3_MASS: usize = 4;
+/// Gas-mass states in top-to-bottom order.
+pub const GAS_MASSES: [usize; 5] = [GROOVE1_MASS, LAND2_MASS, GROOVE2_MASS, LAND3_MASS, GROOVE3_MASS];
+/// Ring lift `z_i` (m), 0 = seated on the lower flank.
+pub const RING_LIFT: [usize; RING_COUNT] = [5, 7, 9];
+/// Ring lift rate (m/s).
+pub const RING_LIFT_RATE: [usize; RING_COUNT] = [6, 8, 10];
+pub const CORE_STATES: usize = 11;
+
+/// Quadratures (running integrals, kg since the start).
+pub const CYLINDER_OUTFLOW: usize = 0;
+pub const BLOWBY_MASS: usize = 1;
+pub const BLOWBACK_MASS: usize = 2;
+pub const CREVICE_RETURN_MASS: usize = 3;
+pub const QUADRATURES: usize = 4;
+
+pub type CoreState = SVector<f64, CORE_STATES>;
+pub type QuadratureState = SVector<f64, QUADRATURES>;
+
+/// Per-ring constants derived once from the parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RingConstants {
+    pub mass: f64,
+    pub flank_area: f64,
+    pub groove_clearance: f64,
+    /// `pi D / (24 mu R T L_f)`: laminar flank flow per `h^3 (p1^2 - p2^2)`.
+    pub laminar_coefficient: f64,
+    pub end_gap_area: f64,
+    /// `pi D L_f^3` of the squeeze film.
+    pub squeeze_coefficient: f64,
+    pub flank_oil_layer: f64,
+    /// `(a/2) psi0`: inner edge sits this much above the ring's mean lift.
+    pub twist_edge_offset: f64,
+}
+
+/// Everything the right-hand side needs that does not change during a step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PackConstants {
+    pub crank: CrankGeometry,
+    pub circumference: f64,
+    pub orifice: OrificeLaw,
+    /// `R T / V` of each gas-mass state (Pa/kg).
+    pub pressure_per_mass: [f64; 5],
+    pub rings: [RingConstants; RING_COUNT],
+    pub contact: AsperityContact,
+    pub flank_leak_gap: f64,
+    /// Typical state magnitudes for tolerances.
+    pub core_scale: CoreState,
+    pub quadrature_scale: QuadratureState,
+}
+
+impl PackConstants {
+    pub fn new(parameters: &Parameters) -> Self {
+        let engine = &parameters.engine;
+        let gas = &parameters.gas;
+        let contact = &parameters.contact;
+        let circumference = std::f64::consts::PI * engine.bore;
+        let rt = gas.gas_constant * engine.land_temperature;
+        let viscosity = sutherland_viscosity(
+            engine.land_temperature,
+            gas.sutherland_viscosity,
+            gas.sutherland_temperature,
+            gas.sutherland_constant,
+        );
+        let volumes = [
+            parameters.rings[0].groove_volume,
+            engine.land2_volume,
+            parameters.rings[1].groove_volume,
+            engine.land3_volume,
+            parameters.rings[2].groove_volume,
+        ];
+        let rings = std::array::from_fn(|i| {
+            let ring = &parameters.rings[i];
+            let geometric_mass = contact.ring_density
+                * std::f64::consts::PI
+                * (engine.bore - ring.radial_width)
+                * ring.radial_width
+                * ring.axial_height;
+            RingConstants {
+                mass: if ring.mass > 0.0 { ring.mass } else { geometric_mass },
+                flank_area: circumference * ring.radial_width,
+                groove_clearance: ring.groove_clearance,
+                laminar_coefficient: circumference / (24.0 * viscosity * rt * ring.radial_width),
+                end_gap_area: ring.end_gap * ring.gap_depth,
+                squeeze_coefficient: circumference * ring.radial_width.powi(3),
+                flank_oil_layer: ring.flank_oil_layer,
+                twist_edge_offset: 0.5 * ring.radial_width * ring.static_twist,
+            }
+        });
+        let modulus =
+            equivalent_modulus(contact.ring_modulus, contact.ring_poisson, contact.liner_modulus, contact.liner_poisson);
+        let reference_pressure = 1.013e5;
+        let mut core_scale = CoreState::zeros();
+        for (k, &state) in GAS_MASSES.iter().enumerate() {
+            core_scale[state] = reference_pressure * volumes[k] / rt;
+        }
+        let nominal_speed = 377.0;
+        for i in 0..RING_COUNT {
+            core_scale[RING_LIFT[i]] = parameters.rings[i].groove_clearance;
+            // Velocity error over a 0.3-degree step moves the ring by the lift tolerance:
+            // c / (0.3 deg at 3600 rpm). Tighter (3 deg) triples the rejected steps and
+            // changes blow-by by 0.1 %; looser (0.03 deg) lets it drift by 20 %.
+            core_scale[RING_LIFT_RATE[i]] = parameters.rings[i].groove_clearance * nominal_speed / 0.03f64.to_radians();
+        }
+        let land_mass = reference_pressure * engine.land2_volume / rt;
+        Self {
+            crank: CrankGeometry {
+                crank_radius: 0.5 * engine.stroke,
+                rod_length: engine.rod_length,
+                pin_offset: engine.pin_offset,
+            },
+            circumference,
+            orifice: OrificeLaw::new(gas.gas_constant, engine.land_temperature, gas.heat_capacity_ratio),
+            pressure_per_mass: std::array::from_fn(|k| rt / volumes[k]),
+            rings,
+            contact: AsperityContact::new(
+                contact.roughness,
+                contact.roughness_density,
+                contact.asperity_slope,
+                modulus,
+                contact.penalty_factor,
+            ),
+            flank_leak_gap: gas.flank_leak_gap,
+            core_scale,
+            quadrature_scale: QuadratureState::repeat(land_mass),
+        }
+    }
+
+    /// Initial core state: every volume at crankcase pressure, each ring at rest on its
+    /// lower flank at the onset of contact (MODEL.md 2.5).
+    pub fn initial_state(&self, crankcase_pressure: f64) -> CoreState {
+        let mut core = CoreState::zeros();
+        for (k, &state) in GAS_MASSES.iter().enumerate() {
+            core[state] = crankcase_pressure / self.pressure_per_mass[k];
+        }
+        for i in 0..RING_COUNT {
+            core[RING_LIFT[i]] = self.contact.onset_gap() - self.rings[i].twist_edge_offset.abs();
+        }
+        core
+    }
+}
+
+/// Inputs over one communication step, linear in time from `start_time` (the master's
+/// first-order input derivatives, or zero-order hold when none were given).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InputRamp {
+    pub start_time: f64,
+    pub cylinder_pressure: f64,
+    pub cylinder_pressure_rate: f64,
+    pub crankcase_pressure: f64,
+    pub crankcase_pressure_rate: f64,
+    /// Crank angle at `start_time` (rad, unwrapped).
+    pub theta: f64,
+    pub omega: f64,
+    /// `d omega / dt` used to integrate `theta` (master's derivative, else 0).
+    pub omega_rate: f64,
+    /// `d omega / dt` used in the piston acceleration (master's derivative, else the
+    /// change between communication points).
+    pub kinematic_omega_rate: f64,
+    /// Oil viscosity for the squeeze films (Pa s).
+    pub oil_viscosity: f64,
+}
+
+impl InputRamp {
+    pub fn theta_at(&self, time: f64) -> f64 {
+        let tau = time - self.start_time;
+        self.theta + tau * (self.omega + 0.5 * self.omega_rate * tau)
+    }
+}
+
+/// Flows and forces of one ring.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RingEvaluation {
+    pub upper_flank_flow: f64,
+    pub lower_flank_flow: f64,
+    pub end_gap_flow: f64,
+    pub gas_force: f64,
+    pub inertia_force: f64,
+    pub contact_force: f64,
+    pub squeeze_force: f64,
+    pub acceleration: f64,
+}
+
+/// Everything the model computes at one `(t, state)`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PackEvaluation {
+    pub theta: f64,
+    pub piston_position: f64,
+    pub piston_velocity: f64,
+    pub piston_acceleration: f64,
+    pub cylinder_pressure: f64,
+    pub crankcase_pressure: f64,
+    /// Groove 1, land 2, groove 2, land 3, groove 3 (Pa).
+    pub pressures: [f64; 5],
+    pub rings: [RingEvaluation; RING_COUNT],
+}
+
+impl PackEvaluation {
+    pub fn groove_pressure(&self, ring: usize) -> f64 {
+        self.pressures[2 * ring]
+    }
+    /// Pressure above ring `i`.
+    pub fn pressure_above(&self, ring: usize) -> f64 {
+        if ring == 0 { self.cylinder_pressure } else { self.pressures[2 * ring - 1] }
+    }
+    /// Pressure below ring `i`.
+    pub fn pressure_below(&self, ring: usize) -> f64 {
+        if ring + 1 == RING_COUNT { self.crankcase_pressure } else { self.pressures[2 * ring + 1] }
+    }
+    /// Mass flow into the crankcase (kg/s): ring 3's end gap and lower flank.
+    pub fn blowby_flow(&self) -> f64 {
+        self.rings[2].end_gap_flow + self.rings[2].lower_flank_flow
+    }
+    /// Reverse blow-by (kg/s): gas leaving land 2 upward through ring 1's gap and lower flank.
+    pub fn blowback_flow(&self) -> f64 {
+        (-self.rings[0].end_gap_flow).max(0.0) + (-self.rings[0].lower_flank_flow).max(0.0)
+    }
+    /// Crevice return (kg/s): groove-1 gas flowing back into the cylinder over ring 1's
+    /// upper flank.
+    pub fn crevice_return_flow(&self) -> f64 {
+        (-self.rings[0].upper_flank_flow).max(0.0)
+    }
+    /// Net mass flow out of the cylinder into the pack (kg/s).
+    pub fn cylinder_outflow(&self) -> f64 {
+        self.rings[0].end_gap_flow + self.rings[0].upper_flank_flow
+    }
+}
+
+/// Axial flank gaps of a ring at lift `z` with its static twist: the smallest gap along
+/// each flank (MODEL.md 2.4), `z_top = max(z_ID, z_OD)`, `z_bot = min(z_ID, z_OD)`.
+/// Returns `(lower gap, upper gap)`, unfloored.
+pub fn flank_gaps(lift: f64, ring: &RingConstants) -> (f64, f64) {
+    let edge = ring.twist_edge_offset.abs();
+    (lift - edge, ring.groove_clearance - (lift + edge))
+}
+
+/// The ODE system for one communication step.
+pub struct PackSystem<'a> {
+    pub constants: &'a PackConstants,
+    pub inputs: InputRamp,
+}
+
+impl PackSystem<'_> {
+    pub fn evaluate(&self, time: f64, core: &CoreState) -> PackEvaluation {
+        let constants = self.constants;
+        let inputs = &self.inputs;
+        let tau = time - inputs.start_time;
+        let theta = inputs.theta_at(time);
+        let omega = inputs.omega + inputs.omega_rate * tau;
+        let motion = constants.crank.motion(theta, omega, inputs.kinematic_omega_rate);
+        let cylinder_pressure = (inputs.cylinder_pressure + inputs.cylinder_pressure_rate * tau).max(0.0);
+        let crankcase_pressure = (inputs.crankcase_pressure + inputs.crankcase_pressure_rate * tau).max(0.0);
+        let pressures: [f64; 5] =
+            std::array::from_fn(|k| core[GAS_MASSES[k]].max(0.0) * constants.pressure_per_mass[k]);
+        let mut evaluation = PackEvaluation {
+            theta,
+            piston_position: motion.position,
+            piston_velocity: motion.velocity,
+            piston_acceleration: motion.acceleration,
+            cylinder_pressure,
+            crankcase_pressure,
+            pressures,
+            rings: [RingEvaluation::default(); RING_COUNT],
+        };
+        for i in 0..RING_COUNT {
+            let ring = &constants.rings[i];
+            let above = evaluation.pressure_above(i);
+            let below = evaluation.pressure_below(i);
+            let groove = evaluation.groove_pressure(i);
+            let lift = core[RING_LIFT[i]];
+            let lift_rate = core[RING_LIFT_RATE[i]];
+            let (lower_gap, upper_gap) = flank_gaps(lift, ring);
+            let leak = constants.flank_leak_gap;
+            let circumference = constants.circumference;
+            let orifice = &constants.orifice;
+            let upper_flank_flow =
+                flank_flow(above, groove, upper_gap.max(leak), circumference, ring.laminar_coefficient, orifice);
+            let lower_flank_flow =
+                flank_flow(groove, below, lower_gap.max(leak), circumference, ring.laminar_coefficient, orifice);
+            let end_gap_flow = orifice.mass_flow(above, below, ring.end_gap_area);
+            // Mean pressure on each flank (groove pressure at the inner edge, land pressure
+            // at the outer): for a flat ring the groove pressure cancels.
+            let gas_force = ring.flank_area * (0.5 * (groove + below) - 0.5 * (groove + above));
+            let inertia_force = -ring.mass * motion.acceleration;
+            let contact_force = ring.flank_area
+                * (constants.contact.pressure(lower_gap) - constants.contact.pressure(upper_gap));
+            let viscosity = inputs.oil_viscosity;
+            let squeeze = squeeze_force(lower_gap, lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer)
+                - squeeze_force(upper_gap, -lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer);
+            let total = gas_force + inertia_force + contact_force + squeeze;
+            evaluation.rings[i] = RingEvaluation {
+                upper_flank_flow,
+                lower_flank_flow,
+                end_gap_flow,
+                gas_force,
+                inertia_force,
+                contact_force,
+                squeeze_force: squeeze,
+                acceleration: total / ring.mass,
+            };
+        }
+        evaluation
+    }
+}
+
+impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
+    fn rhs(&self, time: f64, core: &CoreState) -> (CoreState, QuadratureState) {
+        let evaluation = self.evaluate(time, core);
+        let [ring1, ring2, ring3] = evaluation.rings;
+        let mut rate = CoreState::zeros();
+        rate[GROOVE1_MASS] = ring1.upper_flank_flow - ring1.lower_flank_flow;
+        rate[LAND2_MASS] = ring1.lower_flank_flow + ring1.end_gap_flow - ring2.upper_flank_flow - ring2.end_gap_flow;
+        rate[GROOVE2_MASS] = ring2.upper_flank_flow - ring2.lower_flank_flow;
+        rate[LAND3_MASS] = ring2.lower_flank_flow + ring2.end_gap_flow - ring3.upper_flank_flow - ring3.end_gap_flow;
+        rate[GROOVE3_MASS] = ring3.upper_flank_flow - ring3.lower_flank_flow;
+        for i in 0..RING_COUNT {
+            rate[RING_LIFT[i]] = core[RING_LIFT_RATE[i]];
+            rate[RING_LIFT_RATE[i]] = evaluation.rings[i].acceleration;
+        }
+        let mut quadrature = QuadratureState::zeros();
+        quadrature[CYLINDER_OUTFLOW] = evaluation.cylinder_outflow();
+        quadrature[BLOWBY_MASS] = evaluation.blowby_flow();
+        quadrature[BLOWBACK_MASS] = evaluation.blowback_flow();
+        quadrature[CREVICE_RETURN_MASS] = evaluation.crevice_return_flow();
+        (rate, quadrature)
+    }
+
+    fn core_scale(&self) -> CoreState {
+        self.constants.core_scale
+    }
+
+    fn quadrature_scale(&self) -> QuadratureState {
+        self.constants.quadrature_scale
+    }
+
+    fn admissible(&self, core: &CoreState) -> bool {
+        GAS_MASSES.iter().all(|&state| core[state] > 0.0)
+    }
+}

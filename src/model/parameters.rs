@@ -1,0 +1,280 @@
+//! Parameter sets of the ring-pack model (SI units), with the defaults of MODEL.md 4 for the
+//! SOKAN SK-MDF300 (the paper's Table 2). The paper gives no ring data: every ring value
+//! below is typical for a 78 mm bore, with its source in the comment.
+
+use crate::solver::SolverSettings;
+
+/// Index of a ring: 0 = top compression ring (barrel face), 1 = second compression ring
+/// (taper face), 2 = oil control ring.
+pub const RING_COUNT: usize = 3;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EngineParameters {
+    /// Cylinder bore (m); also the ring's outer diameter.
+    pub bore: f64,
+    /// Piston stroke (m); crank radius is half of it.
+    pub stroke: f64,
+    /// Connecting rod length, pin to crank pin (m).
+    pub rod_length: f64,
+    /// Piston pin offset from the cylinder axis (m), MODEL.md 2.1.
+    pub pin_offset: f64,
+    /// Geometric compression ratio; sets the clearance volume for the trapped mass.
+    pub compression_ratio: f64,
+    /// Crank angle of inlet valve closing in the 0..4 pi cycle (rad), where the trapped
+    /// mass is taken from the cylinder-pressure input.
+    pub inlet_valve_closing: f64,
+    /// Charge temperature at inlet valve closing (K).
+    pub charge_temperature_at_ivc: f64,
+    /// Piston land temperature (K): gas in lands and grooves is isothermal at it
+    /// (Furuhama: leakage gas takes the wall temperature).
+    pub land_temperature: f64,
+    /// Crankcase gas temperature (K), only for the volumetric blow-by output.
+    pub crankcase_gas_temperature: f64,
+    /// Second-land (between rings 1 and 2) gas volume (m3).
+    pub land2_volume: f64,
+    /// Third-land (between rings 2 and 3) gas volume (m3).
+    pub land3_volume: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RingParameters {
+    /// Axial height of the ring (m).
+    pub axial_height: f64,
+    /// Radial width of the ring, also the radial flank length of the flank flow (m).
+    pub radial_width: f64,
+    /// End gap width in the running bore (m).
+    pub end_gap: f64,
+    /// Radial depth of the end-gap flow area (m): orifice area = end_gap x gap_depth.
+    pub gap_depth: f64,
+    /// Axial clearance between ring and groove, `c` (m).
+    pub groove_clearance: f64,
+    /// Free gas volume of the groove behind the ring (m3).
+    pub groove_volume: f64,
+    /// Static twist `psi0` (rad), positive = inner diameter up.
+    pub static_twist: f64,
+    /// Ring mass (kg); 0 = from geometry, `rho_ring pi (D - a) a h_ax`.
+    pub mass: f64,
+    /// Oil layer on each flank (m): the squeeze film acts only below this gap (MODEL.md 2.5).
+    pub flank_oil_layer: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GasParameters {
+    /// SPECIFIC gas constant (J/(kg K)), never the universal one.
+    pub gas_constant: f64,
+    /// Ratio of specific heats.
+    pub heat_capacity_ratio: f64,
+    /// Sutherland reference viscosity (Pa s) at `sutherland_temperature`.
+    pub sutherland_viscosity: f64,
+    /// Sutherland reference temperature (K).
+    pub sutherland_temperature: f64,
+    /// Sutherland constant (K).
+    pub sutherland_constant: f64,
+    /// Smallest flank gap for leakage (m): composite flank roughness, so a seated ring
+    /// still leaks a little.
+    pub flank_leak_gap: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OilParameters {
+    /// Dynamic viscosity at the reference temperature (Pa s), SAE 15W-40 at 40 C.
+    pub reference_viscosity: f64,
+    /// Reference temperature of the viscosity and density (K).
+    pub reference_temperature: f64,
+    /// Roelands temperature-viscosity coefficient `beta0` (1/K).
+    pub temperature_viscosity_coefficient: f64,
+    /// Barus pressure-viscosity coefficient `alpha0` (1/Pa).
+    pub pressure_viscosity_coefficient: f64,
+    /// Density at the reference temperature (kg/m3).
+    pub reference_density: f64,
+    /// Volumetric thermal expansion coefficient (1/K).
+    pub thermal_expansion: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactParameters {
+    /// Composite RMS roughness `sigma` (m) of the Greenwood-Tripp contact.
+    pub roughness: f64,
+    /// Roughness parameter `sigma beta xi` (-).
+    pub roughness_density: f64,
+    /// Asperity slope parameter `sigma / beta` (-).
+    pub asperity_slope: f64,
+    /// Young's modulus of the rings (Pa).
+    pub ring_modulus: f64,
+    /// Young's modulus of the liner (Pa); the flank contact uses the same pair.
+    pub liner_modulus: f64,
+    /// Poisson ratio of the rings.
+    pub ring_poisson: f64,
+    /// Poisson ratio of the liner.
+    pub liner_poisson: f64,
+    /// Ring material density (kg/m3), for the mass from geometry.
+    pub ring_density: f64,
+    /// Hard-stop stiffness below zero flank gap, as a multiple of the Greenwood-Tripp
+    /// slope at `lambda = 0`.
+    pub penalty_factor: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Parameters {
+    pub engine: EngineParameters,
+    pub rings: [RingParameters; RING_COUNT],
+    pub gas: GasParameters,
+    pub oil: OilParameters,
+    pub contact: ContactParameters,
+    /// Crank angle at the start time (rad), 0 = firing TDC.
+    pub theta_start: f64,
+    pub solver: SolverSettings,
+}
+
+impl Default for Parameters {
+    fn default() -> Self {
+        const CM3: f64 = 1e-6;
+        let ring = |axial_height, radial_width, end_gap, groove_clearance, groove_volume| RingParameters {
+            axial_height,
+            radial_width,
+            end_gap,
+            // MODEL.md 4: gap depth 0.3 mm (the flow area's radial depth at the gap).
+            gap_depth: 0.3e-3,
+            groove_clearance,
+            groove_volume,
+            static_twist: 0.0,
+            mass: 0.0,
+            // MODEL.md 2.5: a 5 um oil layer on each flank.
+            flank_oil_layer: 5e-6,
+        };
+        Self {
+            engine: EngineParameters {
+                // Paper Table 2 (SK-MDF300).
+                bore: 0.078,
+                stroke: 0.06257,
+                // MODEL.md 4 (typical rod-to-stroke ratio 1.66 for this class).
+                rod_length: 0.104,
+                pin_offset: 0.0,
+                compression_ratio: 20.0,
+                // 35 deg after intake BDC, as in examples/reference_engine.py.
+                inlet_valve_closing: 575f64.to_radians(),
+                charge_temperature_at_ivc: 330.0,
+                land_temperature: 470.0,
+                // 373 K turns MODEL.md 5's 1.68 mg/cycle at 3600 rpm into its 3.2 L/min.
+                crankcase_gas_temperature: 373.15,
+                land2_volume: 0.40 * CM3,
+                land3_volume: 0.40 * CM3,
+            },
+            // MODEL.md 4 table: axial height, radial width, closed end gap, side clearance,
+            // groove-back volume (typical values for a 78 mm bore light-duty diesel).
+            rings: [
+                ring(2.0e-3, 3.2e-3, 0.25e-3, 0.07e-3, 0.28 * CM3),
+                ring(2.0e-3, 3.2e-3, 0.40e-3, 0.06e-3, 0.23 * CM3),
+                ring(3.0e-3, 2.5e-3, 0.35e-3, 0.04e-3, 0.25 * CM3),
+            ],
+            gas: GasParameters {
+                gas_constant: 287.0,
+                heat_capacity_ratio: 1.33,
+                // Sutherland's law for air (paper Eq. 34, White, Viscous Fluid Flow).
+                sutherland_viscosity: 1.716e-5,
+                sutherland_temperature: 273.15,
+                sutherland_constant: 110.4,
+                flank_leak_gap: 1e-6,
+            },
+            oil: OilParameters {
+                // SAE 15W-40: 92 mPa s at 40 C.
+                reference_viscosity: 0.092,
+                reference_temperature: 313.15,
+                // Chosen so that Roelands gives 11.9 mPa s at 373 K (SAE 15W-40 at 100 C).
+                temperature_viscosity_coefficient: 0.046_64,
+                pressure_viscosity_coefficient: 1.5e-8,
+                reference_density: 870.0,
+                thermal_expansion: 6.4e-4,
+            },
+            contact: ContactParameters {
+                roughness: 0.5e-6,
+                roughness_density: 0.04,
+                asperity_slope: 0.001,
+                ring_modulus: 110e9,
+                liner_modulus: 110e9,
+                ring_poisson: 0.3,
+                liner_poisson: 0.3,
+                ring_density: 7300.0,
+                penalty_factor: 10.0,
+            },
+            theta_start: 0.0,
+            solver: SolverSettings::default(),
+        }
+    }
+}
+
+/// A parameter set that cannot be simulated, with what to change.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParameterError {
+    OutOfRange { name: &'static str, value: f64, min: f64, max: f64 },
+    Inconsistent { message: String },
+}
+
+impl std::fmt::Display for ParameterError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ParameterError::OutOfRange { name, value, min, max } => {
+                write!(f, "parameter {name} = {value:e} is outside its allowed range [{min:e}, {max:e}]")
+            }
+            ParameterError::Inconsistent { message } => write!(f, "{message}"),
+        }
+    }
+}
+
+impl Parameters {
+    /// Checks between parameters that a per-variable range cannot express. Ranges of
+    /// single values are checked from the variable table (`crate::variables`).
+    pub fn check_consistency(&self) -> Result<(), ParameterError> {
+        let engine = &self.engine;
+        let crank_radius = 0.5 * engine.stroke;
+        if engine.rod_length <= crank_radius + engine.pin_offset.abs() {
+            return Err(ParameterError::Inconsistent {
+                message: format!(
+                    "engine.rod_length = {} m must exceed the crank radius plus |pin offset| = {} m",
+                    engine.rod_length,
+                    crank_radius + engine.pin_offset.abs()
+                ),
+            });
+        }
+        for (index, ring) in self.rings.iter().enumerate() {
+            if self.gas.flank_leak_gap >= ring.groove_clearance {
+                return Err(ParameterError::Inconsistent {
+                    message: format!(
+                        "gas.flank_leak_gap = {} m must be smaller than ring{}.groove_clearance = {} m",
+                        self.gas.flank_leak_gap,
+                        index + 1,
+                        ring.groove_clearance
+                    ),
+                });
+            }
+            if 2.0 * ring.radial_width >= engine.bore {
+                return Err(ParameterError::Inconsistent {
+                    message: format!(
+                        "ring{}.radial_width = {} m is too large for engine.bore = {} m",
+                        index + 1,
+                        ring.radial_width,
+                        engine.bore
+                    ),
+                });
+            }
+            let edge_offset = 0.5 * ring.radial_width * ring.static_twist.abs();
+            if 2.0 * edge_offset >= ring.groove_clearance {
+                return Err(ParameterError::Inconsistent {
+                    message: format!(
+                        "ring{} static twist {} rad tilts the ring by {} m across its width, more than its groove clearance {} m",
+                        index + 1,
+                        ring.static_twist,
+                        2.0 * edge_offset,
+                        ring.groove_clearance
+                    ),
+                });
+            }
+        }
+        if self.solver.relative_tolerance <= 0.0 || self.solver.max_step <= 0.0 {
+            return Err(ParameterError::Inconsistent {
+                message: "solver tolerances and max step must be positive".to_string(),
+            });
+        }
+        Ok(())
+    }
+}

@@ -66,7 +66,6 @@ fn main() {
         statistics.jacobian_evaluations as f64 / CYCLES as f64,
         statistics.lu_factorisations as f64 / CYCLES as f64
     );
-    println!("{:?}", ringpack::solver::DEBUG_WORST.iter().map(|a| a.load(std::sync::atomic::Ordering::Relaxed)).collect::<Vec<_>>());
     for (cycle, (totals, _)) in per_cycle.iter().enumerate() {
         if let Some(totals) = totals {
             println!(

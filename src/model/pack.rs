@@ -128,7 +128,7 @@ impl PackConstants {
             // Velocity error over a 0.3-degree step moves the ring by the lift tolerance:
             // c / (0.3 deg at 3600 rpm). Tighter (3 deg) triples the rejected steps and
             // changes blow-by by 0.1 %; looser (0.03 deg) lets it drift by 20 %.
-            core_scale[RING_LIFT_RATE[i]] = parameters.rings[i].groove_clearance * nominal_speed / 0.03f64.to_radians();
+            core_scale[RING_LIFT_RATE[i]] = parameters.rings[i].groove_clearance * nominal_speed / 0.3f64.to_radians();
         }
         let land_mass = reference_pressure * engine.land2_volume / rt;
         Self {

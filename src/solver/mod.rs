@@ -464,18 +464,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
             sum += (error_quad[k] / scale).powi(2);
         }
         let error_norm = (sum / (NC + NQ) as f64).sqrt();
-        if error_norm > 1.0 {
-            let mut worst = 0; let mut worst_value = 0.0;
-            for k in 0..NC {
-                let scale = atol * core_scale[k] + rtol * state.core[k].abs().max(new_core[k].abs());
-                if (error_core[k] / scale).abs() > worst_value { worst_value = (error_core[k] / scale).abs(); worst = k; }
-            }
-            for k in 0..NQ {
-                let scale = atol * quadrature_scale[k] + rtol * state.quadrature[k].abs().max(new_quad[k].abs());
-                if (error_quad[k] / scale).abs() > worst_value { worst_value = (error_quad[k] / scale).abs(); worst = NC + k; }
-            }
-            DEBUG_WORST[worst].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        }
+
         if error_norm <= 1.0 {
             state.core = new_core;
             state.quadrature = new_quad;
@@ -569,4 +558,3 @@ impl<const N: usize> DenseLu<N> {
     }
 }
 
-pub static DEBUG_WORST: [std::sync::atomic::AtomicU64; 16] = [const { std::sync::atomic::AtomicU64::new(0) }; 16];

@@ -69,6 +69,22 @@ impl AsperityContact {
         }
     }
 
+    /// `d pressure / d gap` (Pa/m).
+    pub fn pressure_slope(&self, gap: f64) -> f64 {
+        let lambda = gap / self.roughness;
+        if lambda >= F52_CUTOFF {
+            0.0
+        } else if lambda >= 0.0 {
+            if f_five_halves(lambda) <= f_five_halves(F52_CUTOFF) {
+                return 0.0;
+            }
+            let slope = (((-0.023 * lambda + 0.2296) * lambda - 0.8874) * lambda + 1.5688) * lambda - 1.0776;
+            self.pressure_scale * slope / self.roughness
+        } else {
+            -self.pressure_scale * self.penalty_slope / self.roughness
+        }
+    }
+
     /// Gap (m) at which contact begins.
     pub fn onset_gap(&self) -> f64 {
         F52_CUTOFF * self.roughness
@@ -89,6 +105,25 @@ pub fn squeeze_force(gap: f64, gap_rate: f64, viscosity: f64, geometric_coeffici
     }
     let h = gap.max(SQUEEZE_MIN_GAP);
     viscosity * geometric_coefficient * (1.0 / (h * h * h) - 1.0 / (oil_layer * oil_layer * oil_layer)) * (-gap_rate)
+}
+
+/// Partial derivatives of [`squeeze_force`]: `(d/dgap, d/dgap_rate)`.
+pub fn squeeze_force_derivatives(
+    gap: f64,
+    gap_rate: f64,
+    viscosity: f64,
+    geometric_coefficient: f64,
+    oil_layer: f64,
+) -> (f64, f64) {
+    if gap_rate >= 0.0 || gap >= oil_layer {
+        return (0.0, 0.0);
+    }
+    let clamped = gap < SQUEEZE_MIN_GAP;
+    let h = gap.max(SQUEEZE_MIN_GAP);
+    let coefficient = viscosity * geometric_coefficient;
+    let by_gap = if clamped { 0.0 } else { -3.0 * coefficient / (h * h * h * h) * (-gap_rate) };
+    let by_rate = -coefficient * (1.0 / (h * h * h) - 1.0 / (oil_layer * oil_layer * oil_layer));
+    (by_gap, by_rate)
 }
 
 #[cfg(test)]
@@ -139,6 +174,25 @@ mod tests {
             previous = p;
         }
         assert!(contact.pressure(-0.5e-6) > 5.0 * contact.pressure(0.0));
+    }
+
+    #[test]
+    fn contact_and_squeeze_slopes_match_finite_differences() {
+        let contact = AsperityContact::new(0.5e-6, 0.04, 0.001, 60e9, 10.0);
+        for gap in [-0.2e-6, 0.1e-6, 0.5e-6, 0.9e-6] {
+            let step = 1e-12;
+            let numeric = (contact.pressure(gap + step) - contact.pressure(gap - step)) / (2.0 * step);
+            let analytic = contact.pressure_slope(gap);
+            assert!((analytic - numeric).abs() < 1e-5 * numeric.abs(), "{gap}: {analytic} vs {numeric}");
+        }
+        let coefficient = std::f64::consts::PI * 0.078 * 3.2e-3f64.powi(3);
+        let (gap, rate) = (2e-6, -0.01);
+        let (by_gap, by_rate) = squeeze_force_derivatives(gap, rate, 0.004, coefficient, 5e-6);
+        let f = |h: f64, v: f64| squeeze_force(h, v, 0.004, coefficient, 5e-6);
+        let numeric_gap = (f(gap + 1e-12, rate) - f(gap - 1e-12, rate)) / 2e-12;
+        let numeric_rate = (f(gap, rate + 1e-8) - f(gap, rate - 1e-8)) / 2e-8;
+        assert!((by_gap - numeric_gap).abs() < 1e-5 * numeric_gap.abs());
+        assert!((by_rate - numeric_rate).abs() < 1e-5 * numeric_rate.abs());
     }
 
     #[test]

@@ -17,10 +17,24 @@ pub struct OrificeLaw {
     coefficient: f64,
     exponent_low: f64,
     exponent_high: f64,
+    inverse_gamma: f64,
+    /// `psi` tabulated in `s = sqrt(1 - r)`, where it is smooth (in `r` its slope is
+    /// unbounded at 1): values and `d psi / d s` at uniform knots for cubic Hermite
+    /// interpolation. Replaces a `powf` per orifice in the right-hand side.
+    table: [[f64; 2]; TABLE_KNOTS],
+    table_start: f64,
+    table_inverse_spacing: f64,
     /// Below this relative pressure difference the flow is blended to a linear law.
     linear_band: f64,
     linear_band_factor: f64,
+    /// `max over r of (1 - r^2) / (Cd(r) psi(r))`, with 1 % margin: bounds the ratio of the
+    /// laminar flank law to its orifice cap, so the cap is evaluated only where it can bind.
+    laminar_to_orifice_bound: f64,
 }
+
+/// Knots of the subsonic table: 64 intervals keep the interpolation error below 1e-8 of
+/// `psi` (tested; far below the solver tolerance), in 1 KiB.
+const TABLE_KNOTS: usize = 65;
 
 impl OrificeLaw {
     /// Pressure difference, relative to the upstream pressure, below which the flow becomes
@@ -37,18 +51,77 @@ impl OrificeLaw {
             coefficient: 2.0 * gamma / (gamma - 1.0),
             exponent_low: 2.0 / gamma,
             exponent_high: (gamma + 1.0) / gamma,
+            inverse_gamma: 1.0 / gamma,
             linear_band: Self::LINEAR_BAND,
             linear_band_factor: 0.0,
+            laminar_to_orifice_bound: 0.0,
+            table: [[0.0; 2]; TABLE_KNOTS],
+            table_start: 0.0,
+            table_inverse_spacing: 0.0,
         };
-        law.linear_band_factor = law.subsonic_factor(1.0 - law.linear_band) / law.linear_band;
+        law.linear_band_factor = law.subsonic_factor_exact(1.0 - law.linear_band) / law.linear_band;
+        let start = Self::LINEAR_BAND.sqrt();
+        let end = (1.0 - critical_ratio).sqrt();
+        let spacing = (end - start) / (TABLE_KNOTS - 1) as f64;
+        for k in 0..TABLE_KNOTS {
+            let s = start + k as f64 * spacing;
+            let ratio = 1.0 - s * s;
+            let (psi, slope_in_ratio) = law.subsonic_factor_and_slope_exact(ratio);
+            law.table[k] = [psi, slope_in_ratio * (-2.0 * s)];
+        }
+        law.table_start = start;
+        law.table_inverse_spacing = 1.0 / spacing;
+        let mut bound: f64 = 0.0;
+        for k in 0..=20_000 {
+            let ratio = k as f64 / 20_000.0;
+            let discharge = 0.85 - 0.25 * ratio * ratio;
+            let factor = law.flow_factor(ratio);
+            if factor > 0.0 {
+                bound = bound.max((1.0 - ratio * ratio) / (discharge * factor));
+            } else {
+                // r = 1: the linear band's limit, (1 - r^2) / (Cd L (1 - r)) -> 2 / (0.6 L).
+                bound = bound.max(2.0 / (0.6 * law.linear_band_factor));
+            }
+        }
+        law.laminar_to_orifice_bound = 1.01 * bound;
         law
     }
 
-    /// Subsonic compressibility factor `psi(r)` for `r_crit < r <= 1`.
-    fn subsonic_factor(&self, ratio: f64) -> f64 {
-        let log = ratio.ln();
-        let value = (self.exponent_low * log).exp() - (self.exponent_high * log).exp();
-        (self.coefficient * value.max(0.0)).sqrt()
+    /// Subsonic compressibility factor `psi(r)` for `r_crit < r <= 1`, closed form.
+    fn subsonic_factor_exact(&self, ratio: f64) -> f64 {
+        self.subsonic_factor_and_slope_exact(ratio).0
+    }
+
+    /// `psi(r)` and `d psi / d r`, closed form:
+    /// `psi = sqrt(2 gamma/(gamma-1) (r^(2/gamma) - r^((gamma+1)/gamma)))`.
+    fn subsonic_factor_and_slope_exact(&self, ratio: f64) -> (f64, f64) {
+        // r^(2/gamma) - r^((gamma+1)/gamma) = q^2 - r q with q = r^(1/gamma): one power.
+        let root = ratio.powf(self.inverse_gamma);
+        let low = root * root;
+        let high = ratio * root;
+        let psi = (self.coefficient * (low - high).max(0.0)).sqrt();
+        let slope = self.coefficient * (self.exponent_low * low - self.exponent_high * high) / (ratio * 2.0 * psi);
+        (psi, slope)
+    }
+
+    /// `psi(r)` and `d psi / d r` in the subsonic range outside the linear band, from the
+    /// table.
+    fn subsonic_factor_and_slope(&self, ratio: f64) -> (f64, f64) {
+        let s = (1.0 - ratio).sqrt();
+        let position = ((s - self.table_start) * self.table_inverse_spacing).max(0.0);
+        let index = (position as usize).min(TABLE_KNOTS - 2);
+        let t = position - index as f64;
+        let spacing = 1.0 / self.table_inverse_spacing;
+        let [y0, d0] = self.table[index];
+        let [y1, d1] = self.table[index + 1];
+        let (m0, m1) = (d0 * spacing, d1 * spacing);
+        // Cubic Hermite basis.
+        let t2 = t * t;
+        let t3 = t2 * t;
+        let value = (2.0 * t3 - 3.0 * t2 + 1.0) * y0 + (t3 - 2.0 * t2 + t) * m0 + (-2.0 * t3 + 3.0 * t2) * y1 + (t3 - t2) * m1;
+        let slope_in_t = (6.0 * t2 - 6.0 * t) * y0 + (3.0 * t2 - 4.0 * t + 1.0) * m0 + (-6.0 * t2 + 6.0 * t) * y1 + (3.0 * t2 - 2.0 * t) * m1;
+        let slope_in_s = slope_in_t * self.table_inverse_spacing;
+        (value, slope_in_s / (-2.0 * s))
     }
 
     /// Compressibility factor `psi` at pressure ratio `r = p_down / p_up` in `[0, 1]`:
@@ -59,7 +132,7 @@ impl OrificeLaw {
         } else if 1.0 - ratio < self.linear_band {
             self.linear_band_factor * (1.0 - ratio)
         } else {
-            self.subsonic_factor(ratio)
+            self.subsonic_factor_and_slope(ratio).0
         }
     }
 
@@ -74,6 +147,49 @@ impl OrificeLaw {
         let ratio = downstream / upstream;
         let discharge = 0.85 - 0.25 * ratio * ratio;
         sign * discharge * area * upstream * self.inverse_sqrt_rt * self.flow_factor(ratio)
+    }
+
+    /// `g(r) = Cd(r) psi(r)` and `dg/dr`.
+    fn discharge_factor_with_slope(&self, ratio: f64) -> (f64, f64) {
+        let discharge = 0.85 - 0.25 * ratio * ratio;
+        let discharge_slope = -0.5 * ratio;
+        let (psi, psi_slope) = if ratio <= self.critical_ratio {
+            (self.choked_factor, 0.0)
+        } else if 1.0 - ratio < self.linear_band {
+            (self.linear_band_factor * (1.0 - ratio), -self.linear_band_factor)
+        } else {
+            self.subsonic_factor_and_slope(ratio)
+        };
+        (discharge * psi, discharge_slope * psi + discharge * psi_slope)
+    }
+
+    /// [`Self::mass_flow`] and its partial derivatives
+    /// `(mdot, d/dp_first, d/dp_second, d/darea)`.
+    pub fn mass_flow_with_derivatives(&self, p_first: f64, p_second: f64, area: f64) -> [f64; 4] {
+        let forward = p_first >= p_second;
+        let (upstream, downstream) = if forward { (p_first, p_second) } else { (p_second, p_first) };
+        if upstream <= 0.0 {
+            return [0.0; 4];
+        }
+        let ratio = downstream / upstream;
+        let (g, slope) = self.discharge_factor_with_slope(ratio);
+        let scale = area * self.inverse_sqrt_rt;
+        let flow = scale * upstream * g;
+        let d_upstream = scale * (g - ratio * slope);
+        let d_downstream = scale * slope;
+        let d_area = upstream * g * self.inverse_sqrt_rt;
+        if forward {
+            [flow, d_upstream, d_downstream, d_area]
+        } else {
+            [-flow, -d_downstream, -d_upstream, -d_area]
+        }
+    }
+
+    /// Whether the laminar flank law at `gap` with upstream pressure `upstream` is certainly
+    /// below its orifice cap, so the cap need not be evaluated.
+    pub fn laminar_certainly_below_cap(&self, upstream: f64, gap: f64, circumference: f64, laminar_coefficient: f64) -> bool {
+        laminar_coefficient * gap * gap * upstream * self.laminar_to_orifice_bound
+            < circumference * self.inverse_sqrt_rt
     }
 
     /// Choked flow factor `psi*`, exposed for tests.
@@ -99,12 +215,46 @@ pub fn flank_flow(
     orifice: &OrificeLaw,
 ) -> f64 {
     let laminar = laminar_flank_flow(p_first, p_second, gap, laminar_coefficient);
+    if orifice.laminar_certainly_below_cap(p_first.max(p_second), gap, circumference, laminar_coefficient) {
+        return laminar;
+    }
     let inertial = orifice.mass_flow(p_first, p_second, circumference * gap);
     if laminar.abs() <= inertial.abs() {
         laminar
     } else {
         inertial
     }
+}
+
+/// [`flank_flow`] at gap `max(gap, leak_gap)` and its partial derivatives
+/// `(mdot, d/dp_first, d/dp_second, d/dgap)`; the gap derivative is zero while floored.
+pub fn flank_flow_with_derivatives(
+    p_first: f64,
+    p_second: f64,
+    gap: f64,
+    leak_gap: f64,
+    circumference: f64,
+    laminar_coefficient: f64,
+    orifice: &OrificeLaw,
+) -> [f64; 4] {
+    let floored = gap < leak_gap;
+    let h = if floored { leak_gap } else { gap };
+    let cube = laminar_coefficient * h * h * h;
+    let laminar = cube * (p_first * p_first - p_second * p_second);
+    if orifice.laminar_certainly_below_cap(p_first.max(p_second), h, circumference, laminar_coefficient) {
+        let d_gap = if floored { 0.0 } else { 3.0 * laminar / h };
+        return [laminar, 2.0 * cube * p_first, -2.0 * cube * p_second, d_gap];
+    }
+    let inertial = orifice.mass_flow_with_derivatives(p_first, p_second, circumference * h);
+    let mut result = if laminar.abs() <= inertial[0].abs() {
+        [laminar, 2.0 * cube * p_first, -2.0 * cube * p_second, 3.0 * laminar / h]
+    } else {
+        [inertial[0], inertial[1], inertial[2], inertial[3] * circumference]
+    };
+    if floored {
+        result[3] = 0.0;
+    }
+    result
 }
 
 #[cfg(test)]
@@ -154,6 +304,90 @@ mod tests {
         // Incompressible limit: psi ~ sqrt(2 (1 - r)) for r -> 1.
         let r: f64 = 0.99;
         assert!((law.flow_factor(r) - (2.0 * (1.0 - r)).sqrt()).abs() < 0.01 * law.flow_factor(r));
+    }
+
+    fn central_difference(f: impl Fn(f64) -> f64, x: f64) -> f64 {
+        let step = 1e-6 * x.abs().max(1e-9);
+        (f(x + step) - f(x - step)) / (2.0 * step)
+    }
+
+    #[test]
+    fn tabulated_psi_matches_closed_form() {
+        for gamma in [1.25, 1.33, 1.4] {
+            let law = OrificeLaw::new(287.0, 470.0, gamma);
+            let mut worst: f64 = 0.0;
+            let mut worst_slope: f64 = 0.0;
+            for k in 0..=10_000 {
+                let ratio = law.critical_ratio + (1.0 - OrificeLaw::LINEAR_BAND - law.critical_ratio) * k as f64 / 10_000.0;
+                let (exact, exact_slope) = law.subsonic_factor_and_slope_exact(ratio);
+                let (table, table_slope) = law.subsonic_factor_and_slope(ratio);
+                worst = worst.max((table - exact).abs() / exact);
+                // Relative to 1 + slope: the slope vanishes at the critical ratio.
+                worst_slope = worst_slope.max((table_slope - exact_slope).abs() / (1.0 + exact_slope.abs()));
+            }
+            assert!(worst < 1e-8, "gamma {gamma}: psi error {worst:e}");
+            assert!(worst_slope < 1e-6, "gamma {gamma}: slope error {worst_slope:e}");
+        }
+    }
+
+    #[test]
+    fn orifice_derivatives_match_finite_differences() {
+        let law = OrificeLaw::new(287.0, 470.0, 1.33);
+        // Choked, subsonic, linear band, reverse.
+        for (p1, p2) in [(1e6, 1e5), (2e5, 1.5e5), (1.0e5 + 50.0, 1.0e5), (1.2e5, 3e5)] {
+            let area = 7.5e-8;
+            let [flow, d1, d2, da] = law.mass_flow_with_derivatives(p1, p2, area);
+            assert!((flow - law.mass_flow(p1, p2, area)).abs() <= 1e-14 * flow.abs());
+            let fd1 = central_difference(|p| law.mass_flow(p, p2, area), p1);
+            let fd2 = central_difference(|p| law.mass_flow(p1, p, area), p2);
+            let fda = central_difference(|a| law.mass_flow(p1, p2, a), area);
+            for (analytic, numeric) in [(d1, fd1), (d2, fd2), (da, fda)] {
+                assert!((analytic - numeric).abs() < 1e-5 * numeric.abs().max(1e-14), "{p1} {p2}: {analytic} vs {numeric}");
+            }
+        }
+    }
+
+    #[test]
+    fn flank_flow_derivatives_match_finite_differences() {
+        let law = OrificeLaw::new(287.0, 470.0, 1.33);
+        let circumference = std::f64::consts::PI * 0.078;
+        let coefficient = circumference / (24.0 * 2.55e-5 * 287.0 * 470.0 * 3.2e-3);
+        let flow = |p1: f64, p2: f64, h: f64| flank_flow(p1, p2, h.max(1e-6), circumference, coefficient, &law);
+        for (p1, p2, h) in [(3e5, 1e5, 5e-6), (3e5, 1e5, 60e-6), (1e5, 4e5, 20e-6), (2e5, 1e5, 0.5e-6)] {
+            let [value, d1, d2, dh] = flank_flow_with_derivatives(p1, p2, h, 1e-6, circumference, coefficient, &law);
+            assert!((value - flow(p1, p2, h)).abs() <= 1e-14 * value.abs());
+            let fd1 = central_difference(|p| flow(p, p2, h), p1);
+            let fd2 = central_difference(|p| flow(p1, p, h), p2);
+            let fdh = central_difference(|x| flow(p1, p2, x), h);
+            for (analytic, numeric) in [(d1, fd1), (d2, fd2), (dh, fdh)] {
+                assert!((analytic - numeric).abs() < 1e-5 * numeric.abs().max(1e-14), "{p1} {p2} {h}: {analytic} vs {numeric}");
+            }
+        }
+    }
+
+    #[test]
+    fn skipping_the_orifice_cap_never_changes_the_flank_flow() {
+        let law = OrificeLaw::new(287.0, 470.0, 1.33);
+        let circumference = std::f64::consts::PI * 0.078;
+        let coefficient = circumference / (24.0 * 2.55e-5 * 287.0 * 470.0 * 3.2e-3);
+        let mut skipped = 0;
+        for gap_step in 1..=80 {
+            let gap = gap_step as f64 * 1e-6;
+            for p1_step in 1..=40 {
+                for ratio_step in 0..=50 {
+                    let p1 = p1_step as f64 * 2e5;
+                    let p2 = p1 * ratio_step as f64 / 50.0;
+                    let laminar = laminar_flank_flow(p1, p2, gap, coefficient);
+                    let full = laminar.min(law.mass_flow(p1, p2, circumference * gap));
+                    if law.laminar_certainly_below_cap(p1, gap, circumference, coefficient) {
+                        skipped += 1;
+                        assert!(laminar <= full * (1.0 + 1e-12), "gap {gap} p1 {p1} p2 {p2}");
+                    }
+                    assert_eq!(flank_flow(p1, p2, gap, circumference, coefficient, &law), full);
+                }
+            }
+        }
+        assert!(skipped > 10_000, "the shortcut should apply at small gaps: {skipped}");
     }
 
     #[test]

@@ -39,6 +39,10 @@ impl CrankGeometry {
     /// Pin height and derivatives at crank angle `theta` (rad).
     pub fn pin_position(&self, theta: f64) -> PinPosition {
         let (sin, cos) = theta.sin_cos();
+        self.pin_from_sin_cos(sin, cos)
+    }
+
+    fn pin_from_sin_cos(&self, sin: f64, cos: f64) -> PinPosition {
         let r = self.crank_radius;
         let offset_arm = r * sin - self.pin_offset;
         let offset_arm_rate = r * cos;
@@ -59,6 +63,21 @@ impl CrankGeometry {
             velocity: pin.first_derivative * omega,
             acceleration: pin.second_derivative * omega * omega + pin.first_derivative * omega_dot,
         }
+    }
+
+    /// Time derivative of the piston acceleration (m/s3) at `theta`, for constant `omega`
+    /// and `omega_dot` over the derivative: `y''' omega^3 + 3 y'' omega omega_dot`
+    /// (`y'''` by a central difference in angle, with the rotated sine and cosine taken
+    /// from the angle-addition identities so no further trigonometric call is needed).
+    pub fn jerk(&self, theta: f64, omega: f64, omega_dot: f64) -> f64 {
+        const DELTA: f64 = 1e-4;
+        let (sin_delta, cos_delta) = (DELTA.sin(), DELTA.cos());
+        let (sin, cos) = theta.sin_cos();
+        let ahead = self.pin_from_sin_cos(sin * cos_delta + cos * sin_delta, cos * cos_delta - sin * sin_delta);
+        let behind = self.pin_from_sin_cos(sin * cos_delta - cos * sin_delta, cos * cos_delta + sin * sin_delta);
+        let here = self.pin_from_sin_cos(sin, cos);
+        let third_derivative = (ahead.second_derivative - behind.second_derivative) / (2.0 * DELTA);
+        third_derivative * omega * omega * omega + 3.0 * here.second_derivative * omega * omega_dot
     }
 
     /// Highest pin position (m), at the top dead centre of the offset crank:
@@ -110,6 +129,24 @@ mod tests {
         let bottom = crank.pin_position(std::f64::consts::PI);
         assert!((bottom.height - (l - r)).abs() < 1e-15);
         assert!((crank.top_dead_centre_height() - (r + l)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn jerk_matches_time_difference_of_acceleration() {
+        let crank = geometry(0.7e-3);
+        let (omega, omega_dot) = (377.0, 500.0);
+        for k in 0..36 {
+            let theta = k as f64 * 0.17;
+            let dt = 1e-7;
+            let acceleration = |t: f64| {
+                let angle = theta + omega * t + 0.5 * omega_dot * t * t;
+                crank.motion(angle, omega + omega_dot * t, omega_dot).acceleration
+            };
+            let numeric = (acceleration(dt) - acceleration(-dt)) / (2.0 * dt);
+            let analytic = crank.jerk(theta, omega, omega_dot);
+            let scale = crank.crank_radius * omega.powi(3);
+            assert!((analytic - numeric).abs() < 1e-5 * scale, "theta {theta}: {analytic} vs {numeric}");
+        }
     }
 
     #[test]

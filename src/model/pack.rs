@@ -13,13 +13,13 @@
 //! dynamics come with MODEL.md 2.6); oil viscosity for the squeeze film is Roelands at
 //! the liner temperature and zero pressure, evaluated once per communication step.
 
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 
-use super::contact::{squeeze_force, AsperityContact, equivalent_modulus};
-use super::gas::{flank_flow, sutherland_viscosity, OrificeLaw};
+use super::contact::{equivalent_modulus, squeeze_force, squeeze_force_derivatives, AsperityContact};
+use super::gas::{flank_flow, flank_flow_with_derivatives, sutherland_viscosity, OrificeLaw};
 use super::kinematics::CrankGeometry;
 use super::parameters::{Parameters, RING_COUNT};
-use crate::solver::OdeSystem;
+use crate::solver::{Linearisation, OdeSystem};
 
 /// Core (stiff, feeding back) states.
 pub const GROOVE1_MASS: usize = 0;
@@ -29,6 +29,7 @@ pub const LAND3_MASS: usize = 3;
 pub const GROOVE3_MASS: usize = 4;
 /// Gas-mass states in top-to-bottom order.
 pub const GAS_MASSES: [usize; 5] = [GROOVE1_MASS, LAND2_MASS, GROOVE2_MASS, LAND3_MASS, GROOVE3_MASS];
+const _: () = assert!(GROOVE1_MASS == 0 && LAND2_MASS == 1 && GROOVE2_MASS == 2 && LAND3_MASS == 3 && GROOVE3_MASS == 4);
 /// Ring lift `z_i` (m), 0 = seated on the lower flank.
 pub const RING_LIFT: [usize; RING_COUNT] = [5, 7, 9];
 /// Ring lift rate (m/s).
@@ -43,6 +44,13 @@ pub const CREVICE_RETURN_MASS: usize = 3;
 pub const QUADRATURES: usize = 4;
 
 pub type CoreState = SVector<f64, CORE_STATES>;
+pub type CoreJacobian = SMatrix<f64, CORE_STATES, CORE_STATES>;
+pub type QuadratureJacobian = SMatrix<f64, QUADRATURES, CORE_STATES>;
+
+/// Gas-mass state above, behind and below each ring (`None` = a boundary input).
+const REGION_ABOVE: [Option<usize>; RING_COUNT] = [None, Some(LAND2_MASS), Some(LAND3_MASS)];
+const GROOVE: [usize; RING_COUNT] = [GROOVE1_MASS, GROOVE2_MASS, GROOVE3_MASS];
+const REGION_BELOW: [Option<usize>; RING_COUNT] = [Some(LAND2_MASS), Some(LAND3_MASS), None];
 pub type QuadratureState = SVector<f64, QUADRATURES>;
 
 /// Per-ring constants derived once from the parameters.
@@ -331,7 +339,136 @@ impl PackSystem<'_> {
     }
 }
 
+impl PackSystem<'_> {
+    /// Analytic linearisation: the Jacobian from the partial derivatives of each flow and
+    /// force law (checked against finite differences in the tests), and the explicit time
+    /// derivative from the input ramps and the piston's jerk. Each ring couples only to the
+    /// volume above, its groove and the volume below.
+    pub fn linearisation(&self, time: f64, core: &CoreState) -> Linearisation<CORE_STATES, QUADRATURES> {
+        let constants = self.constants;
+        let inputs = &self.inputs;
+        let tau = time - inputs.start_time;
+        let cylinder_pressure = (inputs.cylinder_pressure + inputs.cylinder_pressure_rate * tau).max(0.0);
+        let crankcase_pressure = (inputs.crankcase_pressure + inputs.crankcase_pressure_rate * tau).max(0.0);
+        // Pressure of a gas-mass state and d p / d m (GAS_MASSES is the identity map 0..5).
+        let pressure = |state: usize| {
+            let per_mass = constants.pressure_per_mass[state];
+            (core[state].max(0.0) * per_mass, if core[state] > 0.0 { per_mass } else { 0.0 })
+        };
+        let mut result = Linearisation {
+            core_by_core: CoreJacobian::zeros(),
+            quadrature_by_core: QuadratureJacobian::zeros(),
+            core_by_time: CoreState::zeros(),
+            quadrature_by_time: QuadratureState::zeros(),
+        };
+        let jacobian = &mut result.core_by_core;
+        let quadrature = &mut result.quadrature_by_core;
+        let omega = inputs.omega + inputs.omega_rate * tau;
+        let jerk = constants.crank.jerk(inputs.theta_at(time), omega, inputs.omega_rate);
+        let viscosity = inputs.oil_viscosity;
+        for i in 0..RING_COUNT {
+            let ring = &constants.rings[i];
+            // Each of (p_above, p_groove, p_below): value, and its state column with
+            // d p / d m, or for a boundary its input rate d p / dt.
+            let (above, above_column, above_rate) = match REGION_ABOVE[i] {
+                Some(state) => { let (p, slope) = pressure(state); (p, Some((state, slope)), 0.0) }
+                None => (cylinder_pressure, None, inputs.cylinder_pressure_rate),
+            };
+            let (groove, groove_slope) = pressure(GROOVE[i]);
+            let (below, below_column, below_rate) = match REGION_BELOW[i] {
+                Some(state) => { let (p, slope) = pressure(state); (p, Some((state, slope)), 0.0) }
+                None => (crankcase_pressure, None, inputs.crankcase_pressure_rate),
+            };
+            let lift = core[RING_LIFT[i]];
+            let lift_rate = core[RING_LIFT_RATE[i]];
+            let (lower_gap, upper_gap) = flank_gaps(lift, ring);
+            let leak = constants.flank_leak_gap;
+            let circumference = constants.circumference;
+            let orifice = &constants.orifice;
+            let upper = flank_flow_with_derivatives(above, groove, upper_gap, leak, circumference, ring.laminar_coefficient, orifice);
+            let lower = flank_flow_with_derivatives(groove, below, lower_gap, leak, circumference, ring.laminar_coefficient, orifice);
+            let gap = orifice.mass_flow_with_derivatives(above, below, ring.end_gap_area);
+            // Partials with respect to (p_above, p_groove, p_below, lift); the upper gap
+            // closes as the lift grows.
+            let upper_partials = [upper[1], upper[2], 0.0, -upper[3]];
+            let lower_partials = [0.0, lower[1], lower[2], lower[3]];
+            let gap_partials = [gap[1], 0.0, gap[2], 0.0];
+            let area = ring.flank_area;
+            let contact_by_lift =
+                area * (constants.contact.pressure_slope(lower_gap) + constants.contact.pressure_slope(upper_gap));
+            let (lower_by_gap, lower_by_rate) =
+                squeeze_force_derivatives(lower_gap, lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer);
+            let (upper_by_gap, upper_by_rate) =
+                squeeze_force_derivatives(upper_gap, -lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer);
+            let force_partials = [-0.5 * area, 0.0, 0.5 * area, contact_by_lift + lower_by_gap + upper_by_gap];
+            let rate_row = RING_LIFT_RATE[i];
+            jacobian[(RING_LIFT[i], rate_row)] = 1.0;
+            jacobian[(rate_row, rate_row)] = (lower_by_rate + upper_by_rate) / ring.mass;
+            result.core_by_time[rate_row] = -jerk;
+            // Each variable: where its derivative goes (a state column with its chain
+            // factor, or the time derivative with the input's rate).
+            let variables: [(Option<(usize, f64)>, f64); 4] = [
+                (above_column, above_rate),
+                (Some((GROOVE[i], groove_slope)), 0.0),
+                (below_column, below_rate),
+                (Some((RING_LIFT[i], 1.0)), 0.0),
+            ];
+            for (v, &(column, time_rate)) in variables.iter().enumerate() {
+                let factor = column.map_or(time_rate, |(_, slope)| slope);
+                if factor == 0.0 {
+                    continue;
+                }
+                let d_upper = upper_partials[v] * factor;
+                let d_lower = lower_partials[v] * factor;
+                let d_gap = gap_partials[v] * factor;
+                let mut rates = CoreState::zeros();
+                if let Some(row) = REGION_ABOVE[i] {
+                    rates[row] -= d_upper + d_gap;
+                }
+                rates[GROOVE[i]] += d_upper - d_lower;
+                if let Some(row) = REGION_BELOW[i] {
+                    rates[row] += d_lower + d_gap;
+                }
+                rates[rate_row] += force_partials[v] * factor / ring.mass;
+                let mut quadrature_rates = QuadratureState::zeros();
+                if i == 0 {
+                    quadrature_rates[CYLINDER_OUTFLOW] += d_upper + d_gap;
+                    if gap[0] < 0.0 {
+                        quadrature_rates[BLOWBACK_MASS] -= d_gap;
+                    }
+                    if lower[0] < 0.0 {
+                        quadrature_rates[BLOWBACK_MASS] -= d_lower;
+                    }
+                    if upper[0] < 0.0 {
+                        quadrature_rates[CREVICE_RETURN_MASS] -= d_upper;
+                    }
+                }
+                if i + 1 == RING_COUNT {
+                    quadrature_rates[BLOWBY_MASS] += d_lower + d_gap;
+                }
+                match column {
+                    Some((column, _)) => {
+                        let mut target = jacobian.column_mut(column);
+                        target += rates;
+                        let mut target = quadrature.column_mut(column);
+                        target += quadrature_rates;
+                    }
+                    None => {
+                        result.core_by_time += rates;
+                        result.quadrature_by_time += quadrature_rates;
+                    }
+                }
+            }
+        }
+        result
+    }
+}
+
 impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
+    fn linearise(&self, time: f64, core: &CoreState) -> Option<Linearisation<CORE_STATES, QUADRATURES>> {
+        Some(self.linearisation(time, core))
+    }
+
     fn rhs(&self, time: f64, core: &CoreState) -> (CoreState, QuadratureState) {
         let evaluation = self.evaluate(time, core);
         let [ring1, ring2, ring3] = evaluation.rings;

@@ -27,6 +27,12 @@ pub trait OdeSystem<const NC: usize, const NQ: usize> {
     /// Rates of the core and of the quadratures at `(t, core)`.
     fn rhs(&self, t: f64, core: &SVector<f64, NC>) -> (SVector<f64, NC>, SVector<f64, NQ>);
 
+    /// Analytic linearisation at `(t, core)`, if the system has one; `None` (the default)
+    /// makes the solver use finite differences: `NC + 1` extra right-hand sides.
+    fn linearise(&self, _t: f64, _core: &SVector<f64, NC>) -> Option<Linearisation<NC, NQ>> {
+        None
+    }
+
     /// Typical magnitude of each core state (used for absolute tolerances and for the
     /// finite-difference increments of the Jacobian). Must be positive.
     fn core_scale(&self) -> SVector<f64, NC>;
@@ -39,6 +45,16 @@ pub trait OdeSystem<const NC: usize, const NQ: usize> {
     fn admissible(&self, _core: &SVector<f64, NC>) -> bool {
         true
     }
+}
+
+/// Partial derivatives of the rates: `d f / d core` and `d f / d t`, for the core and the
+/// quadratures.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Linearisation<const NC: usize, const NQ: usize> {
+    pub core_by_core: SMatrix<f64, NC, NC>,
+    pub quadrature_by_core: SMatrix<f64, NQ, NC>,
+    pub core_by_time: SVector<f64, NC>,
+    pub quadrature_by_time: SVector<f64, NQ>,
 }
 
 /// Numerical knobs, one `Copy` struct. Defaults are chosen for the ring-pack model at
@@ -54,10 +70,18 @@ pub struct SolverSettings {
     pub min_step: f64,
     /// Largest step (s); also the first step's upper bound.
     pub max_step: f64,
-    /// Accepted steps a Jacobian may serve before it is re-evaluated. 1 = every step
-    /// (a plain Rosenbrock method, most robust, about 2.5x the RHS evaluations).
+    /// Accepted steps a Jacobian may serve before it is re-evaluated. 1 = every step.
     pub jacobian_max_age: u32,
+    /// A Jacobian is kept for the next step only while the last accepted step's error norm
+    /// stays below this: quiet phases (rings at rest, 1-degree steps) reuse it, active ones
+    /// (rings crossing, squeeze films) refresh it every step. Measured on the reference
+    /// case: 0.3 with age 16 costs 0.6 % in mean blow-by against a fresh Jacobian every step
+    /// and is 1.3x faster; reusing it regardless of the error (the plain W-method) lets
+    /// blow-by wander by 5 % from cycle to cycle.
+    pub jacobian_reuse_error: f64,
     /// The LU is kept while the step stays within this ratio of the step it was built for.
+    /// Reuse across different steps is valid for a W-method but measured worse here: the
+    /// default keeps it only for equal steps (consecutive 1-degree communication steps).
     pub lu_reuse_ratio: f64,
     /// Steps allowed inside one `advance_to` before it reports failure.
     pub max_steps_per_call: u32,
@@ -71,8 +95,9 @@ impl Default for SolverSettings {
             absolute_tolerance_factor: 1e-4,
             min_step: 1e-14,
             max_step: 1e-3,
-            jacobian_max_age: 8,
-            lu_reuse_ratio: 1.25,
+            jacobian_max_age: 16,
+            jacobian_reuse_error: 0.3,
+            lu_reuse_ratio: 1.0 + 1e-7,
             max_steps_per_call: 200_000,
         }
     }
@@ -319,7 +344,11 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
                 StepOutcome::Accepted { error_norm } => {
                     state.time = if hits_target { target_time } else { state.time + step };
                     state.statistics.accepted_steps += 1;
-                    state.jacobian_age = state.jacobian_age.saturating_add(1);
+                    state.jacobian_age = if error_norm <= self.settings.jacobian_reuse_error {
+                        state.jacobian_age.saturating_add(1)
+                    } else {
+                        u32::MAX
+                    };
                     let factor = step_factor(error_norm);
                     let proposed = step * factor;
                     // A step that was cut short to hit the target should not shrink the
@@ -350,6 +379,32 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         core_scale: &SVector<f64, NC>,
         step: f64,
     ) {
+        if let Some(linearisation) = system.linearise(state.time, &state.core) {
+            state.jacobian_core = linearisation.core_by_core;
+            state.jacobian_quadrature = linearisation.quadrature_by_core;
+            state.time_derivative_core = linearisation.core_by_time;
+            state.time_derivative_quadrature = linearisation.quadrature_by_time;
+        } else {
+            self.finite_difference_jacobian(system, state, f0_core, f0_quad, core_scale);
+            let time_increment = f64::EPSILON.sqrt() * state.time.abs().max(step);
+            let (f_core, f_quad) = system.rhs(state.time + time_increment, &state.core);
+            state.time_derivative_core = (f_core - f0_core) / time_increment;
+            state.time_derivative_quadrature = (f_quad - f0_quad) / time_increment;
+            state.statistics.rhs_evaluations += 1;
+        }
+        state.statistics.jacobian_evaluations += 1;
+        state.jacobian_age = 0;
+        self.lu = None;
+    }
+
+    fn finite_difference_jacobian<S: OdeSystem<NC, NQ>>(
+        &mut self,
+        system: &S,
+        state: &mut SolverState<NC, NQ>,
+        f0_core: &SVector<f64, NC>,
+        f0_quad: &SVector<f64, NQ>,
+        core_scale: &SVector<f64, NC>,
+    ) {
         let sqrt_eps = f64::EPSILON.sqrt();
         let mut perturbed = state.core;
         for column in 0..NC {
@@ -366,14 +421,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
                 .jacobian_quadrature
                 .set_column(column, &((f_quad - f0_quad) / actual));
         }
-        let time_increment = sqrt_eps * state.time.abs().max(step);
-        let (f_core, f_quad) = system.rhs(state.time + time_increment, &state.core);
-        state.time_derivative_core = (f_core - f0_core) / time_increment;
-        state.time_derivative_quadrature = (f_quad - f0_quad) / time_increment;
-        state.statistics.rhs_evaluations += NC as u64 + 1;
-        state.statistics.jacobian_evaluations += 1;
-        state.jacobian_age = 0;
-        self.lu = None;
+        state.statistics.rhs_evaluations += NC as u64;
     }
 
     fn factorise(&mut self, state: &mut SolverState<NC, NQ>, step: f64) -> Result<(), SolverError> {
@@ -493,24 +541,28 @@ fn all_finite<const N: usize>(vector: &SVector<f64, N>) -> bool {
     vector.iter().all(|value| value.is_finite())
 }
 
-/// LU factorisation with partial pivoting of a small dense matrix, in place. nalgebra's own
-/// `LU` needs `DimMin` bounds that const-generic code cannot state; this is the same
-/// Doolittle algorithm on its fixed-size storage, with no allocation.
+/// LU factorisation with partial pivoting of a small dense matrix. nalgebra's own `LU`
+/// needs `DimMin` bounds that const-generic code cannot state; this is the same Doolittle
+/// algorithm on plain column-major arrays, where the constant sizes let the compiler drop
+/// the bounds checks, with no allocation.
 #[derive(Clone, Copy, Debug)]
 struct DenseLu<const N: usize> {
-    factors: SMatrix<f64, N, N>,
+    /// `columns[c][r]`: L below the diagonal (unit diagonal implied), U on and above.
+    columns: [[f64; N]; N],
     pivots: [usize; N],
 }
 
 impl<const N: usize> DenseLu<N> {
-    fn factorise(mut a: SMatrix<f64, N, N>) -> Option<Self> {
+    fn factorise(matrix: SMatrix<f64, N, N>) -> Option<Self> {
+        let mut columns = matrix.data.0;
         let mut pivots = [0usize; N];
         for k in 0..N {
             let mut pivot_row = k;
-            let mut pivot_value = a[(k, k)].abs();
+            let mut pivot_value = columns[k][k].abs();
             for row in (k + 1)..N {
-                if a[(row, k)].abs() > pivot_value {
-                    pivot_value = a[(row, k)].abs();
+                let value = columns[k][row].abs();
+                if value > pivot_value {
+                    pivot_value = value;
                     pivot_row = row;
                 }
             }
@@ -519,42 +571,52 @@ impl<const N: usize> DenseLu<N> {
             }
             pivots[k] = pivot_row;
             if pivot_row != k {
-                a.swap_rows(k, pivot_row);
+                for column in columns.iter_mut() {
+                    column.swap(k, pivot_row);
+                }
             }
-            let inverse_pivot = 1.0 / a[(k, k)];
+            let inverse_pivot = 1.0 / columns[k][k];
+            let mut multipliers = columns[k];
             for row in (k + 1)..N {
-                let factor = a[(row, k)] * inverse_pivot;
-                a[(row, k)] = factor;
-                if factor != 0.0 {
-                    for column in (k + 1)..N {
-                        a[(row, column)] -= factor * a[(k, column)];
+                multipliers[row] *= inverse_pivot;
+            }
+            columns[k] = multipliers;
+            for column in columns.iter_mut().skip(k + 1) {
+                let pivot_entry = column[k];
+                if pivot_entry != 0.0 {
+                    for row in (k + 1)..N {
+                        column[row] -= multipliers[row] * pivot_entry;
                     }
                 }
             }
         }
-        Some(Self { factors: a, pivots })
+        Some(Self { columns, pivots })
     }
 
     fn solve(&self, rhs: &SVector<f64, N>) -> SVector<f64, N> {
-        let mut x = *rhs;
+        let mut b = rhs.data.0[0];
         for k in 0..N {
-            x.swap_rows(k, self.pivots[k]);
+            b.swap(k, self.pivots[k]);
         }
-        for row in 0..N {
-            let mut sum = x[row];
-            for column in 0..row {
-                sum -= self.factors[(row, column)] * x[column];
+        for k in 0..N {
+            let value = b[k];
+            if value != 0.0 {
+                let column = &self.columns[k];
+                for row in (k + 1)..N {
+                    b[row] -= column[row] * value;
+                }
             }
-            x[row] = sum;
         }
-        for row in (0..N).rev() {
-            let mut sum = x[row];
-            for column in (row + 1)..N {
-                sum -= self.factors[(row, column)] * x[column];
+        for k in (0..N).rev() {
+            let column = &self.columns[k];
+            let value = b[k] / column[k];
+            b[k] = value;
+            if value != 0.0 {
+                for row in 0..k {
+                    b[row] -= column[row] * value;
+                }
             }
-            x[row] = sum / self.factors[(row, row)];
         }
-        x
+        SVector::from(b)
     }
 }
-

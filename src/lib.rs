@@ -7,3 +7,6 @@
 pub mod solver;
 pub mod model;
 pub mod reference;
+pub mod model_description;
+pub mod variables;
+pub mod fmi2;

@@ -437,3 +437,81 @@ fn crossing_time(ramp: &InputRamp, target: f64) -> Option<f64> {
     let denominator = omega + discriminant.sqrt();
     (denominator > 0.0).then(|| ramp.start_time + 2.0 * angle / denominator)
 }
+
+/// Visits every field of a [`SimulationState`] in one fixed order, for the serialized FMU
+/// state: the writer and the reader both go through [`SimulationState::visit`], so the
+/// layout is defined once.
+pub trait FieldVisitor {
+    fn real(&mut self, value: &mut f64);
+    fn count(&mut self, value: &mut u64);
+    fn flag(&mut self, value: &mut bool);
+}
+
+impl SimulationState {
+    pub fn visit(&mut self, v: &mut impl FieldVisitor) {
+        let integrator = &mut self.integrator;
+        v.real(&mut integrator.time);
+        integrator.core.iter_mut().for_each(|x| v.real(x));
+        integrator.quadrature.iter_mut().for_each(|x| v.real(x));
+        v.real(&mut integrator.next_step);
+        integrator.jacobian_core.iter_mut().for_each(|x| v.real(x));
+        integrator.jacobian_quadrature.iter_mut().for_each(|x| v.real(x));
+        integrator.time_derivative_core.iter_mut().for_each(|x| v.real(x));
+        integrator.time_derivative_quadrature.iter_mut().for_each(|x| v.real(x));
+        let mut age = integrator.jacobian_age as u64;
+        v.count(&mut age);
+        integrator.jacobian_age = age.min(u32::MAX as u64) as u32;
+        let statistics = &mut integrator.statistics;
+        for counter in [
+            &mut statistics.accepted_steps,
+            &mut statistics.rejected_steps,
+            &mut statistics.rhs_evaluations,
+            &mut statistics.jacobian_evaluations,
+            &mut statistics.lu_factorisations,
+        ] {
+            v.count(counter);
+        }
+        let inputs = &mut self.inputs;
+        for value in [
+            &mut inputs.cylinder_pressure,
+            &mut inputs.crank_speed,
+            &mut inputs.crankcase_pressure,
+            &mut inputs.liner_temperature,
+        ] {
+            v.real(value);
+        }
+        self.input_rates.iter_mut().for_each(|x| v.real(x));
+        self.input_rates_given.iter_mut().for_each(|x| v.flag(x));
+        v.real(&mut self.theta);
+        v.real(&mut self.previous_crank_speed);
+        v.real(&mut self.previous_step);
+        visit_option(v, &mut self.cycle_mark, |v, mark| {
+            for value in [&mut mark.time, &mut mark.blowby, &mut mark.blowback, &mut mark.crevice_return] {
+                v.real(value);
+            }
+        });
+        visit_option(v, &mut self.last_cycle, |v, cycle| {
+            for value in [&mut cycle.blowby, &mut cycle.blowback, &mut cycle.crevice_return, &mut cycle.duration] {
+                v.real(value);
+            }
+        });
+        v.real(&mut self.trapped_mass);
+        for index in [&mut self.next_cycle_boundary, &mut self.next_inlet_valve_closing] {
+            let mut bits = *index as u64;
+            v.count(&mut bits);
+            *index = bits as i64;
+        }
+    }
+}
+
+fn visit_option<T: Default, V: FieldVisitor>(v: &mut V, value: &mut Option<T>, fields: impl FnOnce(&mut V, &mut T)) {
+    let mut present = value.is_some();
+    v.flag(&mut present);
+    if present {
+        let mut inner = value.take().unwrap_or_default();
+        fields(v, &mut inner);
+        *value = Some(inner);
+    } else {
+        *value = None;
+    }
+}

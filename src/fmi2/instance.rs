@@ -1,0 +1,561 @@
+//! One FMU instance: the FMI 2.0 Co-Simulation state machine around a [`Simulation`],
+//! in safe Rust. The `extern "C"` functions in `super` only convert pointers and call in.
+
+use std::ffi::CString;
+
+use super::types::*;
+use crate::model::parameters::Parameters;
+use crate::model::simulation::{Input, Inputs, Simulation, SimulationState, StepError};
+use crate::model_description::{guid, LOG_CATEGORIES};
+use crate::variables::{self, check_parameters, input_value, variables, Access, OutputContext};
+
+/// The FMI 2.0 Co-Simulation states (standard, section 4.2.4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+    Fatal,
+}
+
+impl Mode {
+    fn bit(self) -> u32 {
+        1 << (self as u32)
+    }
+    fn code(self) -> u64 {
+        self as u64
+    }
+    fn from_code(code: u64) -> Option<Self> {
+        use Mode::*;
+        [Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error, Fatal].get(code as usize).copied()
+    }
+}
+
+/// Sets of modes in which a function may be called.
+pub mod allowed {
+    use super::Mode::*;
+    pub const ANY: u32 = u32::MAX;
+    pub const fn of(modes: &[super::Mode]) -> u32 {
+        let mut mask = 0;
+        let mut k = 0;
+        while k < modes.len() {
+            mask |= 1 << (modes[k] as u32);
+            k += 1;
+        }
+        mask
+    }
+    pub const SETUP: u32 = of(&[Instantiated]);
+    pub const ENTER_INITIALIZATION: u32 = of(&[Instantiated]);
+    pub const EXIT_INITIALIZATION: u32 = of(&[InitializationMode]);
+    pub const GET: u32 = of(&[InitializationMode, StepComplete, StepFailed, Terminated, Error]);
+    pub const SET: u32 = of(&[Instantiated, InitializationMode, StepComplete]);
+    pub const DO_STEP: u32 = of(&[StepComplete]);
+    pub const TERMINATE: u32 = of(&[StepComplete, StepFailed]);
+    pub const RESET: u32 = of(&[Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error]);
+    pub const GET_STATE: u32 = of(&[InitializationMode, StepComplete, StepFailed, Terminated, Error]);
+    pub const SET_STATE: u32 = of(&[Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error]);
+    pub const STATUS: u32 = of(&[StepComplete, StepFailed, Terminated]);
+    pub const NOT_FATAL: u32 = of(&[Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error]);
+}
+
+/// Which log categories reach the master's logger.
+#[derive(Clone, Copy, Debug)]
+pub struct LogFilter {
+    enabled: [bool; LOG_CATEGORIES.len()],
+}
+
+pub const WARNING: usize = 0;
+pub const ERROR: usize = 1;
+pub const FATAL: usize = 2;
+pub const EVENTS: usize = 3;
+pub const ALL: usize = 4;
+
+impl LogFilter {
+    /// Warnings, errors and fatal errors always, events and call traces when logging is on.
+    pub fn new(logging_on: bool) -> Self {
+        Self { enabled: [true, true, true, logging_on, logging_on] }
+    }
+}
+
+/// A copy of everything an instance can return to: the FMU state of
+/// `fmi2GetFMUstate`.
+#[derive(Clone, Copy)]
+pub struct StateCopy {
+    mode: Mode,
+    start_time: f64,
+    parameters: Parameters,
+    inputs: Inputs,
+    simulation: Option<SimulationState>,
+    last_successful_time: f64,
+}
+
+pub struct Instance {
+    name: CString,
+    callbacks: fmi2CallbackFunctions,
+    pub logging: LogFilter,
+    pub mode: Mode,
+    start_time: f64,
+    parameters: Parameters,
+    inputs: Inputs,
+    /// Built on entering initialization mode, rebuilt while parameters or inputs change
+    /// there; advanced by `fmi2DoStep`.
+    simulation: Option<Simulation>,
+    needs_rebuild: bool,
+    last_successful_time: f64,
+}
+
+/// A refusal: the status to return and the message to log.
+pub struct Refusal {
+    pub status: fmi2Status,
+    pub message: String,
+}
+
+pub type Outcome = Result<fmi2Status, Refusal>;
+
+pub fn refuse(message: impl Into<String>) -> Refusal {
+    Refusal { status: fmi2Status::fmi2Error, message: message.into() }
+}
+
+impl Instance {
+    pub fn new(name: CString, callbacks: fmi2CallbackFunctions, logging_on: bool) -> Self {
+        Self {
+            name,
+            callbacks,
+            logging: LogFilter::new(logging_on),
+            mode: Mode::Instantiated,
+            start_time: 0.0,
+            parameters: Parameters::default(),
+            inputs: Inputs::default(),
+            simulation: None,
+            needs_rebuild: true,
+            last_successful_time: 0.0,
+        }
+    }
+
+    /// Send `message` to the master's logger if `category` is enabled.
+    pub fn log(&self, status: fmi2Status, category: usize, message: &str) {
+        if !self.logging.enabled[category] {
+            return;
+        }
+        let Some(logger) = self.callbacks.logger else { return };
+        let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
+        let category_name = CString::new(LOG_CATEGORIES[category].0).unwrap_or_default();
+        // SAFETY: the logger is the master's function, called with valid C strings and
+        // the "%s" format so that a '%' in the message is never interpreted.
+        unsafe {
+            logger(
+                self.callbacks.component_environment,
+                self.name.as_ptr(),
+                status,
+                category_name.as_ptr(),
+                c"%s".as_ptr(),
+                text.as_ptr(),
+            );
+        }
+    }
+
+    /// Whether `function` may be called now; logs and refuses if not.
+    pub fn check_mode(&self, function: &str, allowed_modes: u32) -> Result<(), Refusal> {
+        if allowed_modes & self.mode.bit() != 0 {
+            Ok(())
+        } else {
+            Err(refuse(format!("{function} is not allowed in state {:?}", self.mode)))
+        }
+    }
+
+    pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[String]) -> Outcome {
+        if categories.is_empty() {
+            self.logging.enabled.iter_mut().for_each(|enabled| *enabled = logging_on);
+            return Ok(fmi2Status::fmi2OK);
+        }
+        for category in categories {
+            let Some(index) = LOG_CATEGORIES.iter().position(|(name, _)| name == category) else {
+                let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(name, _)| *name).collect();
+                return Err(refuse(format!("unknown log category {category:?}; known: {}", known.join(", "))));
+            };
+            self.logging.enabled[index] = logging_on;
+        }
+        Ok(fmi2Status::fmi2OK)
+    }
+
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64) -> Outcome {
+        if !start_time.is_finite() {
+            return Err(refuse(format!("startTime = {start_time} is not finite")));
+        }
+        if let Some(tolerance) = tolerance {
+            if !(tolerance > 0.0 && tolerance < 1.0) {
+                return Err(refuse(format!("tolerance = {tolerance} must lie in (0, 1)")));
+            }
+            self.parameters.solver.relative_tolerance = tolerance;
+            self.parameters.solver.absolute_tolerance_factor = tolerance;
+        }
+        self.start_time = start_time;
+        self.last_successful_time = start_time;
+        self.needs_rebuild = true;
+        Ok(fmi2Status::fmi2OK)
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Outcome {
+        self.mode = Mode::InitializationMode;
+        self.needs_rebuild = true;
+        Ok(fmi2Status::fmi2OK)
+    }
+
+    /// Rebuild the simulation from the current parameters and inputs if they changed
+    /// (only before the first step).
+    fn ensure_simulation(&mut self) -> Result<(), Refusal> {
+        if self.needs_rebuild || self.simulation.is_none() {
+            check_parameters(&self.parameters).map_err(|error| refuse(error.to_string()))?;
+            let simulation = Simulation::new(self.parameters, self.inputs, self.start_time)
+                .map_err(|error| refuse(error.to_string()))?;
+            self.simulation = Some(simulation);
+            self.needs_rebuild = false;
+        }
+        Ok(())
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Outcome {
+        self.ensure_simulation()?;
+        self.mode = Mode::StepComplete;
+        self.log(fmi2Status::fmi2OK, ALL, "initialization complete: parameters checked, simulation built");
+        Ok(fmi2Status::fmi2OK)
+    }
+
+    pub fn terminate(&mut self) -> Outcome {
+        self.mode = Mode::Terminated;
+        Ok(fmi2Status::fmi2OK)
+    }
+
+    pub fn reset(&mut self) -> Outcome {
+        let logging = self.logging;
+        let name = std::mem::take(&mut self.name);
+        *self = Instance::new(name, self.callbacks, false);
+        self.logging = logging;
+        Ok(fmi2Status::fmi2OK)
+    }
+
+    fn variable(&self, reference: fmi2ValueReference) -> Result<&'static variables::Variable, Refusal> {
+        variables().get(reference as usize).ok_or_else(|| {
+            refuse(format!("value reference {reference} does not exist (valid: 0..{})", variables().len() - 1))
+        })
+    }
+
+    pub fn get_real(&mut self, references: &[fmi2ValueReference], values: &mut [f64]) -> Outcome {
+        // Validate every reference before touching the output array.
+        for &reference in references {
+            self.variable(reference)?;
+        }
+        self.ensure_simulation()?;
+        let simulation = self.simulation.as_ref().expect("built above");
+        let evaluation = simulation.evaluate();
+        let context = OutputContext { simulation, evaluation: &evaluation };
+        for (&reference, value) in references.iter().zip(values.iter_mut()) {
+            let variable = self.variable(reference)?;
+            *value = match &variable.access {
+                Access::Parameter(field) => *field(&mut { self.parameters }),
+                Access::Input(input) => input_value(&simulation.state.inputs, *input),
+                Access::Output(output, _) => output(&context),
+            };
+            if !value.is_finite() {
+                return Err(Refusal {
+                    status: fmi2Status::fmi2Error,
+                    message: format!("{} evaluated to {value}: the model state is corrupt", variable.name),
+                });
+            }
+        }
+        Ok(fmi2Status::fmi2OK)
+    }
+
+    pub fn set_real(&mut self, references: &[fmi2ValueReference], values: &[f64]) -> Outcome {
+        // All or nothing: check every value before applying any.
+        for (&reference, &value) in references.iter().zip(values) {
+            let variable = self.variable(reference)?;
+            match &variable.access {
+                Access::Parameter(_) => {
+                    if self.mode == Mode::StepComplete {
+                        return Err(refuse(format!(
+                            "parameter {} is fixed: set it before fmi2ExitInitializationMode",
+                            variable.name
+                        )));
+                    }
+                    if !value.is_finite() {
+                        return Err(refuse(format!("parameter {} = {value} is not a finite number", variable.name)));
+                    }
+                }
+                Access::Input(input) => {
+                    Simulation::check_input(*input, value).map_err(|error| refuse(error.to_string()))?;
+                    if !variable.in_range(value) {
+                        return Err(refuse(format!(
+                            "input {} = {value} is outside [{}, {}]",
+                            variable.name, variable.min, variable.max
+                        )));
+                    }
+                }
+                Access::Output(..) => {
+                    return Err(refuse(format!("{} is an output and cannot be set", variable.name)));
+                }
+            }
+        }
+        for (&reference, &value) in references.iter().zip(values) {
+            let variable = self.variable(reference)?;
+            match &variable.access {
+                Access::Parameter(field) => {
+                    *field(&mut self.parameters) = value;
+                    self.needs_rebuild = true;
+                }
+                Access::Input(input) => {
+                    set_input_field(&mut self.inputs, *input, value);
+                    match (&mut self.simulation, self.mode) {
+                        (Some(simulation), Mode::StepComplete) => {
+                            simulation.set_input(*input, value).map_err(|error| refuse(error.to_string()))?;
+                        }
+                        _ => self.needs_rebuild = true,
+                    }
+                }
+                Access::Output(..) => unreachable!("refused above"),
+            }
+        }
+        Ok(fmi2Status::fmi2OK)
+    }
+
+    pub fn set_real_input_derivatives(
+        &mut self,
+        references: &[fmi2ValueReference],
+        orders: &[fmi2Integer],
+        values: &[f64],
+    ) -> Outcome {
+        let mut parsed = Vec::with_capacity(references.len());
+        for ((&reference, &order), &value) in references.iter().zip(orders).zip(values) {
+            let variable = self.variable(reference)?;
+            let Access::Input(input) = variable.access else {
+                return Err(refuse(format!("{} is not an input: only inputs take derivatives", variable.name)));
+            };
+            if order != 1 {
+                return Err(refuse(format!(
+                    "derivative order {order} for {} is not supported: the FMU uses first-order input derivatives only",
+                    variable.name
+                )));
+            }
+            if !value.is_finite() {
+                return Err(refuse(format!("derivative of {} = {value} is not a finite number", variable.name)));
+            }
+            parsed.push((input, value));
+        }
+        self.ensure_simulation()?;
+        let simulation = self.simulation.as_mut().expect("built above");
+        for (input, rate) in parsed {
+            simulation.set_input_rate(input, rate).map_err(|error| refuse(error.to_string()))?;
+        }
+        Ok(fmi2Status::fmi2OK)
+    }
+
+    pub fn do_step(&mut self, current_time: f64, step: f64) -> Outcome {
+        let simulation = self.simulation.as_mut().expect("a simulation exists after initialization");
+        let cycles_before = simulation.state.last_cycle;
+        match simulation.do_step(current_time, step) {
+            Ok(()) => {
+                self.last_successful_time = simulation.time();
+                if simulation.state.last_cycle != cycles_before {
+                    if let Some(cycle) = simulation.state.last_cycle {
+                        let message = format!(
+                            "cycle completed at t = {:.6} s: blow-by {:.4} mg, blow-back {:.4} mg, crevice return {:.4} mg",
+                            simulation.time(),
+                            cycle.blowby * 1e6,
+                            cycle.blowback * 1e6,
+                            cycle.crevice_return * 1e6
+                        );
+                        self.log(fmi2Status::fmi2OK, EVENTS, &message);
+                    }
+                }
+                Ok(fmi2Status::fmi2OK)
+            }
+            Err(error @ StepError::Solver(_)) => {
+                // The state stays at the start of the step: the master may retry.
+                Err(Refusal { status: fmi2Status::fmi2Discard, message: format!("fmi2DoStep: {error}") })
+            }
+            Err(error) => Err(refuse(format!("fmi2DoStep: {error}"))),
+        }
+    }
+
+    pub fn last_successful_time(&self) -> f64 {
+        self.last_successful_time
+    }
+
+    pub fn copy_state(&self) -> StateCopy {
+        StateCopy {
+            mode: self.mode,
+            start_time: self.start_time,
+            parameters: self.parameters,
+            inputs: self.inputs,
+            simulation: self.simulation.as_ref().map(|s| s.state),
+            last_successful_time: self.last_successful_time,
+        }
+    }
+
+    pub fn restore_state(&mut self, copy: &StateCopy) -> Outcome {
+        let simulation = match copy.simulation {
+            Some(state) => {
+                let mut simulation = Simulation::new(copy.parameters, copy.inputs, copy.start_time)
+                    .map_err(|error| refuse(format!("the FMU state holds invalid parameters: {error}")))?;
+                simulation.restore(state);
+                Some(simulation)
+            }
+            None => None,
+        };
+        self.mode = copy.mode;
+        self.start_time = copy.start_time;
+        self.parameters = copy.parameters;
+        self.inputs = copy.inputs;
+        self.needs_rebuild = simulation.is_none();
+        self.simulation = simulation;
+        self.last_successful_time = copy.last_successful_time;
+        Ok(fmi2Status::fmi2OK)
+    }
+}
+
+fn set_input_field(inputs: &mut Inputs, input: Input, value: f64) {
+    match input {
+        Input::CylinderPressure => inputs.cylinder_pressure = value,
+        Input::CrankSpeed => inputs.crank_speed = value,
+        Input::CrankcasePressure => inputs.crankcase_pressure = value,
+        Input::LinerTemperature => inputs.liner_temperature = value,
+    }
+}
+
+/// Serialized FMU state: magic, format version, the GUID of the model description it
+/// belongs to, then every field in a fixed order (little-endian). Pointer-free: it can be
+/// written to disk and read by another process.
+const MAGIC: &[u8; 8] = b"RPKSTATE";
+const FORMAT_VERSION: u32 = 1;
+
+struct Writer(Vec<u8>);
+
+impl crate::model::simulation::FieldVisitor for Writer {
+    fn real(&mut self, value: &mut f64) {
+        self.0.extend_from_slice(&value.to_le_bytes());
+    }
+    fn count(&mut self, value: &mut u64) {
+        self.0.extend_from_slice(&value.to_le_bytes());
+    }
+    fn flag(&mut self, value: &mut bool) {
+        self.0.push(*value as u8);
+    }
+}
+
+struct Reader<'a> {
+    bytes: &'a [u8],
+    position: usize,
+    short: bool,
+}
+
+impl Reader<'_> {
+    fn take(&mut self, count: usize) -> &[u8] {
+        if self.position + count > self.bytes.len() {
+            self.short = true;
+            return &[0; 8][..count.min(8)];
+        }
+        let slice = &self.bytes[self.position..self.position + count];
+        self.position += count;
+        slice
+    }
+    fn word(&mut self) -> [u8; 8] {
+        let slice = self.take(8);
+        let mut word = [0u8; 8];
+        word[..slice.len()].copy_from_slice(slice);
+        word
+    }
+}
+
+impl crate::model::simulation::FieldVisitor for Reader<'_> {
+    fn real(&mut self, value: &mut f64) {
+        *value = f64::from_le_bytes(self.word());
+    }
+    fn count(&mut self, value: &mut u64) {
+        *value = u64::from_le_bytes(self.word());
+    }
+    fn flag(&mut self, value: &mut bool) {
+        *value = self.take(1).first().copied().unwrap_or(0) != 0;
+    }
+}
+
+fn visit_copy(copy: &mut StateCopy, v: &mut impl crate::model::simulation::FieldVisitor) {
+    let mut mode = copy.mode.code();
+    v.count(&mut mode);
+    copy.mode = Mode::from_code(mode).unwrap_or(Mode::Error);
+    v.real(&mut copy.start_time);
+    v.real(&mut copy.last_successful_time);
+    for variable in variables() {
+        if let Access::Parameter(field) = &variable.access {
+            v.real(field(&mut copy.parameters));
+        }
+    }
+    for value in [
+        &mut copy.inputs.cylinder_pressure,
+        &mut copy.inputs.crank_speed,
+        &mut copy.inputs.crankcase_pressure,
+        &mut copy.inputs.liner_temperature,
+    ] {
+        v.real(value);
+    }
+    let mut present = copy.simulation.is_some();
+    v.flag(&mut present);
+    if present {
+        let mut state = copy.simulation.unwrap_or_else(|| {
+            Simulation::new(copy.parameters, copy.inputs, copy.start_time)
+                .map(|s| s.state)
+                .unwrap_or_else(|_| Simulation::new(Parameters::default(), Inputs::default(), 0.0).expect("defaults are valid").state)
+        });
+        state.visit(v);
+        copy.simulation = Some(state);
+    }
+}
+
+pub fn serialize(copy: &StateCopy) -> Vec<u8> {
+    let mut writer = Writer(Vec::with_capacity(4096));
+    writer.0.extend_from_slice(MAGIC);
+    writer.0.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    let guid = guid().as_bytes();
+    writer.0.extend_from_slice(&(guid.len() as u32).to_le_bytes());
+    writer.0.extend_from_slice(guid);
+    let mut copy = *copy;
+    visit_copy(&mut copy, &mut writer);
+    writer.0
+}
+
+pub fn deserialize(bytes: &[u8]) -> Result<StateCopy, String> {
+    if bytes.len() < 16 || &bytes[..8] != MAGIC {
+        return Err("the bytes are not a RingPack FMU state (bad magic)".to_string());
+    }
+    let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
+    if version != FORMAT_VERSION {
+        return Err(format!("FMU state format version {version}; this FMU reads version {FORMAT_VERSION}"));
+    }
+    let guid_length = u32::from_le_bytes(bytes[12..16].try_into().expect("4 bytes")) as usize;
+    let guid_end = 16 + guid_length;
+    if bytes.len() < guid_end || &bytes[16..guid_end] != guid().as_bytes() {
+        return Err("the FMU state was written by a different model description (GUID mismatch)".to_string());
+    }
+    let mut copy = StateCopy {
+        mode: Mode::Instantiated,
+        start_time: 0.0,
+        parameters: Parameters::default(),
+        inputs: Inputs::default(),
+        simulation: None,
+        last_successful_time: 0.0,
+    };
+    let mut reader = Reader { bytes, position: guid_end, short: false };
+    visit_copy(&mut copy, &mut reader);
+    if reader.short {
+        return Err(format!("the FMU state is truncated ({} bytes)", bytes.len()));
+    }
+    if reader.position != bytes.len() {
+        return Err(format!("the FMU state has {} unexpected trailing bytes", bytes.len() - reader.position));
+    }
+    if copy.mode == Mode::Fatal {
+        return Err("the FMU state records a fatal error".to_string());
+    }
+    Ok(copy)
+}

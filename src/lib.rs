@@ -10,3 +10,4 @@ pub mod reference;
 pub mod model_description;
 pub mod variables;
 pub mod fmi2;
+pub mod diagnostics;

@@ -556,3 +556,40 @@ pub extern "C" fn fmi2GetStringStatus(component: fmi2Component, kind: fmi2Status
         not_supported("fmi2GetStringStatus", &format!("no String status is provided (kind {kind}; fmi2PendingStatus needs asynchronous steps)"))
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn component() -> fmi2Component {
+        let callbacks = fmi2CallbackFunctions {
+            logger: None,
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: std::ptr::null_mut(),
+        };
+        Box::into_raw(Box::new(Instance::new(CString::new("t").unwrap(), callbacks, false))) as fmi2Component
+    }
+
+    #[test]
+    fn a_panic_becomes_fatal_and_blocks_further_calls() {
+        let c = component();
+        let status = guard(c, "test", allowed::ANY, |_| panic!("boom"));
+        assert_eq!(status, fmi2Status::fmi2Fatal);
+        // SAFETY: `c` came from Box::into_raw above.
+        assert_eq!(unsafe { &*(c as *const Instance) }.mode, Mode::Fatal);
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2Status::fmi2Error, "nothing works after a fatal error");
+        assert_eq!(fmi2Reset(c), fmi2Status::fmi2Error);
+        fmi2FreeInstance(c);
+    }
+
+    #[test]
+    fn refusals_return_their_status() {
+        let c = component();
+        let status = guard(c, "test", allowed::ANY, |_| Err(instance::refuse("no")));
+        assert_eq!(status, fmi2Status::fmi2Error);
+        assert_eq!(guard(c, "test", allowed::ANY, |_| Ok(fmi2Status::fmi2OK)), fmi2Status::fmi2OK);
+        fmi2FreeInstance(c);
+    }
+}

@@ -315,8 +315,9 @@ impl PackSystem<'_> {
                 flank_flow(groove, below, lower_gap.max(leak), circumference, ring.laminar_coefficient, orifice);
             let end_gap_flow = orifice.mass_flow(above, below, ring.end_gap_area);
             // Mean pressure on each flank (groove pressure at the inner edge, land pressure
-            // at the outer): for a flat ring the groove pressure cancels.
-            let gas_force = ring.flank_area * (0.5 * (groove + below) - 0.5 * (groove + above));
+            // at the outer): for a flat ring the groove pressure cancels, and is left out
+            // so that round-off does not make it appear.
+            let gas_force = 0.5 * ring.flank_area * (below - above);
             let inertia_force = -ring.mass * motion.acceleration;
             let contact_force = ring.flank_area
                 * (constants.contact.pressure(lower_gap) - constants.contact.pressure(upper_gap));

@@ -1,0 +1,84 @@
+//! Diagnostic entry points of the shared library, outside FMI: the ring-pack right-hand
+//! side at the default parameters, so that an independent integrator (scipy's Radau in
+//! `tests/test_solver_reference.py`) can integrate exactly the model the FMU integrates.
+//! Not part of the FMU's interface; masters never call them.
+
+use crate::model::oil::roelands_viscosity;
+use crate::model::pack::{CoreState, InputRamp, PackConstants, PackSystem, CORE_STATES, QUADRATURES};
+use crate::model::parameters::Parameters;
+use crate::solver::OdeSystem;
+
+/// Number of core states and quadratures (for the caller's buffers).
+#[no_mangle]
+pub extern "C" fn ringpack_diagnostic_sizes(core: *mut usize, quadratures: *mut usize) -> i32 {
+    if core.is_null() || quadratures.is_null() {
+        return -1;
+    }
+    // SAFETY: both pointers are non-null and point to the caller's usize.
+    unsafe {
+        *core = CORE_STATES;
+        *quadratures = QUADRATURES;
+    }
+    0
+}
+
+/// Initial core state of the default parameter set at crankcase pressure `p_crankcase`.
+#[no_mangle]
+pub extern "C" fn ringpack_diagnostic_initial_state(p_crankcase: f64, core: *mut f64) -> i32 {
+    if core.is_null() {
+        return -1;
+    }
+    let result = std::panic::catch_unwind(|| PackConstants::new(&Parameters::default()).initial_state(p_crankcase));
+    let Ok(state) = result else { return -2 };
+    // SAFETY: the caller provides CORE_STATES writable doubles.
+    unsafe { std::slice::from_raw_parts_mut(core, CORE_STATES) }.copy_from_slice(state.as_slice());
+    0
+}
+
+/// Rates of the core states and quadratures at the default parameters, crank angle
+/// `theta` (rad), crank speed `omega` (rad/s, constant), constant inputs `p_cyl`,
+/// `p_crankcase` (Pa) and `t_liner` (K).
+#[no_mangle]
+pub extern "C" fn ringpack_diagnostic_rhs(
+    theta: f64,
+    omega: f64,
+    p_cyl: f64,
+    p_crankcase: f64,
+    t_liner: f64,
+    core: *const f64,
+    core_rate: *mut f64,
+    quadrature_rate: *mut f64,
+) -> i32 {
+    if core.is_null() || core_rate.is_null() || quadrature_rate.is_null() {
+        return -1;
+    }
+    // SAFETY: the caller provides CORE_STATES readable doubles.
+    let state = CoreState::from_column_slice(unsafe { std::slice::from_raw_parts(core, CORE_STATES) });
+    let result = std::panic::catch_unwind(|| {
+        let parameters = Parameters::default();
+        let constants = PackConstants::new(&parameters);
+        let system = PackSystem {
+            constants: &constants,
+            inputs: InputRamp {
+                start_time: 0.0,
+                cylinder_pressure: p_cyl,
+                cylinder_pressure_rate: 0.0,
+                crankcase_pressure: p_crankcase,
+                crankcase_pressure_rate: 0.0,
+                theta,
+                omega,
+                omega_rate: 0.0,
+                kinematic_omega_rate: 0.0,
+                oil_viscosity: roelands_viscosity(&parameters.oil, t_liner, 0.0),
+            },
+        };
+        system.rhs(0.0, &state)
+    });
+    let Ok((rates, quadratures)) = result else { return -2 };
+    // SAFETY: the caller provides CORE_STATES and QUADRATURES writable doubles.
+    unsafe {
+        std::slice::from_raw_parts_mut(core_rate, CORE_STATES).copy_from_slice(rates.as_slice());
+        std::slice::from_raw_parts_mut(quadrature_rate, QUADRATURES).copy_from_slice(quadratures.as_slice());
+    }
+    0
+}

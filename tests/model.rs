@@ -1,0 +1,243 @@
+//! Whole-model tests of the ring pack: conservation, equilibrium, bounds, Jacobian, and the
+//! reference case's numbers.
+
+use ringpack::model::pack::*;
+use ringpack::model::parameters::RING_COUNT;
+use ringpack::model::{Input, Inputs, Parameters, Simulation};
+use ringpack::reference::PressureTrace;
+
+const OMEGA: f64 = 3600.0 * std::f64::consts::PI / 30.0;
+
+fn one_degree() -> f64 {
+    1f64.to_radians() / OMEGA
+}
+
+/// Run `cycles` reference cycles at 1-degree steps, calling `each_step` after every step.
+fn run_reference(simulation: &mut Simulation, cycles: usize, mut each_step: impl FnMut(&Simulation)) {
+    let trace = PressureTrace::reference().expect("reference trace");
+    for _ in 0..cycles * 720 {
+        let theta = simulation.state.theta;
+        simulation.set_input(Input::CylinderPressure, trace.pressure(theta)).unwrap();
+        let rate = (trace.pressure(theta + 1f64.to_radians()) - trace.pressure(theta)) / one_degree();
+        simulation.set_input_rate(Input::CylinderPressure, rate).unwrap();
+        simulation.do_step(simulation.time(), one_degree()).unwrap();
+        each_step(simulation);
+    }
+}
+
+fn reference_simulation() -> Simulation {
+    Simulation::new(Parameters::default(), Inputs { crank_speed: OMEGA, ..Inputs::default() }, 0.0).unwrap()
+}
+
+#[test]
+fn mass_is_conserved_over_ten_cycles_to_round_off() {
+    let mut simulation = reference_simulation();
+    let initial = simulation.stored_mass();
+    let mut worst: f64 = 0.0;
+    run_reference(&mut simulation, 10, |s| {
+        let quadrature = s.state.integrator.quadrature;
+        // In from the cylinder = out to the crankcase + change of stored mass.
+        let imbalance = quadrature[CYLINDER_OUTFLOW] - quadrature[BLOWBY_MASS] - (s.stored_mass() - initial);
+        worst = worst.max(imbalance.abs());
+    });
+    let through = simulation.state.integrator.quadrature[CYLINDER_OUTFLOW].abs();
+    assert!(through > 1e-5, "gas must actually flow: {through} kg");
+    // Round-off of summing ~1e5 steps of ~1e-7 kg masses.
+    assert!(worst < 1e-12 * through.max(initial) * 1e3, "worst imbalance {worst:e} kg against {through:e} kg through");
+}
+
+#[test]
+fn nothing_flows_or_moves_without_pressure_difference_or_motion() {
+    let parameters = Parameters::default();
+    let p = 2.0e5;
+    let inputs = Inputs { cylinder_pressure: p, crank_speed: 0.0, crankcase_pressure: p, liner_temperature: 430.0 };
+    let mut simulation = Simulation::new(parameters, inputs, 0.0).unwrap();
+    let start = simulation.state.integrator.core;
+    let evaluation = simulation.evaluate();
+    for ring in &evaluation.rings {
+        assert_eq!(ring.upper_flank_flow, 0.0);
+        assert_eq!(ring.lower_flank_flow, 0.0);
+        assert_eq!(ring.end_gap_flow, 0.0);
+        assert_eq!(ring.gas_force, 0.0);
+        assert_eq!(ring.inertia_force, 0.0);
+    }
+    for _ in 0..100 {
+        simulation.do_step(simulation.time(), 1e-4).unwrap();
+    }
+    assert_eq!(simulation.state.integrator.core, start, "a state in equilibrium must stay put");
+    assert_eq!(simulation.state.integrator.quadrature[BLOWBY_MASS], 0.0);
+}
+
+#[test]
+fn ring_lift_stays_within_the_groove_and_reaches_both_flanks() {
+    let mut simulation = reference_simulation();
+    let clearances: Vec<f64> = simulation.parameters.rings.iter().map(|r| r.groove_clearance).collect();
+    let mut lowest = [f64::INFINITY; RING_COUNT];
+    let mut highest = [f64::NEG_INFINITY; RING_COUNT];
+    run_reference(&mut simulation, 4, |s| {
+        for ring in 0..RING_COUNT {
+            let raw = s.state.integrator.core[RING_LIFT[ring]] / clearances[ring];
+            lowest[ring] = lowest[ring].min(raw);
+            highest[ring] = highest[ring].max(raw);
+            let reported = s.ring_lift(ring) / clearances[ring];
+            assert!((0.0..=1.0).contains(&reported));
+        }
+    });
+    for ring in 0..RING_COUNT {
+        // The hard stop allows a fraction of a micron; the clearance is 40-70 um.
+        assert!(lowest[ring] > -0.01 && highest[ring] < 1.01, "ring {ring}: {} .. {}", lowest[ring], highest[ring]);
+        assert!(highest[ring] > 0.5, "ring {ring} never lifts off its lower flank");
+    }
+    // The top ring is pressed onto its lower flank by combustion pressure.
+    assert!(lowest[0] < 0.05);
+}
+
+#[test]
+fn analytic_linearisation_matches_finite_differences_along_a_run() {
+    let mut simulation = reference_simulation();
+    let mut checked = 0;
+    let mut step = 0usize;
+    run_reference(&mut simulation, 2, |s| {
+        step += 1;
+        if step % 37 != 0 {
+            return;
+        }
+        let evaluation_time = s.time();
+        let ramp = InputRamp {
+            start_time: evaluation_time,
+            cylinder_pressure: s.state.inputs.cylinder_pressure,
+            cylinder_pressure_rate: 3e8,
+            crankcase_pressure: s.state.inputs.crankcase_pressure,
+            crankcase_pressure_rate: -1e6,
+            theta: s.state.theta,
+            omega: OMEGA,
+            omega_rate: 0.0,
+            kinematic_omega_rate: 0.0,
+            oil_viscosity: 0.004,
+        };
+        let system = PackSystem { constants: &s.constants, inputs: ramp };
+        let core = s.state.integrator.core;
+        let analytic = system.linearisation(evaluation_time, &core);
+        let scale = s.constants.core_scale;
+        for column in 0..CORE_STATES {
+            let h = 1e-7 * core[column].abs().max(scale[column]);
+            let mut plus = core;
+            let mut minus = core;
+            plus[column] += h;
+            minus[column] -= h;
+            use ringpack::solver::OdeSystem;
+            let (f0, q0) = system.rhs(evaluation_time, &core);
+            let (fp, qp) = system.rhs(evaluation_time, &plus);
+            let (fm, qm) = system.rhs(evaluation_time, &minus);
+            // One-sided differences: at a kink (a flow law switching, a squeeze film
+            // starting, contact beginning) the analytic value is one of the two sides.
+            let matches = |exact: f64, f0: f64, fp: f64, fm: f64, tolerance: f64, floor: f64| {
+                let forward = (fp - f0) / h;
+                let backward = (f0 - fm) / h;
+                let central = (fp - fm) / (2.0 * h);
+                [forward, backward, central]
+                    .iter()
+                    .any(|&numeric| (numeric - exact).abs() <= tolerance * numeric.abs().max(exact.abs()) + floor)
+            };
+            for row in 0..CORE_STATES {
+                let exact = analytic.core_by_core[(row, column)];
+                // Round-off floor: 1e-7 of the row's largest scaled entry.
+                let row_scale = (0..CORE_STATES).map(|c| analytic.core_by_core[(row, c)].abs() * scale[c]).fold(0.0, f64::max);
+                assert!(
+                    matches(exact, f0[row], fp[row], fm[row], 1e-3, 1e-7 * row_scale / scale[column]),
+                    "J[{row},{column}] analytic {exact:e} vs numeric {:e} / {:e} at theta {}",
+                    (fp[row] - f0[row]) / h,
+                    (f0[row] - fm[row]) / h,
+                    s.state.theta
+                );
+            }
+            for row in 0..QUADRATURES {
+                let exact = analytic.quadrature_by_core[(row, column)];
+                assert!(matches(exact, q0[row], qp[row], qm[row], 1e-3, 1e-30), "Jq[{row},{column}]: {exact:e} at theta {}", s.state.theta);
+            }
+        }
+        // Time derivative from the input ramps and the piston jerk.
+        let dt = 1e-9;
+        use ringpack::solver::OdeSystem;
+        let (fp, _) = system.rhs(evaluation_time + dt, &core);
+        let (fm, _) = system.rhs(evaluation_time - dt, &core);
+        for row in 0..CORE_STATES {
+            let numeric = (fp[row] - fm[row]) / (2.0 * dt);
+            let exact = analytic.core_by_time[row];
+            let size = numeric.abs().max(exact.abs());
+            if size > 0.0 {
+                assert!((numeric - exact).abs() < 1e-3 * size + 1e-12, "df/dt[{row}]: {exact:e} vs {numeric:e}");
+            }
+        }
+        checked += 1;
+    });
+    assert!(checked > 30);
+}
+
+#[test]
+fn reference_case_blowby_and_land_pressures_are_in_the_expected_ranges() {
+    let mut simulation = reference_simulation();
+    let trace = PressureTrace::reference().unwrap();
+    let mut land2_peak: f64 = 0.0;
+    let mut land3_peak: f64 = 0.0;
+    let mut blowby = Vec::new();
+    let mut previous = None;
+    run_reference(&mut simulation, 8, |s| {
+        if s.time() > 3.0 * 4.0 * std::f64::consts::PI / OMEGA {
+            let evaluation = s.evaluate();
+            land2_peak = land2_peak.max(evaluation.pressures[1]);
+            land3_peak = land3_peak.max(evaluation.pressures[3]);
+        }
+        if s.state.last_cycle != previous {
+            previous = s.state.last_cycle;
+            blowby.push(s.state.last_cycle.unwrap().blowby);
+        }
+    });
+    assert_eq!(blowby.len(), 8, "a cycle boundary at every firing TDC");
+    let settled = &blowby[3..];
+    let mean = settled.iter().sum::<f64>() / settled.len() as f64;
+    let trapped = simulation.state.trapped_mass;
+    // Trapped mass from p_cyl at IVC (1 bar, 330 K): the reference engine's 0.31 g.
+    assert!((0.29e-3..0.33e-3).contains(&trapped), "trapped mass {trapped}");
+    let fraction = mean / trapped;
+    assert!((0.003..0.02).contains(&fraction), "blow-by {:.3} mg/cycle = {:.3} %", mean * 1e6, fraction * 100.0);
+    let peak = trace.peak();
+    assert!((0.05..0.40).contains(&(land2_peak / peak)), "land 2 peak {:.2} bar", land2_peak * 1e-5);
+    assert!(land3_peak < land2_peak && land3_peak > 1.013e5);
+    // MODEL.md 2.4: the crevice return is about 15 mg per cycle, ten times the blow-by.
+    let crevice = simulation.state.last_cycle.unwrap().crevice_return;
+    assert!((10e-6..20e-6).contains(&crevice), "crevice return {crevice}");
+}
+
+#[test]
+fn a_failed_step_leaves_the_state_untouched() {
+    let mut parameters = Parameters::default();
+    // Too few steps allowed: the solver must fail on a combustion step.
+    parameters.solver.max_steps_per_call = 1;
+    parameters.solver.max_step = 1e-7;
+    let mut simulation = Simulation::new(parameters, Inputs { crank_speed: OMEGA, ..Inputs::default() }, 0.0).unwrap();
+    simulation.set_input(Input::CylinderPressure, 70e5).unwrap();
+    let before = simulation.state;
+    assert!(simulation.do_step(0.0, one_degree()).is_err());
+    assert_eq!(simulation.state, before);
+}
+
+#[test]
+fn cycle_boundaries_are_found_with_uneven_steps() {
+    let mut simulation = reference_simulation();
+    let cycle_time = 4.0 * std::f64::consts::PI / OMEGA;
+    // Steps of 7.3 degrees never land on a cycle boundary.
+    let step = 7.3f64.to_radians() / OMEGA;
+    let mut boundaries = 0;
+    let mut previous = None;
+    while simulation.time() < 3.05 * cycle_time {
+        simulation.do_step(simulation.time(), step).unwrap();
+        if simulation.state.last_cycle != previous {
+            previous = simulation.state.last_cycle;
+            let duration = previous.unwrap().duration;
+            assert!((duration - cycle_time).abs() < 1e-12 * cycle_time, "cycle lasted {duration}");
+            boundaries += 1;
+        }
+    }
+    assert_eq!(boundaries, 3);
+}

@@ -1,0 +1,120 @@
+"""The FMU's integrator against an independent library solver on the same model.
+
+scipy's Radau IIA (order 5, its own Newton iteration, finite-difference Jacobian and
+error control) integrates the ring-pack right-hand side exported by the packaged
+binary (`ringpack_diagnostic_rhs`, the exact function the FMU integrates) over the first
+reference cycle. The FMU, driven through fmpy at 0.1-degree steps with the same
+piecewise-linear cylinder pressure (value and derivative at each point), must agree:
+its own Rosenbrock integrator is the only difference.
+"""
+import ctypes
+import pathlib
+import zipfile
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+from scipy.integrate import solve_ivp
+
+REPO = pathlib.Path(__file__).resolve().parents[1]
+OMEGA = 3600.0 * np.pi / 30.0
+CYCLE = 4.0 * np.pi / OMEGA
+GAS_CONSTANT, LAND_TEMPERATURE = 287.0, 470.0
+LAND2_VOLUME, LAND3_VOLUME = 0.40e-6, 0.40e-6
+
+
+def pressure_table():
+    table = np.loadtxt(REPO / "tests/data/reference_cylinder_pressure.csv", delimiter=",", skiprows=1)
+    angles = np.append(table[:, 0], 720.0)
+    pressures = np.append(table[:, 1], table[0, 1])
+    return angles, pressures
+
+
+@pytest.fixture(scope="module")
+def radau_solution(fmu_path, tmp_path_factory):
+    directory = tmp_path_factory.mktemp("binary")
+    with zipfile.ZipFile(fmu_path) as archive:
+        archive.extract("binaries/linux64/RingPack.so", directory)
+    library = ctypes.CDLL(str(directory / "binaries/linux64/RingPack.so"))
+    pointer = ctypes.POINTER(ctypes.c_double)
+    library.ringpack_diagnostic_rhs.argtypes = [ctypes.c_double] * 5 + [pointer] * 3
+    library.ringpack_diagnostic_initial_state.argtypes = [ctypes.c_double, pointer]
+    core_count, quadrature_count = ctypes.c_size_t(), ctypes.c_size_t()
+    assert library.ringpack_diagnostic_sizes(ctypes.byref(core_count), ctypes.byref(quadrature_count)) == 0
+    core_count, quadrature_count = core_count.value, quadrature_count.value
+    initial = np.zeros(core_count)
+    assert library.ringpack_diagnostic_initial_state(1.013e5, initial.ctypes.data_as(pointer)) == 0
+    angles, pressures = pressure_table()
+    core_rate = np.zeros(core_count)
+    quadrature_rate = np.zeros(quadrature_count)
+
+    def rhs(time, state):
+        theta = OMEGA * time
+        p_cyl = np.interp(np.degrees(theta) % 720.0, angles, pressures)
+        core = np.ascontiguousarray(state[:core_count])
+        status = library.ringpack_diagnostic_rhs(
+            theta, OMEGA, p_cyl, 1.013e5, 430.0,
+            core.ctypes.data_as(pointer), core_rate.ctypes.data_as(pointer), quadrature_rate.ctypes.data_as(pointer))
+        assert status == 0
+        return np.concatenate([core_rate, quadrature_rate])
+
+    # Absolute tolerances from each state's size: gas masses ~1e-7 kg, lifts ~1e-5 m,
+    # lift rates ~1 m/s, integrated masses ~1e-7 kg.
+    scale = np.array([1e-7] * 5 + [1e-5, 1.0] * 3 + [1e-7] * quadrature_count)
+    start = np.concatenate([initial, np.zeros(quadrature_count)])
+    times = np.linspace(0.0, CYCLE, 721)
+    solution = solve_ivp(rhs, (0.0, CYCLE), start, method="Radau", rtol=1e-6, atol=scale * 1e-8, t_eval=times)
+    assert solution.status == 0, solution.message
+    return solution
+
+
+def run_fmu(fmu_path, tmp_path, relative_tolerance=None):
+    """One cycle through fmpy at 0.1-degree steps, returning land pressures and blow-by
+    at every degree."""
+    description = read_model_description(fmu_path)
+    references = {v.name: v.valueReference for v in description.modelVariables}
+    directory = extract(fmu_path, unzipdir=str(tmp_path / f"fmu{relative_tolerance}"))
+    slave = FMU2Slave(guid=description.guid, unzipDirectory=directory,
+                      modelIdentifier=description.coSimulation.modelIdentifier, instanceName="reference")
+    slave.instantiate()
+    slave.setupExperiment(startTime=0.0)
+    slave.enterInitializationMode()
+    slave.setReal([references["omega"]], [OMEGA])
+    if relative_tolerance is not None:
+        slave.setReal([references["solver.relative_tolerance"], references["solver.absolute_tolerance_factor"]],
+                      [relative_tolerance, relative_tolerance])
+    slave.exitInitializationMode()
+    angles, pressures = pressure_table()
+    step = np.radians(0.1) / OMEGA
+    outputs = [references[n] for n in ("land2.p", "land3.p", "blowby.mass", "groove1.p")]
+    samples = [slave.getReal(outputs)]
+    for k in range(7200):
+        slave.setReal([references["p_cyl"]], [pressures[k]])
+        slave.setRealInputDerivatives([references["p_cyl"]], [1], [(pressures[k + 1] - pressures[k]) / step])
+        slave.doStep(k * step, step)
+        if (k + 1) % 10 == 0:
+            samples.append(slave.getReal(outputs))
+    slave.terminate()
+    slave.freeInstance()
+    return np.array(samples)
+
+
+def radau_land_pressures(solution):
+    land2 = solution.y[1] * GAS_CONSTANT * LAND_TEMPERATURE / LAND2_VOLUME
+    land3 = solution.y[3] * GAS_CONSTANT * LAND_TEMPERATURE / LAND3_VOLUME
+    blowby = solution.y[11 + 1]
+    return land2, land3, blowby
+
+
+# Measured: 0.7 % at the default tolerance (1e-4), 0.02 % at 1e-7: the FMU converges to
+# the Radau solution as its tolerance tightens.
+@pytest.mark.parametrize("relative_tolerance, allowed", [(None, 0.015), (1e-7, 0.001)])
+def test_fmu_integrator_agrees_with_scipy_radau(radau_solution, fmu_path, tmp_path, relative_tolerance, allowed):
+    land2, land3, blowby = radau_land_pressures(radau_solution)
+    fmu = run_fmu(fmu_path, tmp_path, relative_tolerance)
+    for name, ours, theirs in (("land2.p", fmu[:, 0], land2), ("land3.p", fmu[:, 1], land3)):
+        deviation = np.max(np.abs(ours - theirs)) / np.max(theirs)
+        assert deviation < allowed, f"{name}: max deviation {deviation:.2e} of the peak"
+    assert fmu[-1, 2] == pytest.approx(blowby[-1], rel=allowed), "first-cycle blow-by"
+    assert blowby[-1] > 1e-7, "gas must reach the crankcase"

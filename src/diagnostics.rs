@@ -69,6 +69,7 @@ pub extern "C" fn ringpack_diagnostic_rhs(
                 omega,
                 omega_rate: 0.0,
                 kinematic_omega_rate: 0.0,
+                start_sin_cos: theta.sin_cos(),
                 oil_viscosity: roelands_viscosity(&parameters.oil, t_liner, 0.0),
             },
         };

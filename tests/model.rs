@@ -113,6 +113,7 @@ fn analytic_linearisation_matches_finite_differences_along_a_run() {
             omega: OMEGA,
             omega_rate: 0.0,
             kinematic_omega_rate: 0.0,
+            start_sin_cos: s.state.theta.sin_cos(),
             oil_viscosity: 0.004,
         };
         let system = PackSystem { constants: &s.constants, inputs: ramp };

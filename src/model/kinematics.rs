@@ -57,7 +57,13 @@ impl CrankGeometry {
     /// Piston motion at crank angle `theta` (rad), speed `omega` (rad/s) and crank
     /// acceleration `omega_dot` (rad/s2).
     pub fn motion(&self, theta: f64, omega: f64, omega_dot: f64) -> PistonMotion {
-        let pin = self.pin_position(theta);
+        let (sin, cos) = theta.sin_cos();
+        self.motion_from_sin_cos(sin, cos, omega, omega_dot)
+    }
+
+    /// [`Self::motion`] from the sine and cosine of the crank angle.
+    pub fn motion_from_sin_cos(&self, sin: f64, cos: f64, omega: f64, omega_dot: f64) -> PistonMotion {
+        let pin = self.pin_from_sin_cos(sin, cos);
         PistonMotion {
             position: pin.height,
             velocity: pin.first_derivative * omega,
@@ -70,9 +76,15 @@ impl CrankGeometry {
     /// (`y'''` by a central difference in angle, with the rotated sine and cosine taken
     /// from the angle-addition identities so no further trigonometric call is needed).
     pub fn jerk(&self, theta: f64, omega: f64, omega_dot: f64) -> f64 {
-        const DELTA: f64 = 1e-4;
-        let (sin_delta, cos_delta) = (DELTA.sin(), DELTA.cos());
         let (sin, cos) = theta.sin_cos();
+        self.jerk_from_sin_cos(sin, cos, omega, omega_dot)
+    }
+
+    /// [`Self::jerk`] from the sine and cosine of the crank angle.
+    pub fn jerk_from_sin_cos(&self, sin: f64, cos: f64, omega: f64, omega_dot: f64) -> f64 {
+        const DELTA: f64 = 1e-4;
+        // sin and cos of DELTA by their series (exact to round-off at this size).
+        let (sin_delta, cos_delta) = (DELTA * (1.0 - DELTA * DELTA / 6.0), 1.0 - DELTA * DELTA / 2.0 * (1.0 - DELTA * DELTA / 12.0));
         let ahead = self.pin_from_sin_cos(sin * cos_delta + cos * sin_delta, cos * cos_delta - sin * sin_delta);
         let behind = self.pin_from_sin_cos(sin * cos_delta - cos * sin_delta, cos * cos_delta + sin * sin_delta);
         let here = self.pin_from_sin_cos(sin, cos);

@@ -193,14 +193,37 @@ pub struct InputRamp {
     /// `d omega / dt` used in the piston acceleration (master's derivative, else the
     /// change between communication points).
     pub kinematic_omega_rate: f64,
+    /// `(sin, cos)` of `theta`: the crank angle at any time inside the step follows by the
+    /// angle-addition identities, without a trigonometric call per right-hand side.
+    pub start_sin_cos: (f64, f64),
     /// Oil viscosity for the squeeze films (Pa s).
     pub oil_viscosity: f64,
 }
 
 impl InputRamp {
     pub fn theta_at(&self, time: f64) -> f64 {
+        self.theta + self.angle_since_start(time)
+    }
+
+    fn angle_since_start(&self, time: f64) -> f64 {
         let tau = time - self.start_time;
-        self.theta + tau * (self.omega + 0.5 * self.omega_rate * tau)
+        tau * (self.omega + 0.5 * self.omega_rate * tau)
+    }
+
+    /// `(sin, cos)` of the crank angle at `time`.
+    pub fn sin_cos_at(&self, time: f64) -> (f64, f64) {
+        let delta = self.angle_since_start(time);
+        let (sin_delta, cos_delta) = if delta.abs() < 0.05 {
+            // Taylor series to the ninth order: error below 1e-17 for |delta| < 0.05.
+            let d2 = delta * delta;
+            let sin = delta * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
+            let cos = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+            (sin, cos)
+        } else {
+            delta.sin_cos()
+        };
+        let (sin0, cos0) = self.start_sin_cos;
+        (sin0 * cos_delta + cos0 * sin_delta, cos0 * cos_delta - sin0 * sin_delta)
     }
 }
 
@@ -283,7 +306,8 @@ impl PackSystem<'_> {
         let tau = time - inputs.start_time;
         let theta = inputs.theta_at(time);
         let omega = inputs.omega + inputs.omega_rate * tau;
-        let motion = constants.crank.motion(theta, omega, inputs.kinematic_omega_rate);
+        let (sin, cos) = inputs.sin_cos_at(time);
+        let motion = constants.crank.motion_from_sin_cos(sin, cos, omega, inputs.kinematic_omega_rate);
         let cylinder_pressure = (inputs.cylinder_pressure + inputs.cylinder_pressure_rate * tau).max(0.0);
         let crankcase_pressure = (inputs.crankcase_pressure + inputs.crankcase_pressure_rate * tau).max(0.0);
         let pressures: [f64; 5] =
@@ -365,7 +389,8 @@ impl PackSystem<'_> {
         let jacobian = &mut result.core_by_core;
         let quadrature = &mut result.quadrature_by_core;
         let omega = inputs.omega + inputs.omega_rate * tau;
-        let jerk = constants.crank.jerk(inputs.theta_at(time), omega, inputs.omega_rate);
+        let (sin, cos) = inputs.sin_cos_at(time);
+        let jerk = constants.crank.jerk_from_sin_cos(sin, cos, omega, inputs.omega_rate);
         let viscosity = inputs.oil_viscosity;
         for i in 0..RING_COUNT {
             let ring = &constants.rings[i];
@@ -501,5 +526,35 @@ impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
 
     fn admissible(&self, core: &CoreState) -> bool {
         GAS_MASSES.iter().all(|&state| core[state] > 0.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn crank_angle_by_angle_addition_matches_direct_sine_and_cosine() {
+        for (theta, omega, rate) in [(0.3, 377.0, 0.0), (12.0, 377.0, 5000.0), (-1.0, 10.0, -100.0)] {
+            let ramp = InputRamp {
+                start_time: 1.0,
+                cylinder_pressure: 1e5,
+                cylinder_pressure_rate: 0.0,
+                crankcase_pressure: 1e5,
+                crankcase_pressure_rate: 0.0,
+                theta,
+                omega,
+                omega_rate: rate,
+                kinematic_omega_rate: rate,
+                start_sin_cos: f64::sin_cos(theta),
+                oil_viscosity: 0.004,
+            };
+            for k in 0..50 {
+                let time = 1.0 + k as f64 * 5e-6;
+                let (sin, cos) = ramp.sin_cos_at(time);
+                let (exact_sin, exact_cos) = ramp.theta_at(time).sin_cos();
+                assert!((sin - exact_sin).abs() < 1e-14 && (cos - exact_cos).abs() < 1e-14, "{theta} {k}");
+            }
+        }
     }
 }

@@ -264,6 +264,7 @@ impl Simulation {
             omega: state.inputs.crank_speed,
             omega_rate,
             kinematic_omega_rate,
+            start_sin_cos: state.theta.sin_cos(),
             oil_viscosity: roelands_viscosity(&self.parameters.oil, state.inputs.liner_temperature, 0.0),
         }
     }
@@ -339,16 +340,19 @@ impl Simulation {
             }
         }
         events[..count].sort_by(|a, b| a.0.total_cmp(&b.0));
-        let constants = self.constants;
-        let system = PackSystem { constants: &constants, inputs: ramp };
+        let system = PackSystem { constants: &self.constants, inputs: ramp };
         for &(time, is_boundary) in &events[..count] {
             if time > self.state.integrator.time {
                 self.solver.advance_to(&system, &mut self.state.integrator, time)?;
             }
             if is_boundary {
-                self.mark_cycle_boundary();
+                self.state.mark_cycle_boundary();
             } else {
-                self.mark_inlet_valve_closing(&system);
+                let pressure = ramp.cylinder_pressure + ramp.cylinder_pressure_rate * (time - ramp.start_time);
+                let volume = cylinder_volume(&self.parameters, &self.constants, ramp.theta_at(time));
+                let engine = &self.parameters.engine;
+                self.state.trapped_mass =
+                    pressure * volume / (self.parameters.gas.gas_constant * engine.charge_temperature_at_ivc);
             }
         }
         self.solver.advance_to(&system, &mut self.state.integrator, end)?;
@@ -358,42 +362,9 @@ impl Simulation {
         Ok(())
     }
 
-    fn mark_cycle_boundary(&mut self) {
-        let integrator = &self.state.integrator;
-        let mark = CycleMark {
-            time: integrator.time,
-            blowby: integrator.quadrature[BLOWBY_MASS],
-            blowback: integrator.quadrature[BLOWBACK_MASS],
-            crevice_return: integrator.quadrature[CREVICE_RETURN_MASS],
-        };
-        if let Some(previous) = self.state.cycle_mark {
-            self.state.last_cycle = Some(CycleTotals {
-                blowby: mark.blowby - previous.blowby,
-                blowback: mark.blowback - previous.blowback,
-                crevice_return: mark.crevice_return - previous.crevice_return,
-                duration: mark.time - previous.time,
-            });
-        }
-        self.state.cycle_mark = Some(mark);
-    }
-
-    fn mark_inlet_valve_closing(&mut self, system: &PackSystem) {
-        let time = self.state.integrator.time;
-        let ramp = &system.inputs;
-        let pressure = ramp.cylinder_pressure + ramp.cylinder_pressure_rate * (time - ramp.start_time);
-        let volume = self.cylinder_volume(ramp.theta_at(time));
-        let engine = &self.parameters.engine;
-        self.state.trapped_mass = pressure * volume / (self.parameters.gas.gas_constant * engine.charge_temperature_at_ivc);
-    }
-
     /// Cylinder volume above the piston at crank angle `theta` (m3).
     pub fn cylinder_volume(&self, theta: f64) -> f64 {
-        let engine = &self.parameters.engine;
-        let piston_area = 0.25 * std::f64::consts::PI * engine.bore * engine.bore;
-        let displaced = piston_area * engine.stroke;
-        let clearance = displaced / (engine.compression_ratio - 1.0);
-        let crank = &self.constants.crank;
-        clearance + piston_area * (crank.top_dead_centre_height() - crank.pin_position(theta).height)
+        cylinder_volume(&self.parameters, &self.constants, theta)
     }
 
     /// Everything the model computes at the current time with the current inputs.
@@ -422,6 +393,38 @@ impl Simulation {
 
     pub fn ring_count(&self) -> usize {
         RING_COUNT
+    }
+}
+
+/// Cylinder volume above the piston at crank angle `theta` (m3): clearance volume from
+/// the compression ratio plus the swept part.
+fn cylinder_volume(parameters: &Parameters, constants: &PackConstants, theta: f64) -> f64 {
+    let engine = &parameters.engine;
+    let piston_area = 0.25 * std::f64::consts::PI * engine.bore * engine.bore;
+    let displaced = piston_area * engine.stroke;
+    let clearance = displaced / (engine.compression_ratio - 1.0);
+    let crank = &constants.crank;
+    clearance + piston_area * (crank.top_dead_centre_height() - crank.pin_position(theta).height)
+}
+
+impl SimulationState {
+    fn mark_cycle_boundary(&mut self) {
+        let integrator = &self.integrator;
+        let mark = CycleMark {
+            time: integrator.time,
+            blowby: integrator.quadrature[BLOWBY_MASS],
+            blowback: integrator.quadrature[BLOWBACK_MASS],
+            crevice_return: integrator.quadrature[CREVICE_RETURN_MASS],
+        };
+        if let Some(previous) = self.cycle_mark {
+            self.last_cycle = Some(CycleTotals {
+                blowby: mark.blowby - previous.blowby,
+                blowback: mark.blowback - previous.blowback,
+                crevice_return: mark.crevice_return - previous.crevice_return,
+                duration: mark.time - previous.time,
+            });
+        }
+        self.cycle_mark = Some(mark);
     }
 }
 

@@ -1,0 +1,542 @@
+"""Reference run of RingPack: the SOKAN SK-MDF300 diesel at 3600 rpm, full load.
+
+The main job of the project (scripts/reference.sh builds the FMU, then runs this).
+It drives target/fmu/RingPack.fmu with fmpy for a number of 720-degree cycles,
+with the cylinder pressure of examples/reference_engine.py as input, then
+
+* prints a per-cycle summary (peak second- and third-land pressures, blow-by in
+  g, mg, L/min and % of the trapped charge, blow-back and crevice return), the
+  mean over the periodic cycles 4..N, and the values of Hernandez-Comas et al.,
+  Lubricants 2021, 9, 25, for comparison;
+* writes, over the last simulated cycle, the counterparts of the paper's
+  Fig. 10 (pressures.png), Fig. 11 (ring_lifts.png) and Fig. 12 (flows.png),
+  plus the blow-by of every cycle (blowby_per_cycle.png).
+
+Conventions: crank angle 0 = firing TDC, one cycle is 0..720 deg (expansion,
+exhaust, intake, compression). Time and crank angle agree because the crank
+speed is given to the FMU as an input column (omega), and the FMU's theta
+output is checked against omega * time.
+
+How fmpy 0.3.32 applies the inputs (fmpy/simulation.py, simulateCS and class
+Input): before every fmi2DoStep(t, h) it calls Input.apply(t), which sets the
+inputs to the table linearly interpolated at the *start* t of the step. The
+FMU declares canInterpolateInputs="true", but fmpy does not call
+fmi2SetRealInputDerivatives because of that: only with simulate_fmu(...,
+set_input_derivatives=True), and canInterpolateInputs is merely checked then
+(an exception if it is false). Two further findings make that option useless
+here: (1) its derivative buffer is allocated for exactly 9 values, so with our
+4 continuous inputs the assignment raises "ValueError: Can only assign sequence
+of same size"; (2) at a communication point that coincides with a table time,
+Input.interpolate returns the slope of the segment *ending* there (backward
+difference), so the FMU would extrapolate with last step's slope, not
+interpolate to the next sample. Without input derivatives the FMU keeps each
+input constant over the step (its input rates default to 0), so p_cyl is a
+zero-order hold of the samples taken at the communication points: a lag of
+half a step (0.5 deg at the default step). One visible consequence: the FMU
+takes the trapped mass from the p_cyl it holds at IVC (575 deg), which is the
+574-deg sample with 1-deg steps, 0.5 % below the reference engine's value.
+Outputs are recorded at the end of each step, still with the held input: the
+recorded p_cyl at t is the sample from t - step (plotted as a staircase), and
+the flows are those after a step with constant p_cyl, when groove 1 has nearly
+caught up with it. With 1-deg steps the instantaneous flows in and out of
+groove 1 are therefore largely missed (the per-cycle masses much less so); use
+--step-deg 0.1 (about 2 s for 10 cycles) for the flow plot.
+
+Usage: python examples/reference_run.py [--cycles N] [--fmu PATH] [--out DIR]
+[--step-deg DEG]. The function run() is the importable entry point (used by
+tests/test_reference_run.py).
+"""
+import argparse
+import dataclasses
+import math
+import pathlib
+import sys
+
+import numpy as np
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "examples"))
+
+import reference_engine  # noqa: E402  (needs the examples directory on sys.path)
+
+DEFAULT_FMU = ROOT / "target" / "fmu" / "RingPack.fmu"
+DEFAULT_OUT_DIR = ROOT / "examples" / "out"
+
+# Operating point. The FMU's default omega start value (376.99 rad/s) is rounded,
+# so the crank speed is always given explicitly.
+ENGINE_SPEED_RPM = reference_engine.ENGINE_SPEED_RPM
+CRANK_SPEED = ENGINE_SPEED_RPM * math.pi / 30.0   # rad/s
+CRANKCASE_PRESSURE = 101300.0                      # Pa
+LINER_TEMPERATURE = 430.0                          # K
+CYCLE_DEGREES = 720.0
+CYCLE_DURATION = 4.0 * math.pi / CRANK_SPEED       # s
+FIRST_PERIODIC_CYCLE = 4   # periodic operation is reached after about 3 cycles
+COARSE_FLOW_STEP = 0.25    # deg; coarser steps get a warning on the flow plot
+
+BAR = 1.0e5            # Pa
+MILLIGRAM = 1.0e-6     # kg
+GRAM = 1.0e-3          # kg
+GRAM_PER_SECOND = 1.0e-3                # kg/s
+LITRE_PER_MINUTE = 1.0e-3 / 60.0        # m^3/s
+
+# Hernandez-Comas et al., Lubricants 2021, 9, 25 (their ring data are not
+# published: RingPack runs with typical default ring-pack data).
+PAPER = {
+    "peak_land2_pressure": 3.89 * BAR,
+    "peak_land3_pressure": 1.59 * BAR,
+    "blowby_mass": 0.001 * GRAM,
+    "blowby_fraction": 0.005,
+}
+
+RINGS = (1, 2, 3)
+OUTPUTS = (
+    ["theta", "p_cyl", "p_crankcase", "land2.p", "land3.p",
+     "groove1.p", "groove2.p", "groove3.p"]
+    + [f"ring{ring}.lift" for ring in RINGS]
+    + [f"ring{ring}.{flow}" for ring in RINGS for flow in ("mdot_gap", "mdot_flank", "mdot_upper_flank")]
+    + ["blowby.mdot", "blowby.mass", "blowby.per_cycle", "blowby.Vdot", "blowby.fraction",
+       "blowback.mdot", "blowback.per_cycle", "crevice.mdot_return", "crevice.per_cycle",
+       "engine.trapped_mass"]
+)
+
+STROKES = ("expansion", "exhaust", "intake", "compression")
+PLOT_NAMES = ("pressures.png", "ring_lifts.png", "flows.png", "blowby_per_cycle.png")
+
+
+class ReferenceRunError(Exception):
+    """The FMU is missing, the options are invalid or the simulation failed."""
+
+
+@dataclasses.dataclass
+class CycleSummary:
+    """One 720-degree cycle, SI units (Pa, kg, m^3/s, fractions)."""
+    cycle: int                         # 1-based
+    peak_land2_pressure: float
+    peak_land3_pressure: float
+    peak_cylinder_pressure: float
+    blowby_mass: float                 # blowby.per_cycle read after the cycle's end
+    blowby_mass_cumulative: float      # difference of blowby.mass at the cycle boundaries
+    blowby_volume_flow: float          # blowby.Vdot, crankcase conditions
+    blowby_fraction: float             # blowby.fraction, of the trapped mass
+    trapped_mass: float                # engine.trapped_mass
+    blowback_mass: float
+    crevice_return_mass: float
+    readout_sample: int                # sample index the per-cycle outputs were read at
+
+
+@dataclasses.dataclass
+class ReferenceRun:
+    """Everything a run produced: the raw fmpy result, the per-cycle summary, the plots."""
+    result: np.ndarray                 # fmpy structured array, one row per communication point
+    summary: list
+    samples_per_cycle: int
+    step_degrees: float
+    plots: list
+
+    def boundary_index(self, cycle):
+        """Sample index of the end of cycle `cycle` (0 = start of the simulation)."""
+        return cycle * self.samples_per_cycle
+
+    def mean(self, field):
+        """Mean of a CycleSummary field over the periodic cycles 4..N."""
+        return float(np.mean([getattr(row, field) for row in periodic_cycles(self.summary)]))
+
+
+def periodic_cycles(summary):
+    """The cycles from FIRST_PERIODIC_CYCLE on, or the last one for short runs."""
+    rows = [row for row in summary if row.cycle >= FIRST_PERIODIC_CYCLE]
+    return rows if rows else summary[-1:]
+
+
+# ---------------------------------------------------------------------------
+# Simulation
+
+
+def samples_per_cycle(step_degrees):
+    """Communication steps per 720-degree cycle; the step must divide 720 deg."""
+    if not step_degrees > 0.0:
+        raise ReferenceRunError(f"--step-deg must be positive, got {step_degrees}")
+    count = round(CYCLE_DEGREES / step_degrees)
+    if count < 1 or abs(count * step_degrees - CYCLE_DEGREES) > 1e-9 * CYCLE_DEGREES:
+        raise ReferenceRunError(f"--step-deg {step_degrees} does not divide the 720-degree cycle")
+    return count
+
+
+def input_signals(cycles, step_degrees):
+    """fmpy input table: time, p_cyl (reference engine), omega, p_crankcase, T_liner.
+
+    One row per communication point, so fmpy's interpolation returns the
+    samples themselves (see the module docstring on how they are applied).
+    """
+    count = cycles * samples_per_cycle(step_degrees)
+    step = math.radians(step_degrees) / CRANK_SPEED
+    time = step * np.arange(count + 1)
+    signals = np.zeros(time.size, dtype=[("time", np.float64), ("p_cyl", np.float64),
+                                         ("omega", np.float64), ("p_crankcase", np.float64),
+                                         ("T_liner", np.float64)])
+    signals["time"] = time
+    signals["p_cyl"] = reference_engine.cylinder_pressure(np.degrees(CRANK_SPEED * time))
+    signals["omega"] = CRANK_SPEED
+    signals["p_crankcase"] = CRANKCASE_PRESSURE
+    signals["T_liner"] = LINER_TEMPERATURE
+    return signals
+
+
+def simulate(fmu_path, cycles, step_degrees):
+    """Run the FMU for `cycles` cycles; returns fmpy's structured result array."""
+    from fmpy import simulate_fmu
+
+    fmu_path = pathlib.Path(fmu_path)
+    if not fmu_path.is_file():
+        raise ReferenceRunError(f"FMU not found: {fmu_path} (build it with "
+                                "`cargo run --release -p fmu-build` or pass --fmu PATH)")
+    if cycles < 1:
+        raise ReferenceRunError(f"--cycles must be at least 1, got {cycles}")
+    signals = input_signals(cycles, step_degrees)
+    step = math.radians(step_degrees) / CRANK_SPEED
+    try:
+        result = simulate_fmu(str(fmu_path), start_time=0.0, stop_time=float(signals["time"][-1]),
+                              step_size=step, output_interval=step, input=signals,
+                              start_values={"theta_start": 0.0}, output=OUTPUTS)
+    except Exception as error:  # fmpy raises plain Exceptions for FMI errors
+        raise ReferenceRunError(f"simulation of {fmu_path} failed: {error}") from error
+    if result.size != signals.size:
+        raise ReferenceRunError(f"simulation of {fmu_path} stopped early: {result.size} of "
+                                f"{signals.size} samples (t = {result['time'][-1]:.6g} s)")
+    check_crank_angle(result)
+    return result
+
+
+def check_crank_angle(result):
+    """The FMU's theta must equal omega * time (mod 720 deg): otherwise omega was not applied."""
+    expected = np.mod(CRANK_SPEED * result["time"], 4.0 * math.pi)
+    difference = np.angle(np.exp(1j * (result["theta"] - expected)))   # wrapped to (-pi, pi]
+    worst = float(np.max(np.abs(difference)))
+    if worst > 1e-6:
+        raise ReferenceRunError(f"FMU crank angle differs from omega * time by up to "
+                                f"{math.degrees(worst):.3g} deg: was omega applied?")
+
+
+# ---------------------------------------------------------------------------
+# Per-cycle summary
+
+
+def summarise_cycles(result, per_cycle):
+    """One CycleSummary per completed cycle.
+
+    The FMU updates its per-cycle outputs when theta crosses 0 mod 4 pi. The
+    communication point at the end of cycle k lies on that boundary (the FMU
+    completes the cycle there), so the outputs are read at sample k * per_cycle
+    and checked against the difference of the cumulative blowby.mass at the
+    cycle boundaries. If they do not match there (the boundary fell just after
+    the sample), the first sample of the next cycle is used, when there is one.
+    """
+    cycles = (result.size - 1) // per_cycle
+    mass = result["blowby.mass"]
+    summary = []
+    for cycle in range(1, cycles + 1):
+        start, end = (cycle - 1) * per_cycle, cycle * per_cycle
+        cumulative = float(mass[end] - mass[start])
+        readout = end
+        if not matches(result["blowby.per_cycle"][end], cumulative) and end + 1 < result.size:
+            readout = end + 1
+        row = result[readout]
+        window = result[start:end + 1]
+        summary.append(CycleSummary(
+            cycle=cycle,
+            peak_land2_pressure=float(window["land2.p"].max()),
+            peak_land3_pressure=float(window["land3.p"].max()),
+            peak_cylinder_pressure=float(window["p_cyl"].max()),
+            blowby_mass=float(row["blowby.per_cycle"]),
+            blowby_mass_cumulative=cumulative,
+            blowby_volume_flow=float(row["blowby.Vdot"]),
+            blowby_fraction=float(row["blowby.fraction"]),
+            trapped_mass=float(row["engine.trapped_mass"]),
+            blowback_mass=float(row["blowback.per_cycle"]),
+            crevice_return_mass=float(row["crevice.per_cycle"]),
+            readout_sample=readout,
+        ))
+    return summary
+
+
+def matches(value, reference, relative=1e-9):
+    return abs(value - reference) <= relative * max(abs(reference), 1e-30)
+
+
+def print_summary(run):
+    summary = run.summary
+    header = (f"{'cycle':>5} {'land2 max':>9} {'land3 max':>9} {'blow-by':>9} {'blow-by':>8} "
+              f"{'blow-by':>8} {'blow-by':>9} {'blow-back':>9} {'crevice':>9}")
+    units = (f"{'':>5} {'[bar]':>9} {'[bar]':>9} {'[g/cyc]':>9} {'[mg/cyc]':>8} "
+             f"{'[L/min]':>8} {'[% trap]':>9} {'[mg/cyc]':>9} {'[mg/cyc]':>9}")
+
+    def line(label, land2, land3, blowby, volume_flow, fraction, blowback, crevice):
+        return (f"{label:>5} {land2 / BAR:9.3f} {land3 / BAR:9.3f} {blowby / GRAM:9.6f} "
+                f"{blowby / MILLIGRAM:8.4f} {volume_flow / LITRE_PER_MINUTE:8.3f} "
+                f"{fraction * 100.0:9.3f} {blowback / MILLIGRAM:9.4f} {crevice / MILLIGRAM:9.4f}")
+
+    print(f"RingPack reference run: SK-MDF300, {ENGINE_SPEED_RPM:.0f} rpm, full load, "
+          f"{len(summary)} cycles, step {run.step_degrees:g} deg")
+    print("(per-cycle outputs read at the end of each cycle; blow-by [mg] = blowby.per_cycle, "
+          "crevice = return to the cylinder over ring 1's upper flank)")
+    print(header)
+    print(units)
+    for row in summary:
+        print(line(row.cycle, row.peak_land2_pressure, row.peak_land3_pressure, row.blowby_mass,
+                   row.blowby_volume_flow, row.blowby_fraction, row.blowback_mass,
+                   row.crevice_return_mass))
+    periodic = periodic_cycles(summary)
+    label = f"{periodic[0].cycle}..{periodic[-1].cycle}"
+    mean = run.mean
+    print("-" * len(header))
+    print(line("mean", mean("peak_land2_pressure"), mean("peak_land3_pressure"), mean("blowby_mass"),
+               mean("blowby_volume_flow"), mean("blowby_fraction"), mean("blowback_mass"),
+               mean("crevice_return_mass")) + f"   (cycles {label})")
+    blowby = np.array([row.blowby_mass for row in periodic])
+    print(f"cycle-to-cycle blow-by over cycles {label}: {blowby.min() / MILLIGRAM:.4f} .. "
+          f"{blowby.max() / MILLIGRAM:.4f} mg, standard deviation "
+          f"{100.0 * blowby.std() / blowby.mean():.1f} % of the mean")
+    peak_cylinder = mean("peak_cylinder_pressure")
+    print(f"peak cylinder pressure {peak_cylinder / BAR:.2f} bar; peak land 2 / peak p_cyl = "
+          f"{mean('peak_land2_pressure') / peak_cylinder:.4f}, peak land 3 / peak p_cyl = "
+          f"{mean('peak_land3_pressure') / peak_cylinder:.4f}; trapped mass "
+          f"{mean('trapped_mass') / GRAM:.4f} g")
+    deviation = max(abs(row.blowby_mass - row.blowby_mass_cumulative)
+                    / max(abs(row.blowby_mass_cumulative), 1e-30) for row in summary)
+    late = [row.cycle for row in summary if row.readout_sample != run.boundary_index(row.cycle)]
+    print(f"check: blowby.per_cycle vs. differences of blowby.mass at the cycle boundaries: "
+          f"max relative deviation {deviation:.1e}"
+          + (f" (read one sample late for cycles {late})" if late else ""))
+    print(f"paper (Hernandez-Comas et al. 2021, their unpublished ring data; ours are typical "
+          f"defaults): peak land 2 {PAPER['peak_land2_pressure'] / BAR:.2f} bar, peak land 3 "
+          f"{PAPER['peak_land3_pressure'] / BAR:.2f} bar, blow-by ~{PAPER['blowby_mass'] / GRAM:.3f} "
+          f"g/cycle, ~{PAPER['blowby_fraction'] * 100.0:.1f} % of the trapped charge")
+
+
+# ---------------------------------------------------------------------------
+# Plots
+
+
+def last_cycle(run):
+    """(crank angle in deg 0..720 from time, rows) of the last simulated cycle."""
+    cycles = len(run.summary)
+    start, end = run.boundary_index(cycles - 1), run.boundary_index(cycles)
+    rows = run.result[start:end + 1]
+    angle = np.degrees(CRANK_SPEED * (rows["time"] - rows["time"][0]))
+    return angle, rows
+
+
+def decorate_crank_axis(axis, stroke_labels=True):
+    """Crank-angle grid 0..720 deg with the stroke boundaries and names."""
+    axis.set_xlim(0.0, CYCLE_DEGREES)
+    axis.set_xticks(np.arange(0, 721, 90))
+    axis.grid(True, alpha=0.35)
+    for boundary in (180.0, 360.0, 540.0):
+        axis.axvline(boundary, color="0.55", linewidth=0.8, zorder=0)
+    for index in (1, 3):   # shade exhaust and compression lightly
+        axis.axvspan(180.0 * index, 180.0 * (index + 1), color="0.5", alpha=0.08, linewidth=0)
+    if stroke_labels:
+        for index, name in enumerate(STROKES):
+            axis.text(90.0 + 180.0 * index, 1.01, name, transform=axis.get_xaxis_transform(),
+                      ha="center", va="bottom", fontsize=9, color="0.25")
+
+
+def crank_axis_label(axis):
+    axis.set_xlabel("crank angle [deg]   (0 = firing TDC, 360 = gas-exchange TDC)")
+
+
+def plot_pressures(run, path, pyplot):
+    angle, rows = last_cycle(run)
+    figure, axis = pyplot.subplots(figsize=(10, 5.6), layout="constrained")
+    cylinder_axis = axis.twinx()
+    # The recorded p_cyl is the value held over the step ending at each sample.
+    cylinder_axis.plot(angle, rows["p_cyl"] / BAR, color="0.45", linestyle="--", linewidth=1.2,
+                       drawstyle="steps-pre", label="cylinder $p_{cyl}$ (right axis)")
+    cylinder_axis.set_ylabel("cylinder pressure [bar]", color="0.35")
+    cylinder_axis.tick_params(axis="y", colors="0.35")
+    cylinder_axis.set_ylim(0.0, 1.1 * rows["p_cyl"].max() / BAR)
+    axis.plot(angle, rows["land2.p"] / BAR, color="tab:red", linewidth=1.8,
+              label="second land (between rings 1 and 2)")
+    axis.plot(angle, rows["land3.p"] / BAR, color="tab:blue", linewidth=1.8,
+              label="third land (between rings 2 and 3)")
+    axis.plot(angle, rows["p_crankcase"] / BAR, color="tab:green", linewidth=1.2,
+              label="crankcase")
+    for key, color, name in (("peak_land2_pressure", "tab:red", "land 2"),
+                             ("peak_land3_pressure", "tab:blue", "land 3")):
+        axis.axhline(PAPER[key] / BAR, color=color, linestyle=":", linewidth=1.2,
+                     label=f"paper's peak, {name}: {PAPER[key] / BAR:.2f} bar")
+    top = max(rows["land2.p"].max(), PAPER["peak_land2_pressure"]) / BAR
+    axis.set_ylim(0.0, 1.15 * top)
+    axis.set_ylabel("land and crankcase pressure [bar]")
+    # Keep the land curves above the secondary axis' line.
+    axis.set_zorder(cylinder_axis.get_zorder() + 1)
+    axis.patch.set_visible(False)
+    decorate_crank_axis(axis)
+    crank_axis_label(axis)
+    handles = axis.get_legend_handles_labels()
+    extra = cylinder_axis.get_legend_handles_labels()
+    axis.legend(handles[0] + extra[0], handles[1] + extra[1], loc="upper right", fontsize=8.5,
+                framealpha=0.9)
+    figure.suptitle(f"Ring-pack pressures, cycle {len(run.summary)} "
+                    f"(SK-MDF300, {ENGINE_SPEED_RPM:.0f} rpm, full load; cf. paper Fig. 10)")
+    figure.savefig(path, dpi=130)
+    pyplot.close(figure)
+
+
+def plot_ring_lifts(run, path, pyplot):
+    angle, rows = last_cycle(run)
+    figure, axes = pyplot.subplots(3, 1, figsize=(10, 7), sharex=True, layout="constrained")
+    names = {1: "ring 1 (top compression ring)", 2: "ring 2 (second compression ring)",
+             3: "ring 3 (oil control ring)"}
+    colors = {1: "tab:red", 2: "tab:blue", 3: "tab:purple"}
+    for axis, ring in zip(axes, RINGS):
+        axis.plot(angle, rows[f"ring{ring}.lift"], color=colors[ring], linewidth=1.6)
+        axis.set_ylim(-0.08, 1.08)
+        axis.set_yticks([0.0, 0.5, 1.0])
+        axis.set_ylabel("lift z/c [-]")
+        axis.text(0.01, 0.5, names[ring], transform=axis.transAxes, ha="left", va="center",
+                  fontsize=9.5, bbox=dict(facecolor="white", edgecolor="0.7", alpha=0.9))
+        decorate_crank_axis(axis, stroke_labels=(ring == 1))
+        right = axis.secondary_yaxis("right")
+        right.set_yticks([0.0, 1.0], labels=["lower flank", "upper flank"], fontsize=8)
+    crank_axis_label(axes[-1])
+    figure.suptitle(f"Normalised axial ring lift in the groove, cycle {len(run.summary)} "
+                    "(0 = on the lower groove flank, 1 = on the upper; cf. paper Fig. 11)")
+    figure.savefig(path, dpi=130)
+    pyplot.close(figure)
+
+
+def plot_flows(run, path, pyplot):
+    angle, rows = last_cycle(run)
+    figure, axes = pyplot.subplots(3, 1, figsize=(10, 9), sharex=True, layout="constrained")
+
+    def curve(axis, name, label, **style):
+        axis.plot(angle, rows[name] / GRAM_PER_SECOND, label=label, linewidth=1.4, **style)
+
+    curve(axes[0], "ring1.mdot_gap", "ring 1 end gap", color="tab:red")
+    curve(axes[0], "ring1.mdot_flank", "ring 1 lower flank (groove 1 to land 2)", color="tab:orange")
+    curve(axes[0], "blowback.mdot", "blow-back (land 2 up past ring 1, shown positive)",
+          color="tab:brown", linestyle="--")
+    curve(axes[0], "crevice.mdot_return", "crevice return (groove 1 to cylinder, shown positive)",
+          color="tab:olive", linestyle=":")
+    curve(axes[1], "ring2.mdot_gap", "ring 2 end gap", color="tab:blue")
+    curve(axes[1], "ring2.mdot_flank", "ring 2 lower flank (groove 2 to land 3)", color="tab:cyan")
+    curve(axes[2], "ring3.mdot_gap", "ring 3 end gap", color="tab:purple")
+    curve(axes[2], "ring3.mdot_flank", "ring 3 lower flank (groove 3 to crankcase)", color="tab:pink")
+    curve(axes[2], "blowby.mdot", "blow-by into the crankcase", color="black", linestyle="--")
+    titles = ("ring 1: cylinder / groove 1 to land 2", "ring 2: land 2 / groove 2 to land 3",
+              "ring 3: land 3 / groove 3 to crankcase")
+    for index, (axis, title) in enumerate(zip(axes, titles)):
+        axis.axhline(0.0, color="0.3", linewidth=0.7)
+        axis.set_ylabel("mass flow [g/s]")
+        axis.set_title(title, fontsize=10, loc="left", pad=14 if index == 0 else 4)
+        axis.legend(loc="upper right", fontsize=8, framealpha=0.9)
+        decorate_crank_axis(axis, stroke_labels=(index == 0))
+    crank_axis_label(axes[-1])
+    if run.step_degrees > COARSE_FLOW_STEP:
+        figure.supxlabel(f"Note: {run.step_degrees:g}-deg communication steps with p_cyl held over "
+                         "each step: these step-end samples miss most of the flow in and out of\n"
+                         "groove 1 (crevice return). Run with --step-deg 0.1 for this plot.",
+                         fontsize=9, color="tab:red")
+    figure.suptitle(f"Gas flows through the ring pack, cycle {len(run.summary)}, "
+                    "positive = downward unless noted (cf. paper Fig. 12)")
+    figure.savefig(path, dpi=130)
+    pyplot.close(figure)
+
+
+def plot_blowby_per_cycle(run, path, pyplot):
+    from matplotlib.patches import Patch
+
+    summary = run.summary
+    cycles = np.array([row.cycle for row in summary])
+    blowby = np.array([row.blowby_mass for row in summary]) / MILLIGRAM
+    periodic = periodic_cycles(summary)
+    figure, axis = pyplot.subplots(figsize=(9, 5), layout="constrained")
+    colors = ["tab:blue" if row.cycle >= periodic[0].cycle else "0.65" for row in summary]
+    axis.bar(cycles, blowby, color=colors, width=0.7)
+    mean = run.mean("blowby_mass") / MILLIGRAM
+    axis.axhline(mean, color="tab:blue", linestyle="--", linewidth=1.2,
+                 label=f"mean of cycles {periodic[0].cycle}..{periodic[-1].cycle}: {mean:.3f} mg")
+    trapped = run.mean("trapped_mass") / MILLIGRAM
+    paper_fraction = PAPER["blowby_fraction"] * trapped
+    axis.axhline(PAPER["blowby_mass"] / MILLIGRAM, color="tab:red", linestyle=":", linewidth=1.4,
+                 label=f"paper: ~{PAPER['blowby_mass'] / GRAM:.3f} g/cycle")
+    axis.axhline(paper_fraction, color="tab:red", linestyle="-.", linewidth=1.0,
+                 label=f"paper: ~{PAPER['blowby_fraction'] * 100.0:.1f} % of the trapped charge "
+                       f"(= {paper_fraction:.2f} mg with ours)")
+    handles, labels = axis.get_legend_handles_labels()
+    if len(summary) >= FIRST_PERIODIC_CYCLE:
+        handles.append(Patch(facecolor="0.65"))
+        labels.append(f"start-up cycles 1..{FIRST_PERIODIC_CYCLE - 1} (not in the mean)")
+    axis.set_xticks(cycles)
+    axis.set_xlabel("cycle")
+    axis.set_ylabel("blow-by per cycle [mg]")
+    axis.set_ylim(0.0, 1.45 * max(blowby.max(), paper_fraction, PAPER["blowby_mass"] / MILLIGRAM))
+    percent = axis.secondary_yaxis("right", functions=(lambda mg: 100.0 * mg / trapped,
+                                                       lambda pct: pct * trapped / 100.0))
+    percent.set_ylabel(f"% of the trapped charge ({trapped / 1e3:.3f} g)")
+    axis.grid(True, axis="y", alpha=0.35)
+    axis.legend(handles, labels, loc="upper left", ncol=2, fontsize=8.5, framealpha=0.95)
+    axis.set_title(f"Blow-by per cycle (blowby.per_cycle), SK-MDF300, {ENGINE_SPEED_RPM:.0f} rpm, "
+                   "full load")
+    figure.savefig(path, dpi=130)
+    pyplot.close(figure)
+
+
+def write_plots(run, out_dir):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as pyplot
+
+    out_dir = pathlib.Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    writers = (plot_pressures, plot_ring_lifts, plot_flows, plot_blowby_per_cycle)
+    paths = []
+    for name, writer in zip(PLOT_NAMES, writers):
+        path = out_dir / name
+        writer(run, path, pyplot)
+        paths.append(path)
+    return paths
+
+
+# ---------------------------------------------------------------------------
+# Entry points
+
+
+def run(cycles=10, fmu_path=DEFAULT_FMU, out_dir=DEFAULT_OUT_DIR, step_degrees=1.0, verbose=True):
+    """Simulate, summarise and plot; returns a ReferenceRun. Raises ReferenceRunError."""
+    per_cycle = samples_per_cycle(step_degrees)
+    result = simulate(fmu_path, cycles, step_degrees)
+    reference = ReferenceRun(result=result, summary=summarise_cycles(result, per_cycle),
+                             samples_per_cycle=per_cycle, step_degrees=step_degrees, plots=[])
+    if verbose:
+        print_summary(reference)
+    reference.plots = write_plots(reference, out_dir)
+    if verbose:
+        print("wrote:")
+        for path in reference.plots:
+            print(f"  {path}")
+    return reference
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cycles", type=int, default=10, help="cycles to simulate (default 10)")
+    parser.add_argument("--fmu", type=pathlib.Path, default=DEFAULT_FMU,
+                        help=f"FMU to run (default {DEFAULT_FMU})")
+    parser.add_argument("--out", type=pathlib.Path, default=DEFAULT_OUT_DIR,
+                        help=f"directory for the plots (default {DEFAULT_OUT_DIR})")
+    parser.add_argument("--step-deg", type=float, default=1.0,
+                        help="communication step in crank degrees, must divide 720 (default 1)")
+    arguments = parser.parse_args(argv)
+    try:
+        run(cycles=arguments.cycles, fmu_path=arguments.fmu, out_dir=arguments.out,
+            step_degrees=arguments.step_deg)
+    except ReferenceRunError as error:
+        print(f"reference_run: error: {error}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -17,30 +17,11 @@ exhaust, intake, compression). Time and crank angle agree because the crank
 speed is given to the FMU as an input column (omega), and the FMU's theta
 output is checked against omega * time.
 
-How fmpy 0.3.32 applies the inputs (fmpy/simulation.py, simulateCS and class
-Input): before every fmi2DoStep(t, h) it calls Input.apply(t), which sets the
-inputs to the table linearly interpolated at the *start* t of the step. The
-FMU declares canInterpolateInputs="true", but fmpy does not call
-fmi2SetRealInputDerivatives because of that: only with simulate_fmu(...,
-set_input_derivatives=True), and canInterpolateInputs is merely checked then
-(an exception if it is false). Two further findings make that option useless
-here: (1) its derivative buffer is allocated for exactly 9 values, so with our
-4 continuous inputs the assignment raises "ValueError: Can only assign sequence
-of same size"; (2) at a communication point that coincides with a table time,
-Input.interpolate returns the slope of the segment *ending* there (backward
-difference), so the FMU would extrapolate with last step's slope, not
-interpolate to the next sample. Without input derivatives the FMU keeps each
-input constant over the step (its input rates default to 0), so p_cyl is a
-zero-order hold of the samples taken at the communication points: a lag of
-half a step (0.5 deg at the default step). One visible consequence: the FMU
-takes the trapped mass from the p_cyl it holds at IVC (575 deg), which is the
-574-deg sample with 1-deg steps, 0.5 % below the reference engine's value.
-Outputs are recorded at the end of each step, still with the held input: the
-recorded p_cyl at t is the sample from t - step (plotted as a staircase), and
-the flows are those after a step with constant p_cyl, when groove 1 has nearly
-caught up with it. With 1-deg steps the instantaneous flows in and out of
-groove 1 are therefore largely missed (the per-cycle masses much less so); use
---step-deg 0.1 (about 2 s for 10 cycles) for the flow plot.
+The inputs are sampled at every communication point and held constant by the
+FMU over each step (the comment above ProgressWatch tells what fmpy does with
+them). With the default 1-deg step the instantaneous flows in and out of
+groove 1 are poorly resolved: use --step-deg 0.1 (about 2 s for 10 cycles)
+for the flow plot.
 
 Usage: python examples/reference_run.py [--cycles N] [--fmu PATH] [--out DIR]
 [--step-deg DEG]. The function run() is the importable entry point (used by
@@ -69,7 +50,6 @@ CRANK_SPEED = ENGINE_SPEED_RPM * math.pi / 30.0   # rad/s
 CRANKCASE_PRESSURE = 101300.0                      # Pa
 LINER_TEMPERATURE = 430.0                          # K
 CYCLE_DEGREES = 720.0
-CYCLE_DURATION = 4.0 * math.pi / CRANK_SPEED       # s
 FIRST_PERIODIC_CYCLE = 4   # periodic operation is reached after about 3 cycles
 COARSE_FLOW_STEP = 0.25    # deg; coarser steps get a warning on the flow plot
 
@@ -114,7 +94,7 @@ class CycleSummary:
     peak_land2_pressure: float
     peak_land3_pressure: float
     peak_cylinder_pressure: float
-    blowby_mass: float                 # blowby.per_cycle read after the cycle's end
+    blowby_mass: float                 # blowby.per_cycle, read at the cycle's end
     blowby_mass_cumulative: float      # difference of blowby.mass at the cycle boundaries
     blowby_volume_flow: float          # blowby.Vdot, crankcase conditions
     blowby_fraction: float             # blowby.fraction, of the trapped mass
@@ -166,7 +146,7 @@ def input_signals(cycles, step_degrees):
     """fmpy input table: time, p_cyl (reference engine), omega, p_crankcase, T_liner.
 
     One row per communication point, so fmpy's interpolation returns the
-    samples themselves (see the module docstring on how they are applied).
+    samples themselves (see the comment below on how they are applied).
     """
     count = cycles * samples_per_cycle(step_degrees)
     step = math.radians(step_degrees) / CRANK_SPEED
@@ -182,6 +162,52 @@ def input_signals(cycles, step_degrees):
     return signals
 
 
+# How fmpy 0.3.32 applies the inputs (fmpy/simulation.py, simulateCS and class
+# Input): before every fmi2DoStep(t, h) it calls Input.apply(t), which sets the
+# inputs to the table linearly interpolated at the *start* t of the step. The
+# FMU declares canInterpolateInputs="true", but fmpy does not call
+# fmi2SetRealInputDerivatives because of that: only with simulate_fmu(...,
+# set_input_derivatives=True), and canInterpolateInputs is merely checked then
+# (an exception if it is false). Two further findings make that option useless
+# here: (1) its derivative buffer is allocated for exactly 9 values, so with our
+# 4 continuous inputs the assignment raises "ValueError: Can only assign
+# sequence of same size"; (2) at a communication point that coincides with a
+# table time, Input.interpolate returns the slope of the segment *ending* there
+# (backward difference), so the FMU would extrapolate with the last step's
+# slope rather than interpolate towards the next sample.
+#
+# Without input derivatives RingPack keeps each input constant over the step
+# (its input rates default to 0), so p_cyl is a zero-order hold of the samples
+# at the communication points: a lag of half a step (0.5 deg at the default
+# step). Consequences: the FMU takes the trapped mass from the p_cyl it holds at
+# IVC (575 deg), i.e. the 574-deg sample with 1-deg steps, 0.5 % below the
+# reference engine's value; outputs are recorded at the end of each step, still
+# with the held input, so the recorded p_cyl at t is the sample from t - step
+# (plotted as a staircase), and the flows are those after a step at constant
+# p_cyl, when groove 1 has nearly caught up with it: with 1-deg steps the flows
+# in and out of groove 1 are largely missed at the samples (the per-cycle
+# masses much less so).
+#
+# fmpy also retries a step that the FMU discards (fmi2Discard, RingPack's answer
+# to a solver failure) with the same inputs, forever, as long as the FMU does
+# not report fmi2Terminated: ProgressWatch turns that into an error.
+
+
+class ProgressWatch:
+    """fmpy step_finished callback: stops the loop when the time stands still."""
+
+    def __init__(self, start_time=0.0):
+        self.time = start_time
+        self.stalled_at = None
+
+    def __call__(self, time, recorder):
+        if time <= self.time:
+            self.stalled_at = time
+            return False
+        self.time = time
+        return True
+
+
 def simulate(fmu_path, cycles, step_degrees):
     """Run the FMU for `cycles` cycles; returns fmpy's structured result array."""
     from fmpy import simulate_fmu
@@ -194,12 +220,18 @@ def simulate(fmu_path, cycles, step_degrees):
         raise ReferenceRunError(f"--cycles must be at least 1, got {cycles}")
     signals = input_signals(cycles, step_degrees)
     step = math.radians(step_degrees) / CRANK_SPEED
+    watch = ProgressWatch()
     try:
         result = simulate_fmu(str(fmu_path), start_time=0.0, stop_time=float(signals["time"][-1]),
                               step_size=step, output_interval=step, input=signals,
-                              start_values={"theta_start": 0.0}, output=OUTPUTS)
+                              start_values={"theta_start": 0.0}, output=OUTPUTS,
+                              step_finished=watch)
     except Exception as error:  # fmpy raises plain Exceptions for FMI errors
         raise ReferenceRunError(f"simulation of {fmu_path} failed: {error}") from error
+    if watch.stalled_at is not None:
+        raise ReferenceRunError(f"simulation of {fmu_path} failed: the FMU discarded the step at "
+                                f"t = {watch.stalled_at:.6g} s (crank angle "
+                                f"{math.degrees(CRANK_SPEED * watch.stalled_at) % CYCLE_DEGREES:.1f} deg)")
     if result.size != signals.size:
         raise ReferenceRunError(f"simulation of {fmu_path} stopped early: {result.size} of "
                                 f"{signals.size} samples (t = {result['time'][-1]:.6g} s)")
@@ -209,8 +241,9 @@ def simulate(fmu_path, cycles, step_degrees):
 
 def check_crank_angle(result):
     """The FMU's theta must equal omega * time (mod 720 deg): otherwise omega was not applied."""
-    expected = np.mod(CRANK_SPEED * result["time"], 4.0 * math.pi)
-    difference = np.angle(np.exp(1j * (result["theta"] - expected)))   # wrapped to (-pi, pi]
+    cycle = 4.0 * math.pi
+    difference = result["theta"] - CRANK_SPEED * result["time"]
+    difference = np.mod(difference + cycle / 2.0, cycle) - cycle / 2.0   # in [-2 pi, 2 pi)
     worst = float(np.max(np.abs(difference)))
     if worst > 1e-6:
         raise ReferenceRunError(f"FMU crank angle differs from omega * time by up to "

@@ -460,43 +460,56 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         // with the same step the core LU was built for so that the whole matrix is one
         // consistent W.
         let quadrature_diagonal = built_for * tableau.gamma;
-        let mut stages_core = [SVector::<f64, NC>::zeros(); STAGES];
-        let mut stages_quad = [SVector::<f64, NQ>::zeros(); STAGES];
+        // Plain arrays and explicit loops: at these sizes nalgebra's generic operators
+        // cost twice as much (measured with callgrind).
+        let core0 = state.core.data.0[0];
+        let jacobian_quadrature = &state.jacobian_quadrature.data.0;
+        let mut stages_core = [[0.0; NC]; STAGES];
+        let mut stages_quad = [[0.0; NQ]; STAGES];
         for i in 0..STAGES {
             let (mut rhs_core, mut rhs_quad) = if i == 0 {
-                (*f0_core, *f0_quad)
+                (f0_core.data.0[0], f0_quad.data.0[0])
             } else {
-                let mut stage_state = state.core;
+                let mut stage_state = core0;
                 for j in 0..i {
-                    stage_state += stages_core[j] * tableau.a[i][j];
+                    axpy(&mut stage_state, tableau.a[i][j], &stages_core[j]);
                 }
+                let stage_state = SVector::from(stage_state);
                 if !system.admissible(&stage_state) {
                     return Ok(StepOutcome::Rejected { error_norm: f64::INFINITY });
                 }
                 state.statistics.rhs_evaluations += 1;
-                system.rhs(state.time + tableau.alpha_sum[i] * step, &stage_state)
+                let (core, quadrature) = system.rhs(state.time + tableau.alpha_sum[i] * step, &stage_state);
+                (core.data.0[0], quadrature.data.0[0])
             };
             for j in 0..i {
-                rhs_core += stages_core[j] * (tableau.c[i][j] / step);
-                rhs_quad += stages_quad[j] * (tableau.c[i][j] / step);
+                let coefficient = tableau.c[i][j] / step;
+                axpy(&mut rhs_core, coefficient, &stages_core[j]);
+                axpy(&mut rhs_quad, coefficient, &stages_quad[j]);
             }
-            rhs_core += state.time_derivative_core * (tableau.gamma_sum[i] * step);
-            rhs_quad += state.time_derivative_quadrature * (tableau.gamma_sum[i] * step);
-            let u_core = lu.solve(&rhs_core);
-            let u_quad = (rhs_quad + state.jacobian_quadrature * u_core) * quadrature_diagonal;
+            let time_coefficient = tableau.gamma_sum[i] * step;
+            axpy(&mut rhs_core, time_coefficient, &state.time_derivative_core.data.0[0]);
+            axpy(&mut rhs_quad, time_coefficient, &state.time_derivative_quadrature.data.0[0]);
+            let u_core = lu.solve(&SVector::from(rhs_core)).data.0[0];
+            for (column, &value) in u_core.iter().enumerate() {
+                axpy(&mut rhs_quad, value, &jacobian_quadrature[column]);
+            }
+            rhs_quad.iter_mut().for_each(|x| *x *= quadrature_diagonal);
             stages_core[i] = u_core;
-            stages_quad[i] = u_quad;
+            stages_quad[i] = rhs_quad;
         }
-        let mut new_core = state.core;
-        let mut new_quad = state.quadrature;
-        let mut error_core = SVector::<f64, NC>::zeros();
-        let mut error_quad = SVector::<f64, NQ>::zeros();
+        let mut new_core = core0;
+        let mut new_quad = state.quadrature.data.0[0];
+        let mut error_core = [0.0; NC];
+        let mut error_quad = [0.0; NQ];
         for i in 0..STAGES {
-            new_core += stages_core[i] * tableau.m[i];
-            new_quad += stages_quad[i] * tableau.m[i];
-            error_core += stages_core[i] * tableau.e[i];
-            error_quad += stages_quad[i] * tableau.e[i];
+            axpy(&mut new_core, tableau.m[i], &stages_core[i]);
+            axpy(&mut new_quad, tableau.m[i], &stages_quad[i]);
+            axpy(&mut error_core, tableau.e[i], &stages_core[i]);
+            axpy(&mut error_quad, tableau.e[i], &stages_quad[i]);
         }
+        let new_core = SVector::from(new_core);
+        let new_quad = SVector::from(new_quad);
         if !all_finite(&new_core) || !all_finite(&new_quad) || !system.admissible(&new_core) {
             return Ok(StepOutcome::Rejected { error_norm: f64::INFINITY });
         }
@@ -535,6 +548,16 @@ fn step_factor(error_norm: f64) -> f64 {
         return 4.0;
     }
     (0.9 * error_norm.powf(-1.0 / 3.0)).clamp(0.2, 4.0)
+}
+
+/// `y += a x` on plain arrays; skipped for `a = 0` (zero entries of the tableau).
+#[inline(always)]
+fn axpy<const N: usize>(y: &mut [f64; N], a: f64, x: &[f64; N]) {
+    if a != 0.0 {
+        for k in 0..N {
+            y[k] += a * x[k];
+        }
+    }
 }
 
 fn all_finite<const N: usize>(vector: &SVector<f64, N>) -> bool {

@@ -1,91 +1,204 @@
-//! Real-time factor of the reference case (SK-MDF300, 3600 rpm, full load) at 1-degree
-//! communication steps, the solver's work per cycle, and the cost of a bare `fmi2DoStep`.
-//! Run: `cargo run --release --example benchmark`. Prints medians of repeated runs.
+//! Speed of the reference case (SK-MDF300, 3600 rpm, full load) at 1-degree communication
+//! steps: real-time factor (simulated engine time / wall time, median of repeated runs),
+//! the solver's work per cycle, its accuracy against a tight-tolerance run of the first
+//! cycle, and the cost of a bare `fmi2DoStep` through the C boundary.
+//!
+//! Run: `cargo run --release --example benchmark [-- --cycles N --runs N --rtol X
+//! --jacobian-age N --reuse-error X --lu-ratio R]`. A benchmark, not a test: the figures
+//! depend on the machine and its load.
 
+use std::ffi::CString;
 use std::time::Instant;
 
+use ringpack::fmi2::types::*;
+use ringpack::fmi2::*;
 use ringpack::model::{Input, Inputs, Parameters, Simulation};
+use ringpack::model_description::guid;
 use ringpack::reference::PressureTrace;
+use ringpack::variables::{value_reference, variables, Causality};
 
+const OMEGA: f64 = 3600.0 * std::f64::consts::PI / 30.0;
+
+fn one_degree() -> f64 {
+    1f64.to_radians() / OMEGA
+}
+
+/// Per-cycle blow-by (kg) and, for the first cycle, land pressures at every degree.
+struct Run {
+    blowby: Vec<f64>,
+    first_cycle_land2: Vec<f64>,
+    first_cycle_land3: Vec<f64>,
+    simulation: Simulation,
+}
+
+fn run(parameters: Parameters, trace: &PressureTrace, cycles: usize) -> Run {
+    let inputs = Inputs { crank_speed: OMEGA, ..Inputs::default() };
+    let mut simulation = Simulation::new(parameters, inputs, 0.0).expect("valid parameters");
+    let mut blowby = Vec::new();
+    let (mut first_cycle_land2, mut first_cycle_land3) = (Vec::new(), Vec::new());
+    for cycle in 0..cycles {
+        for _ in 0..720 {
+            let theta = simulation.state.theta;
+            let pressure = trace.pressure(theta);
+            simulation.set_input(Input::CylinderPressure, pressure).unwrap();
+            let rate = (trace.pressure(theta + 1f64.to_radians()) - pressure) / one_degree();
+            simulation.set_input_rate(Input::CylinderPressure, rate).unwrap();
+            simulation.do_step(simulation.time(), one_degree()).unwrap_or_else(|e| panic!("cycle {cycle}: {e}"));
+            if cycle == 0 {
+                let evaluation = simulation.evaluate();
+                first_cycle_land2.push(evaluation.pressures[1]);
+                first_cycle_land3.push(evaluation.pressures[3]);
+            }
+        }
+        blowby.push(simulation.state.last_cycle.map_or(0.0, |c| c.blowby));
+    }
+    Run { blowby, first_cycle_land2, first_cycle_land3, simulation }
+}
+
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
+}
+
+fn max_deviation(ours: &[f64], reference: &[f64]) -> f64 {
+    let peak = reference.iter().cloned().fold(0.0, f64::max);
+    ours.iter().zip(reference).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / peak
+}
+
+/// Median wall time (ns) of one 1-degree `fmi2DoStep` at a quiet point of the cycle
+/// (gas exchange, rings at rest: one internal step) and of `fmi2GetReal` of every output.
+fn bare_call_costs() -> (f64, f64, f64) {
+    let name = CString::new("benchmark").unwrap();
+    let id = CString::new(guid()).unwrap();
+    let callbacks = fmi2CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: std::ptr::null_mut(),
+    };
+    let c = fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, id.as_ptr(), std::ptr::null(), &callbacks, 0, 0);
+    assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status::fmi2OK);
+    assert_eq!(fmi2EnterInitializationMode(c), fmi2Status::fmi2OK);
+    let omega_reference = value_reference("omega").unwrap();
+    assert_eq!(fmi2SetReal(c, &omega_reference, 1, &OMEGA), fmi2Status::fmi2OK);
+    assert_eq!(fmi2ExitInitializationMode(c), fmi2Status::fmi2OK);
+    let outputs: Vec<u32> =
+        (0..variables().len() as u32).filter(|&k| variables()[k as usize].causality() == Causality::Output).collect();
+    let mut values = vec![0.0; outputs.len()];
+    let h = one_degree();
+    let p_cyl = value_reference("p_cyl").unwrap();
+    let mut time = 0.0;
+    // Settle for four cycles at a constant 1 bar so the rings rest.
+    for _ in 0..4 * 720 {
+        assert_eq!(fmi2SetReal(c, &p_cyl, 1, &1.013e5), fmi2Status::fmi2OK);
+        assert_eq!(fmi2DoStep(c, time, h, 1), fmi2Status::fmi2OK);
+        time += h;
+    }
+    let (mut step_times, mut get_times, mut set_times) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..2000 {
+        let started = Instant::now();
+        fmi2SetReal(c, &p_cyl, 1, &1.013e5);
+        set_times.push(started.elapsed().as_nanos() as f64);
+        let started = Instant::now();
+        assert_eq!(fmi2DoStep(c, time, h, 1), fmi2Status::fmi2OK);
+        step_times.push(started.elapsed().as_nanos() as f64);
+        time += h;
+        let started = Instant::now();
+        fmi2GetReal(c, outputs.as_ptr(), outputs.len(), values.as_mut_ptr());
+        get_times.push(started.elapsed().as_nanos() as f64);
+    }
+    fmi2FreeInstance(c);
+    (median(step_times), median(get_times), median(set_times))
+}
 
 fn main() {
     let trace = PressureTrace::reference().expect("tests/data/reference_cylinder_pressure.csv");
-    let omega = 3600.0 * std::f64::consts::PI / 30.0;
-    let step = 1f64.to_radians() / omega;
-    let steps_per_cycle = 720;
-    // Optional overrides for exploring the solver's knobs: --rtol X --jacobian-age N.
     let mut parameters = Parameters::default();
-    let mut cycles = 10;
-    let mut runs = 5;
-    let arguments: Vec<String> = std::env::args().collect();
-    for pair in arguments[1..].chunks(2) {
-        match (pair[0].as_str(), pair.get(1)) {
-            ("--rtol", Some(value)) => {
-                parameters.solver.relative_tolerance = value.parse().unwrap();
-                parameters.solver.absolute_tolerance_factor = parameters.solver.relative_tolerance;
+    let (mut cycles, mut runs) = (10, 5);
+    // --timing-only skips the accuracy reference and the bare-call figures (for profiling).
+    let mut timing_only = false;
+    let arguments: Vec<String> = std::env::args().skip(1).filter(|a| {
+        let flag = a == "--timing-only";
+        timing_only |= flag;
+        !flag
+    }).collect();
+    for pair in arguments.chunks(2) {
+        let value = pair.get(1).map(String::as_str).unwrap_or("");
+        let solver = &mut parameters.solver;
+        match pair[0].as_str() {
+            "--cycles" => cycles = value.parse().expect("--cycles N"),
+            "--runs" => runs = value.parse().expect("--runs N"),
+            "--rtol" => {
+                solver.relative_tolerance = value.parse().expect("--rtol X");
+                solver.absolute_tolerance_factor = solver.relative_tolerance;
             }
-            ("--quiet-error", Some(value)) => parameters.solver.jacobian_reuse_error = value.parse().unwrap(),
-            ("--jacobian-age", Some(value)) => parameters.solver.jacobian_max_age = value.parse().unwrap(),
-            ("--cycles", Some(value)) => cycles = value.parse().unwrap(),
-            ("--runs", Some(value)) => runs = value.parse().unwrap(),
-            ("--lu-ratio", Some(value)) => parameters.solver.lu_reuse_ratio = value.parse().unwrap(),
-            _ => panic!("usage: benchmark [--rtol X] [--jacobian-age N] [--lu-ratio R] [--cycles N] [--runs N]"),
+            "--jacobian-age" => solver.jacobian_max_age = value.parse().expect("--jacobian-age N"),
+            "--reuse-error" => solver.jacobian_reuse_error = value.parse().expect("--reuse-error X"),
+            "--lu-ratio" => solver.lu_reuse_ratio = value.parse().expect("--lu-ratio R"),
+            other => panic!("unknown option {other}; see the doc comment of examples/benchmark.rs"),
         }
     }
+
     let mut wall_times = Vec::new();
     let mut last = None;
     for _ in 0..runs {
-        let mut simulation = Simulation::new(parameters, Inputs { crank_speed: omega, ..Inputs::default() }, 0.0).unwrap();
         let started = Instant::now();
-        let mut per_cycle = Vec::new();
-        for cycle in 0..cycles {
-            for k in 0..steps_per_cycle {
-                let theta = simulation.state.theta;
-                simulation.set_input(Input::CylinderPressure, trace.pressure(theta)).unwrap();
-                let next = trace.pressure(theta + 1f64.to_radians());
-                simulation.set_input_rate(Input::CylinderPressure, (next - trace.pressure(theta)) / step).unwrap();
-                let time = simulation.time();
-                if let Err(error) = simulation.do_step(time, step) {
-                    panic!("cycle {cycle} step {k}: {error}");
-                }
-            }
-            per_cycle.push((simulation.state.last_cycle, simulation.statistics()));
-        }
+        let result = run(parameters, &trace, cycles);
         wall_times.push(started.elapsed().as_secs_f64());
-        last = Some((simulation, per_cycle));
+        last = Some(result);
     }
-    wall_times.sort_by(f64::total_cmp);
-    let median = wall_times[wall_times.len() / 2];
-    let simulated = cycles as f64 * 4.0 * std::f64::consts::PI / omega;
-    let (simulation, per_cycle) = last.unwrap();
-    let statistics = simulation.statistics();
-    println!("reference case, {cycles} cycles at 1-degree steps ({} doStep calls)", cycles * steps_per_cycle);
-    println!("wall time median of {} runs: {:.4} s, simulated {:.4} s", wall_times.len(), median, simulated);
-    println!("real-time factor: {:.1}", simulated / median);
+    let result = last.expect("at least one run");
+    let simulated = cycles as f64 * 4.0 * std::f64::consts::PI / OMEGA;
+    let wall = median(wall_times.clone());
+    let statistics = result.simulation.statistics();
+    let per_cycle = |count: u64| count as f64 / cycles as f64;
+    println!("reference case: SK-MDF300, 3600 rpm, full load, {cycles} cycles at 1-degree steps");
     println!(
-        "per cycle: {:.0} accepted steps, {:.0} rejected, {:.0} RHS evaluations, {:.0} Jacobians, {:.0} LU",
-        statistics.accepted_steps as f64 / cycles as f64,
-        statistics.rejected_steps as f64 / cycles as f64,
-        statistics.rhs_evaluations as f64 / cycles as f64,
-        statistics.jacobian_evaluations as f64 / cycles as f64,
-        statistics.lu_factorisations as f64 / cycles as f64
+        "wall time: median {:.2} ms over {runs} runs (min {:.2}, max {:.2}); simulated {:.1} ms",
+        wall * 1e3,
+        wall_times.iter().cloned().fold(f64::INFINITY, f64::min) * 1e3,
+        wall_times.iter().cloned().fold(0.0, f64::max) * 1e3,
+        simulated * 1e3
     );
-    let settled: Vec<f64> = per_cycle.iter().skip(3).filter_map(|(totals, _)| totals.map(|t| t.blowby * 1e6)).collect();
-    if !settled.is_empty() {
+    println!("real-time factor: {:.1}", simulated / wall);
+    println!(
+        "solver per cycle: {:.0} accepted steps, {:.0} rejected, {:.0} RHS evaluations, {:.0} Jacobians, {:.0} LU factorisations",
+        per_cycle(statistics.accepted_steps),
+        per_cycle(statistics.rejected_steps),
+        per_cycle(statistics.rhs_evaluations),
+        per_cycle(statistics.jacobian_evaluations),
+        per_cycle(statistics.lu_factorisations)
+    );
+    if cycles > 3 {
+        let settled = &result.blowby[3..];
         let mean = settled.iter().sum::<f64>() / settled.len() as f64;
         let spread = (settled.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / settled.len() as f64).sqrt();
-        println!("blow-by from cycle 4 on: mean {mean:.4} mg/cycle, cycle-to-cycle std {spread:.4} mg");
+        println!(
+            "blow-by from cycle 4 on: mean {:.4} mg/cycle, cycle-to-cycle standard deviation {:.4} mg",
+            mean * 1e6,
+            spread * 1e6
+        );
     }
-    for (cycle, (totals, _)) in per_cycle.iter().enumerate() {
-        if let Some(totals) = totals {
-            println!(
-                "cycle {:2}: blow-by {:.3} mg, blow-back {:.3} mg, crevice return {:.3} mg, trapped {:.3} g",
-                cycle + 1,
-                totals.blowby * 1e6,
-                totals.blowback * 1e6,
-                totals.crevice_return * 1e6,
-                simulation.state.trapped_mass * 1e3
-            );
-        }
+
+    if timing_only {
+        return;
     }
+    // Accuracy of the first cycle against a tight-tolerance run (fresh Jacobian each step).
+    let mut tight = Parameters::default();
+    tight.solver.relative_tolerance = 1e-8;
+    tight.solver.absolute_tolerance_factor = 1e-8;
+    tight.solver.jacobian_max_age = 1;
+    let reference = run(tight, &trace, 1);
+    println!(
+        "first-cycle accuracy against rtol 1e-8: land 2 {:.2e}, land 3 {:.2e} of the peak; blow-by {:+.2e} relative",
+        max_deviation(&result.first_cycle_land2, &reference.first_cycle_land2),
+        max_deviation(&result.first_cycle_land3, &reference.first_cycle_land3),
+        result.blowby[0] / reference.blowby[0] - 1.0
+    );
+
+    let (step, get, set) = bare_call_costs();
+    println!("bare fmi2DoStep (1 degree, rings at rest): median {:.2} us", step * 1e-3);
+    println!("fmi2GetReal of all {} outputs: median {:.2} us; fmi2SetReal of p_cyl: {:.0} ns",
+        variables().iter().filter(|v| v.causality() == Causality::Output).count(), get * 1e-3, set);
 }

@@ -447,42 +447,37 @@ impl PackSystem<'_> {
                 let d_upper = upper_partials[v] * factor;
                 let d_lower = lower_partials[v] * factor;
                 let d_gap = gap_partials[v] * factor;
-                let mut rates = CoreState::zeros();
+                // Write straight into the column (or the time derivative): at most four
+                // core rows and three quadrature rows are touched.
+                let (core_target, quadrature_target): (&mut [f64], &mut [f64]) = match column {
+                    Some((column, _)) => (
+                        &mut jacobian.as_mut_slice()[column * CORE_STATES..(column + 1) * CORE_STATES],
+                        &mut quadrature.as_mut_slice()[column * QUADRATURES..(column + 1) * QUADRATURES],
+                    ),
+                    None => (result.core_by_time.as_mut_slice(), result.quadrature_by_time.as_mut_slice()),
+                };
                 if let Some(row) = REGION_ABOVE[i] {
-                    rates[row] -= d_upper + d_gap;
+                    core_target[row] -= d_upper + d_gap;
                 }
-                rates[GROOVE[i]] += d_upper - d_lower;
+                core_target[GROOVE[i]] += d_upper - d_lower;
                 if let Some(row) = REGION_BELOW[i] {
-                    rates[row] += d_lower + d_gap;
+                    core_target[row] += d_lower + d_gap;
                 }
-                rates[rate_row] += force_partials[v] * factor / ring.mass;
-                let mut quadrature_rates = QuadratureState::zeros();
+                core_target[rate_row] += force_partials[v] * factor / ring.mass;
                 if i == 0 {
-                    quadrature_rates[CYLINDER_OUTFLOW] += d_upper + d_gap;
+                    quadrature_target[CYLINDER_OUTFLOW] += d_upper + d_gap;
                     if gap[0] < 0.0 {
-                        quadrature_rates[BLOWBACK_MASS] -= d_gap;
+                        quadrature_target[BLOWBACK_MASS] -= d_gap;
                     }
                     if lower[0] < 0.0 {
-                        quadrature_rates[BLOWBACK_MASS] -= d_lower;
+                        quadrature_target[BLOWBACK_MASS] -= d_lower;
                     }
                     if upper[0] < 0.0 {
-                        quadrature_rates[CREVICE_RETURN_MASS] -= d_upper;
+                        quadrature_target[CREVICE_RETURN_MASS] -= d_upper;
                     }
                 }
                 if i + 1 == RING_COUNT {
-                    quadrature_rates[BLOWBY_MASS] += d_lower + d_gap;
-                }
-                match column {
-                    Some((column, _)) => {
-                        let mut target = jacobian.column_mut(column);
-                        target += rates;
-                        let mut target = quadrature.column_mut(column);
-                        target += quadrature_rates;
-                    }
-                    None => {
-                        result.core_by_time += rates;
-                        result.quadrature_by_time += quadrature_rates;
-                    }
+                    quadrature_target[BLOWBY_MASS] += d_lower + d_gap;
                 }
             }
         }
@@ -491,6 +486,9 @@ impl PackSystem<'_> {
 }
 
 impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
+    const KINEMATIC_PAIRS: &'static [(usize, usize)] =
+        &[(RING_LIFT[0], RING_LIFT_RATE[0]), (RING_LIFT[1], RING_LIFT_RATE[1]), (RING_LIFT[2], RING_LIFT_RATE[2])];
+
     fn linearise(&self, time: f64, core: &CoreState) -> Option<Linearisation<CORE_STATES, QUADRATURES>> {
         Some(self.linearisation(time, core))
     }

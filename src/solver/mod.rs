@@ -33,6 +33,11 @@ pub trait OdeSystem<const NC: usize, const NQ: usize> {
         None
     }
 
+    /// Pairs `(position, velocity)` of core states with `d position / dt = velocity`
+    /// exactly. The solver eliminates each position from the linear systems (a Schur
+    /// complement that costs nothing): for the ring pack the 11 x 11 systems become 8 x 8.
+    const KINEMATIC_PAIRS: &'static [(usize, usize)] = &[];
+
     /// Typical magnitude of each core state (used for absolute tolerances and for the
     /// finite-difference increments of the Jacobian). Must be positive.
     fn core_scale(&self) -> SVector<f64, NC>;
@@ -424,7 +429,12 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         state.statistics.rhs_evaluations += NC as u64;
     }
 
-    fn factorise(&mut self, state: &mut SolverState<NC, NQ>, step: f64) -> Result<(), SolverError> {
+    fn factorise(
+        &mut self,
+        state: &mut SolverState<NC, NQ>,
+        step: f64,
+        pairs: &[(usize, usize)],
+    ) -> Result<(), SolverError> {
         let reusable = match &self.lu {
             Some((_, built_for)) => {
                 let ratio = step / built_for;
@@ -434,8 +444,20 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         };
         if !reusable {
             let diagonal = 1.0 / (step * self.tableau.gamma);
-            let matrix = SMatrix::<f64, NC, NC>::from_diagonal_element(diagonal) - state.jacobian_core;
-            let lu = DenseLu::factorise(matrix).ok_or(SolverError::SingularMatrix { time: state.time })?;
+            let mut matrix = SMatrix::<f64, NC, NC>::from_diagonal_element(diagonal) - state.jacobian_core;
+            // Row `position` of the matrix is `d e_position - e_velocity`: substitute
+            // u_position = (r_position + u_velocity) / d into the other rows and factorise
+            // only the rest (see `solve_reduced`).
+            for &(position, velocity) in pairs {
+                for row in 0..NC {
+                    let entry = matrix[(row, position)];
+                    if row != position && entry != 0.0 {
+                        matrix[(row, velocity)] += entry / diagonal;
+                    }
+                }
+            }
+            let lu = DenseLu::factorise(matrix, pairs.iter().map(|pair| pair.0))
+                .ok_or(SolverError::SingularMatrix { time: state.time })?;
             self.lu = Some((lu, step));
             state.statistics.lu_factorisations += 1;
         }
@@ -453,7 +475,8 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         core_scale: &SVector<f64, NC>,
         quadrature_scale: &SVector<f64, NQ>,
     ) -> Result<StepOutcome, SolverError> {
-        self.factorise(state, step)?;
+        let pairs = S::KINEMATIC_PAIRS;
+        self.factorise(state, step, pairs)?;
         let tableau = self.tableau;
         let (lu, built_for) = self.lu.as_ref().expect("factorised above");
         // The quadrature block of the iteration matrix is diagonal, 1/(h gamma), taken
@@ -490,7 +513,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
             let time_coefficient = tableau.gamma_sum[i] * step;
             axpy(&mut rhs_core, time_coefficient, &state.time_derivative_core.data.0[0]);
             axpy(&mut rhs_quad, time_coefficient, &state.time_derivative_quadrature.data.0[0]);
-            let u_core = lu.solve(&SVector::from(rhs_core)).data.0[0];
+            let u_core = solve_reduced(lu, *built_for * tableau.gamma, &state.jacobian_core, pairs, rhs_core);
             for (column, &value) in u_core.iter().enumerate() {
                 axpy(&mut rhs_quad, value, &jacobian_quadrature[column]);
             }
@@ -550,6 +573,34 @@ fn step_factor(error_norm: f64) -> f64 {
     (0.9 * error_norm.powf(-1.0 / 3.0)).clamp(0.2, 4.0)
 }
 
+/// Solve `(d I - J) u = r` with the LU of the matrix whose kinematic pairs were
+/// eliminated (`inverse_diagonal` = 1/d): fold each position's right-hand side into the
+/// other rows, solve the reduced system, recover the positions.
+fn solve_reduced<const N: usize>(
+    lu: &DenseLu<N>,
+    inverse_diagonal: f64,
+    jacobian: &SMatrix<f64, N, N>,
+    pairs: &[(usize, usize)],
+    mut rhs: [f64; N],
+) -> [f64; N] {
+    for &(position, _) in pairs {
+        let folded = rhs[position] * inverse_diagonal;
+        if folded != 0.0 {
+            let column = &jacobian.data.0[position];
+            for row in 0..N {
+                if row != position {
+                    rhs[row] += column[row] * folded;
+                }
+            }
+        }
+    }
+    let mut solution = lu.solve(&rhs);
+    for &(position, velocity) in pairs {
+        solution[position] = inverse_diagonal * (rhs[position] + solution[velocity]);
+    }
+    solution
+}
+
 /// `y += a x` on plain arrays; skipped for `a = 0` (zero entries of the tableau).
 #[inline(always)]
 fn axpy<const N: usize>(y: &mut [f64; N], a: f64, x: &[f64; N]) {
@@ -564,25 +615,44 @@ fn all_finite<const N: usize>(vector: &SVector<f64, N>) -> bool {
     vector.iter().all(|value| value.is_finite())
 }
 
-/// LU factorisation with partial pivoting of a small dense matrix. nalgebra's own `LU`
-/// needs `DimMin` bounds that const-generic code cannot state; this is the same Doolittle
-/// algorithm on plain column-major arrays, where the constant sizes let the compiler drop
-/// the bounds checks, with no allocation.
+/// LU factorisation with partial pivoting of a small dense matrix, restricted to the
+/// indices that are not excluded (the eliminated positions): they are compacted into the
+/// leading block, so an 11 x 11 system with three kinematic pairs costs an 8 x 8 one.
+/// nalgebra's own `LU` needs `DimMin` bounds that const-generic code cannot state; this is
+/// the same Doolittle algorithm on plain column-major arrays, with no allocation.
 #[derive(Clone, Copy, Debug)]
 struct DenseLu<const N: usize> {
-    /// `columns[c][r]`: L below the diagonal (unit diagonal implied), U on and above.
+    /// `columns[c][r]` of the compacted block: L below the diagonal (unit diagonal
+    /// implied), U on and above.
     columns: [[f64; N]; N],
     pivots: [usize; N],
+    /// Original index of each compacted index, and the block size.
+    active: [usize; N],
+    size: usize,
 }
 
 impl<const N: usize> DenseLu<N> {
-    fn factorise(matrix: SMatrix<f64, N, N>) -> Option<Self> {
-        let mut columns = matrix.data.0;
+    fn factorise(matrix: SMatrix<f64, N, N>, excluded: impl Iterator<Item = usize> + Clone) -> Option<Self> {
+        let mut active = [0usize; N];
+        let mut size = 0;
+        for index in 0..N {
+            if !excluded.clone().any(|e| e == index) {
+                active[size] = index;
+                size += 1;
+            }
+        }
+        let full = &matrix.data.0;
+        let mut columns = [[0.0; N]; N];
+        for c in 0..size {
+            for r in 0..size {
+                columns[c][r] = full[active[c]][active[r]];
+            }
+        }
         let mut pivots = [0usize; N];
-        for k in 0..N {
+        for k in 0..size {
             let mut pivot_row = k;
             let mut pivot_value = columns[k][k].abs();
-            for row in (k + 1)..N {
+            for row in (k + 1)..size {
                 let value = columns[k][row].abs();
                 if value > pivot_value {
                     pivot_value = value;
@@ -594,43 +664,48 @@ impl<const N: usize> DenseLu<N> {
             }
             pivots[k] = pivot_row;
             if pivot_row != k {
-                for column in columns.iter_mut() {
+                for column in columns.iter_mut().take(size) {
                     column.swap(k, pivot_row);
                 }
             }
             let inverse_pivot = 1.0 / columns[k][k];
             let mut multipliers = columns[k];
-            for row in (k + 1)..N {
+            for row in (k + 1)..size {
                 multipliers[row] *= inverse_pivot;
             }
             columns[k] = multipliers;
-            for column in columns.iter_mut().skip(k + 1) {
+            for column in columns.iter_mut().take(size).skip(k + 1) {
                 let pivot_entry = column[k];
                 if pivot_entry != 0.0 {
-                    for row in (k + 1)..N {
+                    for row in (k + 1)..size {
                         column[row] -= multipliers[row] * pivot_entry;
                     }
                 }
             }
         }
-        Some(Self { columns, pivots })
+        Some(Self { columns, pivots, active, size })
     }
 
-    fn solve(&self, rhs: &SVector<f64, N>) -> SVector<f64, N> {
-        let mut b = rhs.data.0[0];
-        for k in 0..N {
+    /// Solve for the active indices; excluded ones come back as 0.
+    fn solve(&self, rhs: &[f64; N]) -> [f64; N] {
+        let size = self.size;
+        let mut b = [0.0; N];
+        for k in 0..size {
+            b[k] = rhs[self.active[k]];
+        }
+        for k in 0..size {
             b.swap(k, self.pivots[k]);
         }
-        for k in 0..N {
+        for k in 0..size {
             let value = b[k];
             if value != 0.0 {
                 let column = &self.columns[k];
-                for row in (k + 1)..N {
+                for row in (k + 1)..size {
                     b[row] -= column[row] * value;
                 }
             }
         }
-        for k in (0..N).rev() {
+        for k in (0..size).rev() {
             let column = &self.columns[k];
             let value = b[k] / column[k];
             b[k] = value;
@@ -640,6 +715,10 @@ impl<const N: usize> DenseLu<N> {
                 }
             }
         }
-        SVector::from(b)
+        let mut solution = [0.0; N];
+        for k in 0..size {
+            solution[self.active[k]] = b[k];
+        }
+        solution
     }
 }

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{0f55ef42-7639-99ad-0668-685bd283b048}" description="Piston ring pack of a diesel engine: axial dynamics of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{f321c33e-0647-7cc6-1852-842209249deb}" description="Piston ring pack of a diesel engine: axial dynamics of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RingPack" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -264,7 +264,7 @@
       <Real unit="kg/cycle" displayUnit="mg/cycle"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="blowby.Vdot" valueReference="43" description="Volumetric blow-by at crankcase conditions, averaged over the last completed cycle" causality="output" variability="continuous">
+    <ScalarVariable name="blowby.Vdot" valueReference="43" description="Volumetric blow-by at crankcase conditions (the current p_crankcase), averaged over the last completed cycle" causality="output" variability="continuous">
       <Real unit="m3/s" displayUnit="L/min"/>
     </ScalarVariable>
     <!-- index 45 -->
@@ -605,7 +605,7 @@
       <Unknown index="41" dependencies="3" dependenciesKind="dependent"/>
       <Unknown index="42" dependencies="" dependenciesKind=""/>
       <Unknown index="43" dependencies="" dependenciesKind=""/>
-      <Unknown index="44" dependencies="" dependenciesKind=""/>
+      <Unknown index="44" dependencies="3" dependenciesKind="dependent"/>
       <Unknown index="45" dependencies="" dependenciesKind=""/>
       <Unknown index="46" dependencies="1" dependenciesKind="dependent"/>
       <Unknown index="47" dependencies="" dependenciesKind=""/>

@@ -345,7 +345,7 @@ fn build_table() -> Vec<Variable> {
     t.output("blowby.per_cycle", KilogramPerCycle, Some("mg/cycle"), "Blow-by over the last completed 720-degree cycle (0 until one is complete)", &[], |c| {
         c.simulation.state.last_cycle.map_or(0.0, |cycle| cycle.blowby)
     });
-    t.output("blowby.Vdot", CubicMetrePerSecond, Some("L/min"), "Volumetric blow-by at crankcase conditions, averaged over the last completed cycle", &[], |c| {
+    t.output("blowby.Vdot", CubicMetrePerSecond, Some("L/min"), "Volumetric blow-by at crankcase conditions (the current p_crankcase), averaged over the last completed cycle", &[CrankcasePressure], |c| {
         let simulation = c.simulation;
         let density = simulation.state.inputs.crankcase_pressure
             / (simulation.parameters.gas.gas_constant * simulation.parameters.engine.crankcase_gas_temperature);

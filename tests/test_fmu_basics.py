@@ -11,7 +11,6 @@ import pytest
 from lxml import etree
 
 import fmpy
-from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2LastSuccessfulTime, fmi2Terminated, fmi2DoStepStatus
 from fmpy.validation import validate_fmu
 
@@ -519,3 +518,113 @@ def test_error_is_logged_with_the_instance_name_and_logging_off(fmu):
         assert message
     finally:
         h.dispose(slave)
+
+
+# --------------------------------------------------------------------------------------
+# Direct feedthrough: ModelStructure/Outputs against behaviour.
+
+def declared_dependencies(fmu_path):
+    """{output name: set of input names} from ModelStructure/Outputs of the packaged XML."""
+    root = etree.fromstring(fmu_model_description_bytes(fmu_path))
+    by_index = [element.get("name") for element in root.find("ModelVariables").findall("ScalarVariable")]
+    declared = {}
+    for unknown in root.find("ModelStructure/Outputs").findall("Unknown"):
+        name = by_index[int(unknown.get("index")) - 1]
+        text = unknown.get("dependencies")
+        assert text is not None, f"{name}: dependencies attribute missing (would mean 'all knowns')"
+        declared[name] = {by_index[int(i) - 1] for i in text.split()}
+    return declared
+
+
+def test_model_structure_lists_every_output(fmu_path):
+    declared = declared_dependencies(fmu_path)
+    assert list(declared) == h.OUTPUTS
+    for name, inputs in declared.items():
+        assert inputs <= set(h.INPUTS), (name, inputs)
+
+
+@pytest.mark.parametrize("input_name, factor", [("p_cyl", 1.5), ("omega", 1.1), ("p_crankcase", 1.2),
+                                                ("T_liner", 1.1)])
+def test_outputs_depend_directly_only_on_declared_inputs(fmu, fmu_path, input_name, factor):
+    """Changing an input without stepping changes only the outputs whose ModelStructure
+    dependencies list that input (FMI 2.0, 2.2.8), in a state after the first cycle so that
+    every per-cycle output is defined."""
+    declared = declared_dependencies(fmu_path)
+    dependents = {name for name, inputs in declared.items() if input_name in inputs}
+    schedule = h.Schedule.fixed(1.5)
+    slave = h.initialized_slave(fmu)
+    try:
+        h.advance(slave, schedule, 0, 1000)
+        before = np.array(slave.getReal(h.OUTPUT_VRS))
+        value = slave.getReal([VR[input_name]])[0]
+        slave.setReal([VR[input_name]], [value * factor])
+        after = np.array(slave.getReal(h.OUTPUT_VRS))
+    finally:
+        h.dispose(slave)
+    changed = {h.OUTPUTS[i] for i in np.nonzero(before != after)[0]}
+    undeclared = changed - dependents
+    assert undeclared == set(), (
+        f"outputs {sorted(undeclared)} change at once when {input_name} is set, but ModelStructure "
+        f"does not list {input_name} among their dependencies")
+    if dependents:
+        assert changed, f"no declared dependent of {input_name} ({sorted(dependents)}) reacts to it"
+
+
+def test_nonzero_start_time(fmu):
+    name = h.unique_name("start")
+    slave = h.new_slave(fmu, name)
+    try:
+        h.initialize(slave, start_time=1.0)
+        expect_refusal(name, slave.doStep, 0.0, h.STEP_1DEG, contains=["currentCommunicationPoint"])
+        slave.doStep(1.0, h.STEP_1DEG)
+        assert slave.getRealStatus(fmi2LastSuccessfulTime) == 1.0 + h.STEP_1DEG
+        assert slave.getReal([VR["theta"]])[0] == pytest.approx(math.radians(1.0), abs=1e-12)
+    finally:
+        h.dispose(slave)
+
+
+# --------------------------------------------------------------------------------------
+# Input derivatives: the order of setting value and derivative does not matter.
+
+def _first_steps(fmu, where, order, steps=5):
+    """Run `steps` reference steps; for the first one, value and derivative of p_cyl are set
+    in initialization mode (`where` = "init") or after it ("step"), in the given order."""
+    schedule = h.Schedule.fixed(steps / 720.0)
+
+    def set_inputs(k, sequence):
+        for item in sequence:
+            if item == "value":
+                slave.setReal([VR["p_cyl"]], [schedule.p[k]])
+            else:
+                slave.setRealInputDerivatives([VR["p_cyl"]], [1], [schedule.rate[k]])
+
+    slave = h.new_slave(fmu)
+    try:
+        slave.setupExperiment(startTime=0.0)
+        slave.enterInitializationMode()
+        if where == "init":
+            set_inputs(0, order)
+        slave.exitInitializationMode()
+        if where == "step":
+            set_inputs(0, order)
+        rows = []
+        for k in range(steps):
+            if k > 0:
+                set_inputs(k, order)
+            slave.doStep(schedule.t[k], schedule.h[k])
+            rows.append(slave.getReal(h.OUTPUT_VRS + [VR["p_cyl"]]))
+        return np.array(rows), schedule
+    finally:
+        h.dispose(slave)
+
+
+@pytest.mark.parametrize("where", ["init", "step"])
+def test_derivative_set_before_the_value_is_kept(fmu, where):
+    reference, schedule = _first_steps(fmu, "step", ["value", "derivative"])
+    # After each step p_cyl stands at the end of its ramp, i.e. at the next node.
+    np.testing.assert_allclose(reference[:, -1], schedule.p[1:6], rtol=1e-12)
+    for order in (["value", "derivative"], ["derivative", "value"]):
+        rows, _ = _first_steps(fmu, where, order)
+        assert h.rows_equal(rows, reference), (
+            f"{where} mode, order {order}: p_cyl after the first step = {rows[0, -1]!r}, expected "
+            f"{reference[0, -1]!r} (the ramp's end); " + h.first_difference(rows, reference, h.OUTPUTS + ["p_cyl"]))

@@ -73,8 +73,8 @@ def test_land_pressure_peaks(reference_run):
     ratio = land2[2:] / p_cyl_peak
     assert np.all((0.05 <= ratio) & (ratio <= 0.40)), ratio
     assert np.all(land3 < land2), (land3, land2)
-    # The second land is filled through ring 1: its peak pressure is well above crankcase
-    # and its pressure stays between crankcase level and the cylinder peak.
+    # The third land is filled through rings 1 and 2: its peak is still well above the
+    # crankcase pressure.
     assert np.all(land3[2:] > 1.5 * VARIABLES["p_crankcase"].start)
 
 
@@ -106,15 +106,27 @@ def test_ring_lifts_and_axial_positions(reference_run):
         assert np.all(reference_run[f"ring{ring}.twist"] == 0.0)
 
 
+def test_axial_lift_is_clamped_to_the_groove_clearance_parameter(fmu):
+    clearances = {"ring1.groove_clearance": 1.0e-4, "ring2.groove_clearance": 3.0e-5,
+                  "ring3.groove_clearance": 6.0e-5}
+    run = h.simulate(fmu, h.Schedule.fixed(1.5), parameters=clearances)
+    for ring in (1, 2, 3):
+        clearance = clearances[f"ring{ring}.groove_clearance"]
+        z, lift = run[f"ring{ring}.z"], run[f"ring{ring}.lift"]
+        assert np.all((0.0 <= z) & (z <= clearance)), ring
+        np.testing.assert_allclose(z, lift * clearance, rtol=1e-12, atol=1e-18)
+        assert z.max() > 0.5 * clearance, ring
+
+
 def test_crevice_and_blowback_per_cycle(reference_run):
     crevice = reference_run.per_cycle("crevice.per_cycle")
     blowback = reference_run.per_cycle("blowback.per_cycle")
     report(crevice_mg=np.round(crevice / MG, 3).tolist(), blowback_mg=np.round(blowback / MG, 3).tolist())
     assert np.all((10 * MG <= crevice[SETTLED]) & (crevice[SETTLED] <= 20 * MG)), crevice / MG
-    # Blow-back is by definition a non-negative amount, and smaller than what goes through
-    # ring 1 into the pack.
+    # Blow-back (the upward part of ring 1's flows) is non-negative by definition, and
+    # present: gas does return from the second land every cycle.
     assert np.all(blowback >= 0.0)
-    assert np.all(blowback[SETTLED] < crevice[SETTLED])
+    assert np.all(blowback[SETTLED] > 0.0)
 
 
 def test_volumetric_blowby(reference_run):
@@ -344,3 +356,41 @@ def test_input_derivatives_interpolate_inside_the_step(fmu):
     np.testing.assert_allclose(one_step, ten_steps, rtol=2e-3)
     assert abs(held[0] - one_step[0]) > 10 * abs(ten_steps[0] - one_step[0])
     assert held[3] < one_step[3], "a held (lower) pressure pushes less gas into the pack"
+
+
+# --------------------------------------------------------------------------------------
+# The crank angle is integrated from omega.
+
+def test_theta_integrates_omega(fmu):
+    slave = h.initialized_slave(fmu)
+    vr_theta, vr_omega = h.VR["theta"], h.VR["omega"]
+    try:
+        t = 0.0
+        # Held omega: theta grows by omega h.
+        slave.setReal([vr_omega], [300.0])
+        slave.doStep(t, 1.0e-3)
+        t += 1.0e-3
+        theta1 = slave.getReal([vr_theta])[0]
+        assert theta1 == pytest.approx(0.3, abs=1e-12)
+        # Ramped omega: theta grows by omega h + rate h^2 / 2, and omega ends the step at
+        # the end of its ramp.
+        slave.setRealInputDerivatives([vr_omega], [1], [1.0e4])
+        slave.doStep(t, 1.0e-3)
+        t += 1.0e-3
+        theta2, omega2 = slave.getReal([vr_theta, vr_omega])
+        assert theta2 - theta1 == pytest.approx(0.3 + 0.5 * 1.0e4 * 1.0e-6, abs=1e-12)
+        assert omega2 == pytest.approx(310.0, rel=1e-14)
+        # The derivative applies to one step only.
+        slave.doStep(t, 1.0e-3)
+        t += 1.0e-3
+        theta3 = slave.getReal([vr_theta])[0]
+        assert theta3 - theta2 == pytest.approx(0.31, abs=1e-12)
+        # A standing crank: theta stays, the piston stands still.
+        slave.setReal([vr_omega], [0.0])
+        slave.doStep(t, 1.0e-3)
+        t += 1.0e-3
+        theta4, velocity = slave.getReal([vr_theta, h.VR["piston.v"]])
+        assert theta4 == theta3
+        assert velocity == 0.0
+    finally:
+        h.dispose(slave)

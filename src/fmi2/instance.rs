@@ -104,7 +104,14 @@ pub struct Instance {
     /// there; advanced by `fmi2DoStep`.
     simulation: Option<Simulation>,
     needs_rebuild: bool,
+    /// Input derivatives set before the simulation is final (before the first step): kept
+    /// here so that a rebuild after a later fmi2SetReal does not lose them.
+    pending_input_rates: Vec<(Input, f64)>,
     last_successful_time: f64,
+    /// The last fmi2DoStep was discarded (the solver could not complete it; the state
+    /// stayed at its start). Reported as fmi2Terminated = true: the same step would fail
+    /// again, and masters such as fmpy otherwise retry it forever.
+    pub step_discarded: bool,
 }
 
 /// A refusal: the status to return and the message to log.
@@ -131,7 +138,9 @@ impl Instance {
             inputs: Inputs::default(),
             simulation: None,
             needs_rebuild: true,
+            pending_input_rates: Vec::new(),
             last_successful_time: 0.0,
+            step_discarded: false,
         }
     }
 
@@ -209,8 +218,11 @@ impl Instance {
     fn ensure_simulation(&mut self) -> Result<(), Refusal> {
         if self.needs_rebuild || self.simulation.is_none() {
             check_parameters(&self.parameters).map_err(|error| refuse(error.to_string()))?;
-            let simulation = Simulation::new(self.parameters, self.inputs, self.start_time)
+            let mut simulation = Simulation::new(self.parameters, self.inputs, self.start_time)
                 .map_err(|error| refuse(error.to_string()))?;
+            for &(input, rate) in &self.pending_input_rates {
+                simulation.set_input_rate(input, rate).map_err(|error| refuse(error.to_string()))?;
+            }
             self.simulation = Some(simulation);
             self.needs_rebuild = false;
         }
@@ -344,6 +356,13 @@ impl Instance {
             }
             parsed.push((input, value));
         }
+        if self.mode != Mode::StepComplete {
+            // Before the first step the simulation may still be rebuilt: remember the rates.
+            for &(input, rate) in &parsed {
+                self.pending_input_rates.retain(|(known, _)| *known != input);
+                self.pending_input_rates.push((input, rate));
+            }
+        }
         self.ensure_simulation()?;
         let simulation = self.simulation.as_mut().expect("built above");
         for (input, rate) in parsed {
@@ -355,8 +374,10 @@ impl Instance {
     pub fn do_step(&mut self, current_time: f64, step: f64) -> Outcome {
         let simulation = self.simulation.as_mut().expect("a simulation exists after initialization");
         let cycles_before = simulation.state.last_cycle;
+        self.pending_input_rates.clear();
         match simulation.do_step(current_time, step) {
             Ok(()) => {
+                self.step_discarded = false;
                 self.last_successful_time = simulation.time();
                 if simulation.state.last_cycle != cycles_before {
                     if let Some(cycle) = simulation.state.last_cycle {
@@ -373,11 +394,18 @@ impl Instance {
                 Ok(fmi2Status::fmi2OK)
             }
             Err(error @ StepError::Solver(_)) => {
-                // The state stays at the start of the step: the master may retry.
+                // The state stays at the start of the step: the master may restore a
+                // state, or retry with a smaller step.
+                self.step_discarded = true;
                 Err(Refusal { status: fmi2Status::fmi2Discard, message: format!("fmi2DoStep: {error}") })
             }
             Err(error) => Err(refuse(format!("fmi2DoStep: {error}"))),
         }
+    }
+
+    #[cfg(test)]
+    pub fn parameters_mut(&mut self) -> &mut Parameters {
+        &mut self.parameters
     }
 
     pub fn last_successful_time(&self) -> f64 {

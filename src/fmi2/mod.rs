@@ -543,9 +543,10 @@ pub extern "C" fn fmi2GetBooleanStatus(component: fmi2Component, kind: fmi2Statu
         if kind != FMI2_TERMINATED {
             return Err(instance::refuse(format!("fmi2GetBooleanStatus: kind {kind} has no Boolean value (use fmi2Terminated)")));
         }
-        // The slave never asks the master to stop.
+        // True once terminated, or after a discarded step (see Instance::step_discarded).
+        let terminated = instance.mode == Mode::Terminated || instance.step_discarded;
         // SAFETY: non-null pointer to the master's fmi2Boolean.
-        unsafe { *value = if instance.mode == Mode::Terminated { FMI2_TRUE } else { FMI2_FALSE } };
+        unsafe { *value = if terminated { FMI2_TRUE } else { FMI2_FALSE } };
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -581,6 +582,31 @@ mod tests {
         assert_eq!(unsafe { &*(c as *const Instance) }.mode, Mode::Fatal);
         assert_eq!(fmi2EnterInitializationMode(c), fmi2Status::fmi2Error, "nothing works after a fatal error");
         assert_eq!(fmi2Reset(c), fmi2Status::fmi2Error);
+        fmi2FreeInstance(c);
+    }
+
+    #[test]
+    fn a_step_the_solver_cannot_finish_is_discarded_and_reported_as_terminated() {
+        let c = component();
+        // SAFETY: `c` came from Box::into_raw in `component`.
+        let instance = unsafe { &mut *(c as *mut Instance) };
+        instance.parameters_mut().solver.max_steps_per_call = 3;
+        instance.parameters_mut().solver.max_step = 1e-6;
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2Status::fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(c), fmi2Status::fmi2OK);
+        let mut terminated = FMI2_TRUE;
+        assert_eq!(fmi2GetBooleanStatus(c, FMI2_TERMINATED, &mut terminated), fmi2Status::fmi2OK);
+        assert_eq!(terminated, FMI2_FALSE);
+        assert_eq!(fmi2DoStep(c, 0.0, 1e-4, 1), fmi2Status::fmi2Discard, "100 internal steps needed, 3 allowed");
+        assert_eq!(fmi2GetBooleanStatus(c, FMI2_TERMINATED, &mut terminated), fmi2Status::fmi2OK);
+        assert_eq!(terminated, FMI2_TRUE, "so that fmpy stops instead of retrying");
+        let mut last = f64::NAN;
+        assert_eq!(fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, &mut last), fmi2Status::fmi2OK);
+        assert_eq!(last, 0.0);
+        // The state stayed at the start of the step: a smaller step goes on.
+        assert_eq!(fmi2DoStep(c, 0.0, 2e-6, 1), fmi2Status::fmi2OK);
+        assert_eq!(fmi2GetBooleanStatus(c, FMI2_TERMINATED, &mut terminated), fmi2Status::fmi2OK);
+        assert_eq!(terminated, FMI2_FALSE);
         fmi2FreeInstance(c);
     }
 

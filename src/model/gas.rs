@@ -19,9 +19,10 @@ pub struct OrificeLaw {
     exponent_high: f64,
     inverse_gamma: f64,
     /// `psi` tabulated in `s = sqrt(1 - r)`, where it is smooth (in `r` its slope is
-    /// unbounded at 1): values and `d psi / d s` at uniform knots for cubic Hermite
-    /// interpolation. Replaces a `powf` per orifice in the right-hand side.
-    table: [[f64; 2]; TABLE_KNOTS],
+    /// unbounded at 1): the cubic Hermite interpolant of value and `d psi / d s` at uniform
+    /// knots, stored per interval as polynomial coefficients in the local coordinate.
+    /// Replaces a `powf` per orifice in the right-hand side.
+    table: [[f64; 4]; TABLE_KNOTS - 1],
     table_start: f64,
     table_inverse_spacing: f64,
     /// Below this relative pressure difference the flow is blended to a linear law.
@@ -55,7 +56,7 @@ impl OrificeLaw {
             linear_band: Self::LINEAR_BAND,
             linear_band_factor: 0.0,
             laminar_to_orifice_bound: 0.0,
-            table: [[0.0; 2]; TABLE_KNOTS],
+            table: [[0.0; 4]; TABLE_KNOTS - 1],
             table_start: 0.0,
             table_inverse_spacing: 0.0,
         };
@@ -63,11 +64,16 @@ impl OrificeLaw {
         let start = Self::LINEAR_BAND.sqrt();
         let end = (1.0 - critical_ratio).sqrt();
         let spacing = (end - start) / (TABLE_KNOTS - 1) as f64;
-        for k in 0..TABLE_KNOTS {
+        let knots: [(f64, f64); TABLE_KNOTS] = std::array::from_fn(|k| {
             let s = start + k as f64 * spacing;
-            let ratio = 1.0 - s * s;
-            let (psi, slope_in_ratio) = law.subsonic_factor_and_slope_exact(ratio);
-            law.table[k] = [psi, slope_in_ratio * (-2.0 * s)];
+            let (psi, slope_in_ratio) = law.subsonic_factor_and_slope_exact(1.0 - s * s);
+            (psi, slope_in_ratio * (-2.0 * s) * spacing)
+        });
+        for k in 0..TABLE_KNOTS - 1 {
+            // Hermite data (y0, m0), (y1, m1) on t in [0, 1] as y0 + m0 t + c2 t^2 + c3 t^3.
+            let (y0, m0) = knots[k];
+            let (y1, m1) = knots[k + 1];
+            law.table[k] = [y0, m0, 3.0 * (y1 - y0) - 2.0 * m0 - m1, 2.0 * (y0 - y1) + m0 + m1];
         }
         law.table_start = start;
         law.table_inverse_spacing = 1.0 / spacing;
@@ -104,24 +110,31 @@ impl OrificeLaw {
         (psi, slope)
     }
 
-    /// `psi(r)` and `d psi / d r` in the subsonic range outside the linear band, from the
-    /// table.
-    fn subsonic_factor_and_slope(&self, ratio: f64) -> (f64, f64) {
+    /// Table interval and local coordinate of ratio `r`, with `s = sqrt(1 - r)`.
+    #[inline]
+    fn table_position(&self, ratio: f64) -> (usize, f64, f64) {
         let s = (1.0 - ratio).sqrt();
         let position = ((s - self.table_start) * self.table_inverse_spacing).max(0.0);
         let index = (position as usize).min(TABLE_KNOTS - 2);
-        let t = position - index as f64;
-        let spacing = 1.0 / self.table_inverse_spacing;
-        let [y0, d0] = self.table[index];
-        let [y1, d1] = self.table[index + 1];
-        let (m0, m1) = (d0 * spacing, d1 * spacing);
-        // Cubic Hermite basis.
-        let t2 = t * t;
-        let t3 = t2 * t;
-        let value = (2.0 * t3 - 3.0 * t2 + 1.0) * y0 + (t3 - 2.0 * t2 + t) * m0 + (-2.0 * t3 + 3.0 * t2) * y1 + (t3 - t2) * m1;
-        let slope_in_t = (6.0 * t2 - 6.0 * t) * y0 + (3.0 * t2 - 4.0 * t + 1.0) * m0 + (-6.0 * t2 + 6.0 * t) * y1 + (3.0 * t2 - 2.0 * t) * m1;
-        let slope_in_s = slope_in_t * self.table_inverse_spacing;
-        (value, slope_in_s / (-2.0 * s))
+        (index, position - index as f64, s)
+    }
+
+    /// `psi(r)` in the subsonic range outside the linear band, from the table.
+    #[inline]
+    fn subsonic_factor(&self, ratio: f64) -> f64 {
+        let (index, t, _) = self.table_position(ratio);
+        let [c0, c1, c2, c3] = self.table[index];
+        ((c3 * t + c2) * t + c1) * t + c0
+    }
+
+    /// `psi(r)` and `d psi / d r` in the subsonic range outside the linear band, from the
+    /// table.
+    fn subsonic_factor_and_slope(&self, ratio: f64) -> (f64, f64) {
+        let (index, t, s) = self.table_position(ratio);
+        let [c0, c1, c2, c3] = self.table[index];
+        let value = ((c3 * t + c2) * t + c1) * t + c0;
+        let slope_in_t = (3.0 * c3 * t + 2.0 * c2) * t + c1;
+        (value, slope_in_t * self.table_inverse_spacing / (-2.0 * s))
     }
 
     /// Compressibility factor `psi` at pressure ratio `r = p_down / p_up` in `[0, 1]`:
@@ -132,7 +145,7 @@ impl OrificeLaw {
         } else if 1.0 - ratio < self.linear_band {
             self.linear_band_factor * (1.0 - ratio)
         } else {
-            self.subsonic_factor_and_slope(ratio).0
+            self.subsonic_factor(ratio)
         }
     }
 

@@ -47,10 +47,12 @@ impl CrankGeometry {
         let offset_arm = r * sin - self.pin_offset;
         let offset_arm_rate = r * cos;
         let root = (self.rod_length * self.rod_length - offset_arm * offset_arm).sqrt();
-        let first_derivative = -r * sin - offset_arm * offset_arm_rate / root;
+        // One division: the right-hand side evaluates this at every stage.
+        let inverse_root = 1.0 / root;
+        let first_derivative = -r * sin - offset_arm * offset_arm_rate * inverse_root;
         let second_derivative = -r * cos
-            - (offset_arm_rate * offset_arm_rate - offset_arm * r * sin) / root
-            - (offset_arm * offset_arm_rate).powi(2) / (root * root * root);
+            - (offset_arm_rate * offset_arm_rate - offset_arm * r * sin) * inverse_root
+            - (offset_arm * offset_arm_rate).powi(2) * inverse_root * inverse_root * inverse_root;
         PinPosition { height: r * cos + root, first_derivative, second_derivative }
     }
 

@@ -147,6 +147,9 @@ pub struct Simulation {
     pub constants: PackConstants,
     pub state: SimulationState,
     solver: Rosenbrock<CORE_STATES, QUADRATURES>,
+    /// Roelands viscosity at the liner temperature it was computed for: two powers and an
+    /// exponential saved per step while the temperature holds.
+    viscosity_cache: std::cell::Cell<(f64, f64)>,
 }
 
 impl Simulation {
@@ -180,6 +183,7 @@ impl Simulation {
                 next_inlet_valve_closing,
             },
             solver: Rosenbrock::new(parameters.solver),
+            viscosity_cache: std::cell::Cell::new((f64::NAN, 0.0)),
         })
     }
 
@@ -265,8 +269,18 @@ impl Simulation {
             omega_rate,
             kinematic_omega_rate,
             start_sin_cos: state.theta.sin_cos(),
-            oil_viscosity: roelands_viscosity(&self.parameters.oil, state.inputs.liner_temperature, 0.0),
+            oil_viscosity: self.oil_viscosity(state.inputs.liner_temperature),
         }
+    }
+
+    fn oil_viscosity(&self, temperature: f64) -> f64 {
+        let (cached_temperature, viscosity) = self.viscosity_cache.get();
+        if cached_temperature == temperature {
+            return viscosity;
+        }
+        let viscosity = roelands_viscosity(&self.parameters.oil, temperature, 0.0);
+        self.viscosity_cache.set((temperature, viscosity));
+        viscosity
     }
 
     /// Advance by one communication step. On failure the state is left at the start of

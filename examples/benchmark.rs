@@ -118,11 +118,14 @@ fn main() {
     let (mut cycles, mut runs) = (10, 5);
     // --timing-only skips the accuracy reference and the bare-call figures (for profiling).
     let mut timing_only = false;
-    let arguments: Vec<String> = std::env::args().skip(1).filter(|a| {
-        let flag = a == "--timing-only";
-        timing_only |= flag;
-        !flag
-    }).collect();
+    let arguments: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| {
+            let flag = a == "--timing-only";
+            timing_only |= flag;
+            !flag
+        })
+        .collect();
     for pair in arguments.chunks(2) {
         let value = pair.get(1).map(String::as_str).unwrap_or("");
         let solver = &mut parameters.solver;
@@ -199,6 +202,10 @@ fn main() {
 
     let (step, get, set) = bare_call_costs();
     println!("bare fmi2DoStep (1 degree, rings at rest): median {:.2} us", step * 1e-3);
-    println!("fmi2GetReal of all {} outputs: median {:.2} us; fmi2SetReal of p_cyl: {:.0} ns",
-        variables().iter().filter(|v| v.causality() == Causality::Output).count(), get * 1e-3, set);
+    println!(
+        "fmi2GetReal of all {} outputs: median {:.2} us; fmi2SetReal of p_cyl: {:.0} ns",
+        variables().iter().filter(|v| v.causality() == Causality::Output).count(),
+        get * 1e-3,
+        set
+    );
 }

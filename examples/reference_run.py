@@ -14,14 +14,15 @@ with the cylinder pressure of examples/reference_engine.py as input, then
 
 Conventions: crank angle 0 = firing TDC, one cycle is 0..720 deg (expansion,
 exhaust, intake, compression). Time and crank angle agree because the crank
-speed is given to the FMU as an input column (omega), and the FMU's theta
-output is checked against omega * time.
+speed is set in the FMU (omega), and the FMU's theta output is checked against
+omega * time.
 
-The inputs are sampled at every communication point and held constant by the
-FMU over each step (the comment above ProgressWatch tells what fmpy does with
-them). With the default 1-deg step the instantaneous flows in and out of
-groove 1 are poorly resolved: use --step-deg 0.1 (about 2 s for 10 cycles)
-for the flow plot.
+The cylinder pressure is sampled at every communication point and given to the
+FMU with its slope towards the next sample, so that it follows the reference
+curve piecewise linearly inside each step (the comment above simulate() says
+why this script drives fmpy's FMU2Slave rather than simulate_fmu). Outputs are
+sampled at the communication points: use --step-deg 0.1 (about 2 s for 10
+cycles) to resolve the short flow bursts in and out of groove 1.
 
 Usage: python examples/reference_run.py [--cycles N] [--fmu PATH] [--out DIR]
 [--step-deg DEG]. The function run() is the importable entry point (used by
@@ -51,7 +52,6 @@ CRANKCASE_PRESSURE = 101300.0                      # Pa
 LINER_TEMPERATURE = 430.0                          # K
 CYCLE_DEGREES = 720.0
 FIRST_PERIODIC_CYCLE = 4   # periodic operation is reached after about 3 cycles
-COARSE_FLOW_STEP = 0.25    # deg; coarser steps get a warning on the flow plot
 
 BAR = 1.0e5            # Pa
 MILLIGRAM = 1.0e-6     # kg
@@ -162,55 +162,25 @@ def input_signals(cycles, step_degrees):
     return signals
 
 
-# How fmpy 0.3.32 applies the inputs (fmpy/simulation.py, simulateCS and class
-# Input): before every fmi2DoStep(t, h) it calls Input.apply(t), which sets the
-# inputs to the table linearly interpolated at the *start* t of the step. The
-# FMU declares canInterpolateInputs="true", but fmpy does not call
-# fmi2SetRealInputDerivatives because of that: only with simulate_fmu(...,
-# set_input_derivatives=True), and canInterpolateInputs is merely checked then
-# (an exception if it is false). Two further findings make that option useless
-# here: (1) its derivative buffer is allocated for exactly 9 values, so with our
-# 4 continuous inputs the assignment raises "ValueError: Can only assign
-# sequence of same size"; (2) at a communication point that coincides with a
-# table time, Input.interpolate returns the slope of the segment *ending* there
-# (backward difference), so the FMU would extrapolate with the last step's
-# slope rather than interpolate towards the next sample.
-#
-# Without input derivatives RingPack keeps each input constant over the step
-# (its input rates default to 0), so p_cyl is a zero-order hold of the samples
-# at the communication points: a lag of half a step (0.5 deg at the default
-# step). Consequences: the FMU takes the trapped mass from the p_cyl it holds at
-# IVC (575 deg), i.e. the 574-deg sample with 1-deg steps, 0.5 % below the
-# reference engine's value; outputs are recorded at the end of each step, still
-# with the held input, so the recorded p_cyl at t is the sample from t - step
-# (plotted as a staircase), and the flows are those after a step at constant
-# p_cyl, when groove 1 has nearly caught up with it: with 1-deg steps the flows
-# in and out of groove 1 are largely missed at the samples (the per-cycle
-# masses much less so).
-#
-# fmpy also retries a step that the FMU discards (fmi2Discard, RingPack's answer
-# to a solver failure) with the same inputs, forever, as long as the FMU does
-# not report fmi2Terminated: ProgressWatch turns that into an error.
-
-
-class ProgressWatch:
-    """fmpy step_finished callback: stops the loop when the time stands still."""
-
-    def __init__(self, start_time=0.0):
-        self.time = start_time
-        self.stalled_at = None
-
-    def __call__(self, time, recorder):
-        if time <= self.time:
-            self.stalled_at = time
-            return False
-        self.time = time
-        return True
+# How the inputs reach the FMU. fmpy's simulate_fmu (0.3.32) sets each input to its
+# value at the start of every fmi2DoStep and sends no input derivatives unless asked
+# (set_input_derivatives=True), and that option is unusable here: its derivative buffer
+# holds exactly 9 values (a ValueError with our 4 inputs) and it sends the slope of the
+# segment that ends at the communication point, not the one that starts there. Held
+# inputs turn the steep cylinder pressure into a staircase that lags half a step, and
+# the ring pack's response to that staircase wanders from cycle to cycle by several
+# percent. RingPack declares canInterpolateInputs, so this script drives fmpy's
+# FMU2Slave itself: at every communication point it sets p_cyl and its derivative
+# towards the next sample (fmi2SetRealInputDerivatives, order 1), which makes p_cyl the
+# piecewise-linear reference curve inside each step. A step the FMU discards (solver
+# failure) raises an error here instead of being retried.
 
 
 def simulate(fmu_path, cycles, step_degrees):
-    """Run the FMU for `cycles` cycles; returns fmpy's structured result array."""
-    from fmpy import simulate_fmu
+    """Run the FMU for `cycles` cycles; returns a structured array (time, OUTPUTS...)
+    with one row at the start and one after every communication step."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
 
     fmu_path = pathlib.Path(fmu_path)
     if not fmu_path.is_file():
@@ -220,21 +190,34 @@ def simulate(fmu_path, cycles, step_degrees):
         raise ReferenceRunError(f"--cycles must be at least 1, got {cycles}")
     signals = input_signals(cycles, step_degrees)
     step = math.radians(step_degrees) / CRANK_SPEED
-    watch = ProgressWatch()
+    description = read_model_description(str(fmu_path))
+    references = {variable.name: variable.valueReference for variable in description.modelVariables}
+    output_references = [references[name] for name in OUTPUTS]
+    result = np.zeros(signals.size, dtype=[("time", np.float64)] + [(name, np.float64) for name in OUTPUTS])
+    directory = extract(str(fmu_path))
+    slave = FMU2Slave(guid=description.guid, unzipDirectory=directory,
+                      modelIdentifier=description.coSimulation.modelIdentifier, instanceName="reference_run")
     try:
-        result = simulate_fmu(str(fmu_path), start_time=0.0, stop_time=float(signals["time"][-1]),
-                              step_size=step, output_interval=step, input=signals,
-                              start_values={"theta_start": 0.0}, output=OUTPUTS,
-                              step_finished=watch)
+        slave.instantiate()
+        slave.setupExperiment(startTime=0.0)
+        slave.enterInitializationMode()
+        slave.setReal([references["omega"], references["p_crankcase"], references["T_liner"]],
+                      [CRANK_SPEED, CRANKCASE_PRESSURE, LINER_TEMPERATURE])
+        slave.exitInitializationMode()
+        p_cyl = references["p_cyl"]
+        result[0] = (0.0, *slave.getReal(output_references))
+        for k in range(signals.size - 1):
+            time = float(signals["time"][k])
+            slave.setReal([p_cyl], [float(signals["p_cyl"][k])])
+            slope = (float(signals["p_cyl"][k + 1]) - float(signals["p_cyl"][k])) / step
+            slave.setRealInputDerivatives([p_cyl], [1], [slope])
+            slave.doStep(currentCommunicationPoint=time, communicationStepSize=step)
+            result[k + 1] = (float(signals["time"][k + 1]), *slave.getReal(output_references))
+        slave.terminate()
     except Exception as error:  # fmpy raises plain Exceptions for FMI errors
         raise ReferenceRunError(f"simulation of {fmu_path} failed: {error}") from error
-    if watch.stalled_at is not None:
-        raise ReferenceRunError(f"simulation of {fmu_path} failed: the FMU discarded the step at "
-                                f"t = {watch.stalled_at:.6g} s (crank angle "
-                                f"{math.degrees(CRANK_SPEED * watch.stalled_at) % CYCLE_DEGREES:.1f} deg)")
-    if result.size != signals.size:
-        raise ReferenceRunError(f"simulation of {fmu_path} stopped early: {result.size} of "
-                                f"{signals.size} samples (t = {result['time'][-1]:.6g} s)")
+    finally:
+        slave.freeInstance()
     check_crank_angle(result)
     return result
 
@@ -382,9 +365,8 @@ def plot_pressures(run, path, pyplot):
     angle, rows = last_cycle(run)
     figure, axis = pyplot.subplots(figsize=(10, 5.6), layout="constrained")
     cylinder_axis = axis.twinx()
-    # The recorded p_cyl is the value held over the step ending at each sample.
     cylinder_axis.plot(angle, rows["p_cyl"] / BAR, color="0.45", linestyle="--", linewidth=1.2,
-                       drawstyle="steps-pre", label="cylinder $p_{cyl}$ (right axis)")
+                       label="cylinder $p_{cyl}$ (right axis)")
     cylinder_axis.set_ylabel("cylinder pressure [bar]", color="0.35")
     cylinder_axis.tick_params(axis="y", colors="0.35")
     cylinder_axis.set_ylim(0.0, 1.1 * rows["p_cyl"].max() / BAR)
@@ -466,11 +448,6 @@ def plot_flows(run, path, pyplot):
         axis.legend(loc="upper right", fontsize=8, framealpha=0.9)
         decorate_crank_axis(axis, stroke_labels=(index == 0))
     crank_axis_label(axes[-1])
-    if run.step_degrees > COARSE_FLOW_STEP:
-        figure.supxlabel(f"Note: {run.step_degrees:g}-deg communication steps with p_cyl held over "
-                         "each step: these step-end samples miss most of the flow in and out of\n"
-                         "groove 1 (crevice return). Run with --step-deg 0.1 for this plot.",
-                         fontsize=9, color="tab:red")
     figure.suptitle(f"Gas flows through the ring pack, cycle {len(run.summary)}, "
                     "positive = downward unless noted (cf. paper Fig. 12)")
     figure.savefig(path, dpi=130)

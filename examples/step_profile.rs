@@ -35,6 +35,15 @@ fn main() {
     }
     println!("window deg   accepted rejected  max lift ring1 ring2 ring3");
     for (k, w) in windows.iter().enumerate() {
-        println!("{:4}-{:<4} {:9} {:8}       {:5.2} {:5.2} {:5.2}", k * 30, k * 30 + 30, w.0, w.1, w.2[0], w.2[1], w.2[2]);
+        println!(
+            "{:4}-{:<4} {:9} {:8}       {:5.2} {:5.2} {:5.2}",
+            k * 30,
+            k * 30 + 30,
+            w.0,
+            w.1,
+            w.2[0],
+            w.2[1],
+            w.2[2]
+        );
     }
 }

@@ -4,10 +4,10 @@
 //! integrator on a trait), [`fmi2`] (the C boundary). [`variables`] is the one table of
 //! value references from which `modelDescription.xml`, get/set and start values come.
 
-pub mod solver;
-pub mod model;
-pub mod reference;
-pub mod model_description;
-pub mod variables;
-pub mod fmi2;
 pub mod diagnostics;
+pub mod fmi2;
+pub mod model;
+pub mod model_description;
+pub mod reference;
+pub mod solver;
+pub mod variables;

@@ -42,9 +42,8 @@ pub fn guid() -> &'static str {
 
 /// A GUID-shaped digest (two FNV-1a 64-bit hashes with different offsets).
 fn guid_of(text: &str) -> String {
-    let hash = |offset: u64| {
-        text.bytes().fold(offset, |hash, byte| (hash ^ byte as u64).wrapping_mul(0x0000_0100_0000_01b3))
-    };
+    let hash =
+        |offset: u64| text.bytes().fold(offset, |hash, byte| (hash ^ byte as u64).wrapping_mul(0x0000_0100_0000_01b3));
     let (a, b) = (hash(0xcbf2_9ce4_8422_2325), hash(0x84222325cbf29ce4));
     format!(
         "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
@@ -111,30 +110,32 @@ fn write_document(writer: &mut Writer<Cursor<Vec<u8>>>, guid: &str) -> std::io::
                 .write_empty()?;
             writer.create_element("UnitDefinitions").write_inner_content(|writer| {
                 for unit in Unit::ALL {
-                    writer.create_element("Unit").with_attribute(("name", unit.name())).write_inner_content(|writer| {
-                        let exponents: Vec<(&str, String)> = unit
-                            .base_exponents()
-                            .iter()
-                            .filter(|(_, exponent)| *exponent != 0)
-                            .map(|(name, exponent)| (*name, exponent.to_string()))
-                            .collect();
-                        writer
-                            .create_element("BaseUnit")
-                            .with_attributes(exponents.iter().map(|(name, value)| (*name, value.as_str())))
-                            .write_empty()?;
-                        for display in unit.display_units() {
-                            let factor = number(display.factor);
-                            let offset = number(display.offset);
-                            let mut element = writer
-                                .create_element("DisplayUnit")
-                                .with_attributes([("name", display.name), ("factor", factor.as_str())]);
-                            if display.offset != 0.0 {
-                                element = element.with_attribute(("offset", offset.as_str()));
+                    writer.create_element("Unit").with_attribute(("name", unit.name())).write_inner_content(
+                        |writer| {
+                            let exponents: Vec<(&str, String)> = unit
+                                .base_exponents()
+                                .iter()
+                                .filter(|(_, exponent)| *exponent != 0)
+                                .map(|(name, exponent)| (*name, exponent.to_string()))
+                                .collect();
+                            writer
+                                .create_element("BaseUnit")
+                                .with_attributes(exponents.iter().map(|(name, value)| (*name, value.as_str())))
+                                .write_empty()?;
+                            for display in unit.display_units() {
+                                let factor = number(display.factor);
+                                let offset = number(display.offset);
+                                let mut element = writer
+                                    .create_element("DisplayUnit")
+                                    .with_attributes([("name", display.name), ("factor", factor.as_str())]);
+                                if display.offset != 0.0 {
+                                    element = element.with_attribute(("offset", offset.as_str()));
+                                }
+                                element.write_empty()?;
                             }
-                            element.write_empty()?;
-                        }
-                        Ok(())
-                    })?;
+                            Ok(())
+                        },
+                    )?;
                 }
                 Ok(())
             })?;
@@ -197,7 +198,11 @@ fn write_document(writer: &mut Writer<Cursor<Vec<u8>>>, guid: &str) -> std::io::
             })?;
             writer.create_element("ModelStructure").write_inner_content(|writer| {
                 let input_index = |input| {
-                    table.iter().position(|v| matches!(v.access, Access::Input(i) if i == input)).expect("every input is in the table") + 1
+                    table
+                        .iter()
+                        .position(|v| matches!(v.access, Access::Input(i) if i == input))
+                        .expect("every input is in the table")
+                        + 1
                 };
                 writer.create_element("Outputs").write_inner_content(|writer| {
                     for (index, variable) in table.iter().enumerate() {
@@ -225,7 +230,10 @@ fn write_document(writer: &mut Writer<Cursor<Vec<u8>>>, guid: &str) -> std::io::
                     for (index, variable) in table.iter().enumerate() {
                         if variable.causality() == Causality::Output {
                             let position = (index + 1).to_string();
-                            writer.create_element("Unknown").with_attribute(("index", position.as_str())).write_empty()?;
+                            writer
+                                .create_element("Unknown")
+                                .with_attribute(("index", position.as_str()))
+                                .write_empty()?;
                         }
                     }
                     Ok(())

@@ -250,7 +250,14 @@ impl TableBuilder {
         });
     }
 
-    fn input(&mut self, input: Input, unit: Unit, display_unit: Option<&'static str>, range: (f64, f64), description: &str) {
+    fn input(
+        &mut self,
+        input: Input,
+        unit: Unit,
+        display_unit: Option<&'static str>,
+        range: (f64, f64),
+        description: &str,
+    ) {
         self.variables.push(Variable {
             name: input.name().to_string(),
             description: description.to_string(),
@@ -295,39 +302,107 @@ fn build_table() -> Vec<Variable> {
     let mut t = TableBuilder { variables: Vec::new() };
 
     // Inputs.
-    t.input(CylinderPressure, Pascal, BAR, (0.0, 1e9), "Cylinder pressure above ring 1 (absolute); the top-land crevice is at this pressure");
-    t.input(CrankSpeed, RadianPerSecond, Some("rpm"), (0.0, 2000.0), "Crank speed; the crank angle theta is integrated from it");
+    t.input(
+        CylinderPressure,
+        Pascal,
+        BAR,
+        (0.0, 1e9),
+        "Cylinder pressure above ring 1 (absolute); the top-land crevice is at this pressure",
+    );
+    t.input(
+        CrankSpeed,
+        RadianPerSecond,
+        Some("rpm"),
+        (0.0, 2000.0),
+        "Crank speed; the crank angle theta is integrated from it",
+    );
     t.input(CrankcasePressure, Pascal, BAR, (0.0, 1e7), "Crankcase pressure below ring 3 (absolute)");
     t.input(LinerTemperature, Kelvin, None, (200.0, 800.0), "Liner temperature; oil properties are taken at it");
 
     // Outputs: kinematics.
-    t.output("theta", Radian, DEG, "Crank angle in [0, 4 pi), 0 = firing TDC", &[], |c| c.evaluation.theta.rem_euclid(FOUR_PI));
+    t.output("theta", Radian, DEG, "Crank angle in [0, 4 pi), 0 = firing TDC", &[], |c| {
+        c.evaluation.theta.rem_euclid(FOUR_PI)
+    });
     t.output("piston.y", Metre, MM, "Piston pin height above the crank centre", &[], |c| c.evaluation.piston_position);
-    t.output("piston.v", MetrePerSecond, None, "Piston velocity, positive towards the head", &[CrankSpeed], |c| c.evaluation.piston_velocity);
-    t.output("piston.a", MetrePerSecondSquared, None, "Piston acceleration", &[CrankSpeed], |c| c.evaluation.piston_acceleration);
+    t.output("piston.v", MetrePerSecond, None, "Piston velocity, positive towards the head", &[CrankSpeed], |c| {
+        c.evaluation.piston_velocity
+    });
+    t.output("piston.a", MetrePerSecondSquared, None, "Piston acceleration", &[CrankSpeed], |c| {
+        c.evaluation.piston_acceleration
+    });
     // Pressures.
-    t.output("land2.p", Pascal, BAR, "Second-land pressure (between rings 1 and 2; the paper's location 1)", &[], |c| c.evaluation.pressures[1]);
-    t.output("land3.p", Pascal, BAR, "Third-land pressure (between rings 2 and 3; the paper's location 2)", &[], |c| c.evaluation.pressures[3]);
+    t.output(
+        "land2.p",
+        Pascal,
+        BAR,
+        "Second-land pressure (between rings 1 and 2; the paper's location 1)",
+        &[],
+        |c| c.evaluation.pressures[1],
+    );
+    t.output("land3.p", Pascal, BAR, "Third-land pressure (between rings 2 and 3; the paper's location 2)", &[], |c| {
+        c.evaluation.pressures[3]
+    });
     for i in 0..RING_COUNT {
-        t.output(format!("groove{}.p", i + 1), Pascal, BAR, format!("Gas pressure in the groove behind ring {}", i + 1), &[], move |c| c.evaluation.pressures[2 * i]);
+        t.output(
+            format!("groove{}.p", i + 1),
+            Pascal,
+            BAR,
+            format!("Gas pressure in the groove behind ring {}", i + 1),
+            &[],
+            move |c| c.evaluation.pressures[2 * i],
+        );
     }
     // Rings.
     for i in 0..RING_COUNT {
         let n = i + 1;
-        t.output(format!("ring{n}.lift"), Dimensionless, None, format!("Ring {n} normalised lift z/c: 0 on the lower groove flank, 1 on the upper"), &[], move |c| {
-            c.simulation.ring_lift(i) / c.simulation.parameters.rings[i].groove_clearance
-        });
-        t.output(format!("ring{n}.z"), Metre, UM, format!("Ring {n} axial lift in its groove, clamped to [0, c]"), &[], move |c| c.simulation.ring_lift(i));
-        t.output(format!("ring{n}.lift_ID"), Dimensionless, None, format!("Ring {n} inner-edge lift over c (static twist)"), &[], move |c| {
-            c.simulation.ring_edge_lifts(i).0 / c.simulation.parameters.rings[i].groove_clearance
-        });
-        t.output(format!("ring{n}.lift_OD"), Dimensionless, None, format!("Ring {n} outer-edge lift over c (static twist)"), &[], move |c| {
-            c.simulation.ring_edge_lifts(i).1 / c.simulation.parameters.rings[i].groove_clearance
-        });
-        t.output(format!("ring{n}.twist"), Radian, DEG, format!("Ring {n} twist (static twist until the twist model lands)"), &[], move |c| {
-            c.simulation.parameters.rings[i].static_twist
-        });
-        t.output(format!("ring{n}.F_friction"), Newton, None, format!("Ring {n} ring-liner friction force (not modelled yet: 0)"), &[], |_| 0.0);
+        t.output(
+            format!("ring{n}.lift"),
+            Dimensionless,
+            None,
+            format!("Ring {n} normalised lift z/c: 0 on the lower groove flank, 1 on the upper"),
+            &[],
+            move |c| c.simulation.ring_lift(i) / c.simulation.parameters.rings[i].groove_clearance,
+        );
+        t.output(
+            format!("ring{n}.z"),
+            Metre,
+            UM,
+            format!("Ring {n} axial lift in its groove, clamped to [0, c]"),
+            &[],
+            move |c| c.simulation.ring_lift(i),
+        );
+        t.output(
+            format!("ring{n}.lift_ID"),
+            Dimensionless,
+            None,
+            format!("Ring {n} inner-edge lift over c (static twist)"),
+            &[],
+            move |c| c.simulation.ring_edge_lifts(i).0 / c.simulation.parameters.rings[i].groove_clearance,
+        );
+        t.output(
+            format!("ring{n}.lift_OD"),
+            Dimensionless,
+            None,
+            format!("Ring {n} outer-edge lift over c (static twist)"),
+            &[],
+            move |c| c.simulation.ring_edge_lifts(i).1 / c.simulation.parameters.rings[i].groove_clearance,
+        );
+        t.output(
+            format!("ring{n}.twist"),
+            Radian,
+            DEG,
+            format!("Ring {n} twist (static twist until the twist model lands)"),
+            &[],
+            move |c| c.simulation.parameters.rings[i].static_twist,
+        );
+        t.output(
+            format!("ring{n}.F_friction"),
+            Newton,
+            None,
+            format!("Ring {n} ring-liner friction force (not modelled yet: 0)"),
+            &[],
+            |_| 0.0,
+        );
         let above: &'static [Input] = if i == 0 { &[CylinderPressure] } else { &[] };
         let below: &'static [Input] = if i + 1 == RING_COUNT { &[CrankcasePressure] } else { &[] };
         let both: &'static [Input] = match i {
@@ -335,97 +410,382 @@ fn build_table() -> Vec<Variable> {
             2 => &[CrankcasePressure],
             _ => &[],
         };
-        t.output(format!("ring{n}.mdot_gap"), KilogramPerSecond, Some("g/s"), format!("Mass flow through ring {n}'s end gap, positive downward"), both, move |c| c.evaluation.rings[i].end_gap_flow);
-        t.output(format!("ring{n}.mdot_flank"), KilogramPerSecond, Some("g/s"), format!("Mass flow from groove {n} over ring {n}'s lower flank, positive downward"), below, move |c| c.evaluation.rings[i].lower_flank_flow);
-        t.output(format!("ring{n}.mdot_upper_flank"), KilogramPerSecond, Some("g/s"), format!("Mass flow over ring {n}'s upper flank into groove {n}, positive downward"), above, move |c| c.evaluation.rings[i].upper_flank_flow);
+        t.output(
+            format!("ring{n}.mdot_gap"),
+            KilogramPerSecond,
+            Some("g/s"),
+            format!("Mass flow through ring {n}'s end gap, positive downward"),
+            both,
+            move |c| c.evaluation.rings[i].end_gap_flow,
+        );
+        t.output(
+            format!("ring{n}.mdot_flank"),
+            KilogramPerSecond,
+            Some("g/s"),
+            format!("Mass flow from groove {n} over ring {n}'s lower flank, positive downward"),
+            below,
+            move |c| c.evaluation.rings[i].lower_flank_flow,
+        );
+        t.output(
+            format!("ring{n}.mdot_upper_flank"),
+            KilogramPerSecond,
+            Some("g/s"),
+            format!("Mass flow over ring {n}'s upper flank into groove {n}, positive downward"),
+            above,
+            move |c| c.evaluation.rings[i].upper_flank_flow,
+        );
     }
     // Blow-by and its relatives.
-    t.output("blowby.mdot", KilogramPerSecond, Some("g/s"), "Blow-by mass flow into the crankcase (ring 3 end gap and lower flank)", &[CrankcasePressure], |c| c.evaluation.blowby_flow());
-    t.output("blowby.mass", Kilogram, Some("mg"), "Blow-by mass since the start", &[], |c| c.simulation.state.integrator.quadrature[crate::model::pack::BLOWBY_MASS]);
-    t.output("blowby.per_cycle", KilogramPerCycle, Some("mg/cycle"), "Blow-by over the last completed 720-degree cycle (0 until one is complete)", &[], |c| {
-        c.simulation.state.last_cycle.map_or(0.0, |cycle| cycle.blowby)
+    t.output(
+        "blowby.mdot",
+        KilogramPerSecond,
+        Some("g/s"),
+        "Blow-by mass flow into the crankcase (ring 3 end gap and lower flank)",
+        &[CrankcasePressure],
+        |c| c.evaluation.blowby_flow(),
+    );
+    t.output("blowby.mass", Kilogram, Some("mg"), "Blow-by mass since the start", &[], |c| {
+        c.simulation.state.integrator.quadrature[crate::model::pack::BLOWBY_MASS]
     });
-    t.output("blowby.Vdot", CubicMetrePerSecond, Some("L/min"), "Volumetric blow-by at crankcase conditions (the current p_crankcase), averaged over the last completed cycle", &[CrankcasePressure], |c| {
-        let simulation = c.simulation;
-        let density = simulation.state.inputs.crankcase_pressure
-            / (simulation.parameters.gas.gas_constant * simulation.parameters.engine.crankcase_gas_temperature);
-        simulation.state.last_cycle.map_or(0.0, |cycle| if cycle.duration > 0.0 && density > 0.0 { cycle.blowby / cycle.duration / density } else { 0.0 })
+    t.output(
+        "blowby.per_cycle",
+        KilogramPerCycle,
+        Some("mg/cycle"),
+        "Blow-by over the last completed 720-degree cycle (0 until one is complete)",
+        &[],
+        |c| c.simulation.state.last_cycle.map_or(0.0, |cycle| cycle.blowby),
+    );
+    t.output(
+        "blowby.Vdot",
+        CubicMetrePerSecond,
+        Some("L/min"),
+        "Volumetric blow-by at crankcase conditions (the current p_crankcase), averaged over the last completed cycle",
+        &[CrankcasePressure],
+        |c| {
+            let simulation = c.simulation;
+            let density = simulation.state.inputs.crankcase_pressure
+                / (simulation.parameters.gas.gas_constant * simulation.parameters.engine.crankcase_gas_temperature);
+            simulation.state.last_cycle.map_or(0.0, |cycle| {
+                if cycle.duration > 0.0 && density > 0.0 {
+                    cycle.blowby / cycle.duration / density
+                } else {
+                    0.0
+                }
+            })
+        },
+    );
+    t.output(
+        "blowby.fraction",
+        Dimensionless,
+        Some("%"),
+        "Last cycle's blow-by over the mass trapped at inlet valve closing (0 until both are known)",
+        &[],
+        |c| {
+            let simulation = c.simulation;
+            match simulation.state.last_cycle {
+                Some(cycle) if simulation.state.trapped_mass > 0.0 => cycle.blowby / simulation.state.trapped_mass,
+                _ => 0.0,
+            }
+        },
+    );
+    t.output(
+        "blowback.mdot",
+        KilogramPerSecond,
+        Some("g/s"),
+        "Reverse blow-by: gas leaving land 2 upward through ring 1's end gap and lower flank",
+        &[CylinderPressure],
+        |c| c.evaluation.blowback_flow(),
+    );
+    t.output(
+        "blowback.per_cycle",
+        KilogramPerCycle,
+        Some("mg/cycle"),
+        "Reverse blow-by over the last completed cycle",
+        &[],
+        |c| c.simulation.state.last_cycle.map_or(0.0, |cycle| cycle.blowback),
+    );
+    t.output(
+        "crevice.mdot_return",
+        KilogramPerSecond,
+        Some("g/s"),
+        "Groove-1 gas returning to the cylinder over ring 1's upper flank",
+        &[CylinderPressure],
+        |c| c.evaluation.crevice_return_flow(),
+    );
+    t.output(
+        "crevice.per_cycle",
+        KilogramPerCycle,
+        Some("mg/cycle"),
+        "Crevice return over the last completed cycle",
+        &[],
+        |c| c.simulation.state.last_cycle.map_or(0.0, |cycle| cycle.crevice_return),
+    );
+    t.output(
+        "cylinder.outflow_mass",
+        Kilogram,
+        Some("mg"),
+        "Net gas mass that left the cylinder into the ring pack since the start",
+        &[],
+        |c| c.simulation.state.integrator.quadrature[crate::model::pack::CYLINDER_OUTFLOW],
+    );
+    t.output("pack.stored_mass", Kilogram, Some("mg"), "Gas mass stored in the grooves and lands", &[], |c| {
+        c.simulation.stored_mass()
     });
-    t.output("blowby.fraction", Dimensionless, Some("%"), "Last cycle's blow-by over the mass trapped at inlet valve closing (0 until both are known)", &[], |c| {
-        let simulation = c.simulation;
-        match simulation.state.last_cycle {
-            Some(cycle) if simulation.state.trapped_mass > 0.0 => cycle.blowby / simulation.state.trapped_mass,
-            _ => 0.0,
-        }
-    });
-    t.output("blowback.mdot", KilogramPerSecond, Some("g/s"), "Reverse blow-by: gas leaving land 2 upward through ring 1's end gap and lower flank", &[CylinderPressure], |c| c.evaluation.blowback_flow());
-    t.output("blowback.per_cycle", KilogramPerCycle, Some("mg/cycle"), "Reverse blow-by over the last completed cycle", &[], |c| {
-        c.simulation.state.last_cycle.map_or(0.0, |cycle| cycle.blowback)
-    });
-    t.output("crevice.mdot_return", KilogramPerSecond, Some("g/s"), "Groove-1 gas returning to the cylinder over ring 1's upper flank", &[CylinderPressure], |c| c.evaluation.crevice_return_flow());
-    t.output("crevice.per_cycle", KilogramPerCycle, Some("mg/cycle"), "Crevice return over the last completed cycle", &[], |c| {
-        c.simulation.state.last_cycle.map_or(0.0, |cycle| cycle.crevice_return)
-    });
-    t.output("cylinder.outflow_mass", Kilogram, Some("mg"), "Net gas mass that left the cylinder into the ring pack since the start", &[], |c| {
-        c.simulation.state.integrator.quadrature[crate::model::pack::CYLINDER_OUTFLOW]
-    });
-    t.output("pack.stored_mass", Kilogram, Some("mg"), "Gas mass stored in the grooves and lands", &[], |c| c.simulation.stored_mass());
-    t.output("engine.trapped_mass", Kilogram, Some("g"), "Cylinder mass at the last inlet valve closing, from p_cyl there (0 before the first)", &[], |c| {
-        c.simulation.state.trapped_mass
-    });
+    t.output(
+        "engine.trapped_mass",
+        Kilogram,
+        Some("g"),
+        "Cylinder mass at the last inlet valve closing, from p_cyl there (0 before the first)",
+        &[],
+        |c| c.simulation.state.trapped_mass,
+    );
     t.output("friction.F", Newton, None, "Ring-pack friction force (not modelled yet: 0)", &[], |_| 0.0);
     t.output("friction.power", Watt, None, "Ring-pack friction power (not modelled yet: 0)", &[], |_| 0.0);
 
     // Parameters.
-    t.parameter("theta_start", Radian, DEG, (0.0, FOUR_PI), "Crank angle at the start time, 0 = firing TDC", |p| &mut p.theta_start);
-    t.parameter("engine.bore", Metre, MM, (0.02, 0.5), "Cylinder bore, also the rings' outer diameter", |p| &mut p.engine.bore);
-    t.parameter("engine.stroke", Metre, MM, (0.02, 0.6), "Piston stroke (crank radius is half)", |p| &mut p.engine.stroke);
+    t.parameter("theta_start", Radian, DEG, (0.0, FOUR_PI), "Crank angle at the start time, 0 = firing TDC", |p| {
+        &mut p.theta_start
+    });
+    t.parameter("engine.bore", Metre, MM, (0.02, 0.5), "Cylinder bore, also the rings' outer diameter", |p| {
+        &mut p.engine.bore
+    });
+    t.parameter("engine.stroke", Metre, MM, (0.02, 0.6), "Piston stroke (crank radius is half)", |p| {
+        &mut p.engine.stroke
+    });
     t.parameter("engine.rod_length", Metre, MM, (0.03, 1.5), "Connecting rod length", |p| &mut p.engine.rod_length);
-    t.parameter("engine.pin_offset", Metre, MM, (-0.01, 0.01), "Piston pin offset from the cylinder axis", |p| &mut p.engine.pin_offset);
-    t.parameter("engine.compression_ratio", Dimensionless, None, (2.0, 40.0), "Geometric compression ratio (for the trapped mass)", |p| &mut p.engine.compression_ratio);
-    t.parameter("engine.ivc_angle", Radian, DEG, (0.0, FOUR_PI), "Crank angle of inlet valve closing, where the trapped mass is taken", |p| &mut p.engine.inlet_valve_closing);
-    t.parameter("engine.T_ivc", Kelvin, None, (200.0, 600.0), "Charge temperature at inlet valve closing", |p| &mut p.engine.charge_temperature_at_ivc);
-    t.parameter("engine.T_crankcase", Kelvin, None, (250.0, 500.0), "Crankcase gas temperature, for the volumetric blow-by", |p| &mut p.engine.crankcase_gas_temperature);
-    t.parameter("piston.T_land", Kelvin, None, (250.0, 800.0), "Piston land temperature: land and groove gas is isothermal at it", |p| &mut p.engine.land_temperature);
-    t.parameter("land2.volume", CubicMetre, CM3, (1e-9, 1e-4), "Second-land gas volume", |p| &mut p.engine.land2_volume);
+    t.parameter("engine.pin_offset", Metre, MM, (-0.01, 0.01), "Piston pin offset from the cylinder axis", |p| {
+        &mut p.engine.pin_offset
+    });
+    t.parameter(
+        "engine.compression_ratio",
+        Dimensionless,
+        None,
+        (2.0, 40.0),
+        "Geometric compression ratio (for the trapped mass)",
+        |p| &mut p.engine.compression_ratio,
+    );
+    t.parameter(
+        "engine.ivc_angle",
+        Radian,
+        DEG,
+        (0.0, FOUR_PI),
+        "Crank angle of inlet valve closing, where the trapped mass is taken",
+        |p| &mut p.engine.inlet_valve_closing,
+    );
+    t.parameter("engine.T_ivc", Kelvin, None, (200.0, 600.0), "Charge temperature at inlet valve closing", |p| {
+        &mut p.engine.charge_temperature_at_ivc
+    });
+    t.parameter(
+        "engine.T_crankcase",
+        Kelvin,
+        None,
+        (250.0, 500.0),
+        "Crankcase gas temperature, for the volumetric blow-by",
+        |p| &mut p.engine.crankcase_gas_temperature,
+    );
+    t.parameter(
+        "piston.T_land",
+        Kelvin,
+        None,
+        (250.0, 800.0),
+        "Piston land temperature: land and groove gas is isothermal at it",
+        |p| &mut p.engine.land_temperature,
+    );
+    t.parameter("land2.volume", CubicMetre, CM3, (1e-9, 1e-4), "Second-land gas volume", |p| {
+        &mut p.engine.land2_volume
+    });
     t.parameter("land3.volume", CubicMetre, CM3, (1e-9, 1e-4), "Third-land gas volume", |p| &mut p.engine.land3_volume);
     for i in 0..RING_COUNT {
         let n = i + 1;
-        t.parameter(format!("groove{n}.volume"), CubicMetre, CM3, (1e-9, 1e-4), format!("Free gas volume of the groove behind ring {n}"), move |p| &mut p.rings[i].groove_volume);
-        t.parameter(format!("ring{n}.axial_height"), Metre, MM, (0.3e-3, 10e-3), format!("Ring {n} axial height"), move |p| &mut p.rings[i].axial_height);
-        t.parameter(format!("ring{n}.radial_width"), Metre, MM, (0.3e-3, 10e-3), format!("Ring {n} radial width (= radial flank length)"), move |p| &mut p.rings[i].radial_width);
-        t.parameter(format!("ring{n}.end_gap"), Metre, MM, (1e-6, 5e-3), format!("Ring {n} end gap in the running bore"), move |p| &mut p.rings[i].end_gap);
-        t.parameter(format!("ring{n}.gap_depth"), Metre, MM, (1e-6, 5e-3), format!("Ring {n} radial depth of the end-gap flow area"), move |p| &mut p.rings[i].gap_depth);
-        t.parameter(format!("ring{n}.groove_clearance"), Metre, UM, (5e-6, 1e-3), format!("Ring {n} axial clearance in its groove"), move |p| &mut p.rings[i].groove_clearance);
-        t.parameter(format!("ring{n}.static_twist"), Radian, DEG, (-0.05, 0.05), format!("Ring {n} static twist, positive = inner diameter up"), move |p| &mut p.rings[i].static_twist);
-        t.parameter(format!("ring{n}.mass"), Kilogram, Some("g"), (0.0, 1.0), format!("Ring {n} mass; 0 = from geometry and contact.ring_density"), move |p| &mut p.rings[i].mass);
-        t.parameter(format!("ring{n}.flank_oil_layer"), Metre, UM, (1e-8, 1e-2), format!("Oil layer on ring {n}'s flanks; the squeeze film acts below this gap"), move |p| &mut p.rings[i].flank_oil_layer);
+        t.parameter(
+            format!("groove{n}.volume"),
+            CubicMetre,
+            CM3,
+            (1e-9, 1e-4),
+            format!("Free gas volume of the groove behind ring {n}"),
+            move |p| &mut p.rings[i].groove_volume,
+        );
+        t.parameter(
+            format!("ring{n}.axial_height"),
+            Metre,
+            MM,
+            (0.3e-3, 10e-3),
+            format!("Ring {n} axial height"),
+            move |p| &mut p.rings[i].axial_height,
+        );
+        t.parameter(
+            format!("ring{n}.radial_width"),
+            Metre,
+            MM,
+            (0.3e-3, 10e-3),
+            format!("Ring {n} radial width (= radial flank length)"),
+            move |p| &mut p.rings[i].radial_width,
+        );
+        t.parameter(
+            format!("ring{n}.end_gap"),
+            Metre,
+            MM,
+            (1e-6, 5e-3),
+            format!("Ring {n} end gap in the running bore"),
+            move |p| &mut p.rings[i].end_gap,
+        );
+        t.parameter(
+            format!("ring{n}.gap_depth"),
+            Metre,
+            MM,
+            (1e-6, 5e-3),
+            format!("Ring {n} radial depth of the end-gap flow area"),
+            move |p| &mut p.rings[i].gap_depth,
+        );
+        t.parameter(
+            format!("ring{n}.groove_clearance"),
+            Metre,
+            UM,
+            (5e-6, 1e-3),
+            format!("Ring {n} axial clearance in its groove"),
+            move |p| &mut p.rings[i].groove_clearance,
+        );
+        t.parameter(
+            format!("ring{n}.static_twist"),
+            Radian,
+            DEG,
+            (-0.05, 0.05),
+            format!("Ring {n} static twist, positive = inner diameter up"),
+            move |p| &mut p.rings[i].static_twist,
+        );
+        t.parameter(
+            format!("ring{n}.mass"),
+            Kilogram,
+            Some("g"),
+            (0.0, 1.0),
+            format!("Ring {n} mass; 0 = from geometry and contact.ring_density"),
+            move |p| &mut p.rings[i].mass,
+        );
+        t.parameter(
+            format!("ring{n}.flank_oil_layer"),
+            Metre,
+            UM,
+            (1e-8, 1e-2),
+            format!("Oil layer on ring {n}'s flanks; the squeeze film acts below this gap"),
+            move |p| &mut p.rings[i].flank_oil_layer,
+        );
     }
-    t.parameter("gas.R", JoulePerKilogramKelvin, None, (50.0, 5000.0), "Specific gas constant of the blow-by gas", |p| &mut p.gas.gas_constant);
-    t.parameter("gas.gamma", Dimensionless, None, (1.01, 1.7), "Ratio of specific heats", |p| &mut p.gas.heat_capacity_ratio);
-    t.parameter("gas.mu0", PascalSecond, None, (1e-6, 1e-4), "Sutherland reference viscosity", |p| &mut p.gas.sutherland_viscosity);
-    t.parameter("gas.T0", Kelvin, None, (100.0, 500.0), "Sutherland reference temperature", |p| &mut p.gas.sutherland_temperature);
+    t.parameter(
+        "gas.R",
+        JoulePerKilogramKelvin,
+        None,
+        (50.0, 5000.0),
+        "Specific gas constant of the blow-by gas",
+        |p| &mut p.gas.gas_constant,
+    );
+    t.parameter("gas.gamma", Dimensionless, None, (1.01, 1.7), "Ratio of specific heats", |p| {
+        &mut p.gas.heat_capacity_ratio
+    });
+    t.parameter("gas.mu0", PascalSecond, None, (1e-6, 1e-4), "Sutherland reference viscosity", |p| {
+        &mut p.gas.sutherland_viscosity
+    });
+    t.parameter("gas.T0", Kelvin, None, (100.0, 500.0), "Sutherland reference temperature", |p| {
+        &mut p.gas.sutherland_temperature
+    });
     t.parameter("gas.S", Kelvin, None, (1.0, 1000.0), "Sutherland constant", |p| &mut p.gas.sutherland_constant);
-    t.parameter("gas.flank_leak_gap", Metre, UM, (1e-9, 1e-5), "Smallest flank gap for leakage (composite flank roughness)", |p| &mut p.gas.flank_leak_gap);
-    t.parameter("oil.eta0", PascalSecond, Some("mPa.s"), (1e-4, 10.0), "Oil viscosity at oil.T0", |p| &mut p.oil.reference_viscosity);
-    t.parameter("oil.T0", Kelvin, None, (250.0, 450.0), "Reference temperature of the oil properties", |p| &mut p.oil.reference_temperature);
-    t.parameter("oil.beta0", PerKelvin, None, (1e-4, 1.0), "Roelands temperature-viscosity coefficient", |p| &mut p.oil.temperature_viscosity_coefficient);
-    t.parameter("oil.alpha0", PerPascal, None, (0.0, 1e-7), "Pressure-viscosity coefficient", |p| &mut p.oil.pressure_viscosity_coefficient);
-    t.parameter("oil.rho0", KilogramPerCubicMetre, None, (500.0, 1500.0), "Oil density at oil.T0", |p| &mut p.oil.reference_density);
-    t.parameter("oil.thermal_expansion", PerKelvin, None, (0.0, 1e-2), "Oil volumetric thermal expansion coefficient", |p| &mut p.oil.thermal_expansion);
-    t.parameter("contact.sigma", Metre, UM, (1e-9, 1e-5), "Composite RMS roughness of the Greenwood-Tripp contact", |p| &mut p.contact.roughness);
-    t.parameter("contact.sigma_beta_xi", Dimensionless, None, (1e-4, 1.0), "Roughness parameter sigma beta xi", |p| &mut p.contact.roughness_density);
-    t.parameter("contact.sigma_over_beta", Dimensionless, None, (1e-6, 1.0), "Asperity slope parameter sigma/beta", |p| &mut p.contact.asperity_slope);
-    t.parameter("contact.E_ring", Pascal, None, (1e9, 1e12), "Young's modulus of the rings", |p| &mut p.contact.ring_modulus);
-    t.parameter("contact.E_liner", Pascal, None, (1e9, 1e12), "Young's modulus of the liner", |p| &mut p.contact.liner_modulus);
-    t.parameter("contact.nu_ring", Dimensionless, None, (0.0, 0.5), "Poisson ratio of the rings", |p| &mut p.contact.ring_poisson);
-    t.parameter("contact.nu_liner", Dimensionless, None, (0.0, 0.5), "Poisson ratio of the liner", |p| &mut p.contact.liner_poisson);
-    t.parameter("contact.rho_ring", KilogramPerCubicMetre, None, (1000.0, 25000.0), "Ring material density", |p| &mut p.contact.ring_density);
-    t.parameter("contact.penalty_factor", Dimensionless, None, (1.0, 1e4), "Flank hard-stop stiffness below zero gap, in Greenwood-Tripp slopes at contact", |p| &mut p.contact.penalty_factor);
-    t.parameter("solver.relative_tolerance", Dimensionless, None, (1e-10, 0.1), "Relative tolerance of the integrator's local error", |p| &mut p.solver.relative_tolerance);
-    t.parameter("solver.absolute_tolerance_factor", Dimensionless, None, (1e-12, 0.1), "Absolute tolerance as a fraction of each state's typical size", |p| &mut p.solver.absolute_tolerance_factor);
+    t.parameter(
+        "gas.flank_leak_gap",
+        Metre,
+        UM,
+        (1e-9, 1e-5),
+        "Smallest flank gap for leakage (composite flank roughness)",
+        |p| &mut p.gas.flank_leak_gap,
+    );
+    t.parameter("oil.eta0", PascalSecond, Some("mPa.s"), (1e-4, 10.0), "Oil viscosity at oil.T0", |p| {
+        &mut p.oil.reference_viscosity
+    });
+    t.parameter("oil.T0", Kelvin, None, (250.0, 450.0), "Reference temperature of the oil properties", |p| {
+        &mut p.oil.reference_temperature
+    });
+    t.parameter("oil.beta0", PerKelvin, None, (1e-4, 1.0), "Roelands temperature-viscosity coefficient", |p| {
+        &mut p.oil.temperature_viscosity_coefficient
+    });
+    t.parameter("oil.alpha0", PerPascal, None, (0.0, 1e-7), "Pressure-viscosity coefficient", |p| {
+        &mut p.oil.pressure_viscosity_coefficient
+    });
+    t.parameter("oil.rho0", KilogramPerCubicMetre, None, (500.0, 1500.0), "Oil density at oil.T0", |p| {
+        &mut p.oil.reference_density
+    });
+    t.parameter(
+        "oil.thermal_expansion",
+        PerKelvin,
+        None,
+        (0.0, 1e-2),
+        "Oil volumetric thermal expansion coefficient",
+        |p| &mut p.oil.thermal_expansion,
+    );
+    t.parameter(
+        "contact.sigma",
+        Metre,
+        UM,
+        (1e-9, 1e-5),
+        "Composite RMS roughness of the Greenwood-Tripp contact",
+        |p| &mut p.contact.roughness,
+    );
+    t.parameter("contact.sigma_beta_xi", Dimensionless, None, (1e-4, 1.0), "Roughness parameter sigma beta xi", |p| {
+        &mut p.contact.roughness_density
+    });
+    t.parameter(
+        "contact.sigma_over_beta",
+        Dimensionless,
+        None,
+        (1e-6, 1.0),
+        "Asperity slope parameter sigma/beta",
+        |p| &mut p.contact.asperity_slope,
+    );
+    t.parameter("contact.E_ring", Pascal, None, (1e9, 1e12), "Young's modulus of the rings", |p| {
+        &mut p.contact.ring_modulus
+    });
+    t.parameter("contact.E_liner", Pascal, None, (1e9, 1e12), "Young's modulus of the liner", |p| {
+        &mut p.contact.liner_modulus
+    });
+    t.parameter("contact.nu_ring", Dimensionless, None, (0.0, 0.5), "Poisson ratio of the rings", |p| {
+        &mut p.contact.ring_poisson
+    });
+    t.parameter("contact.nu_liner", Dimensionless, None, (0.0, 0.5), "Poisson ratio of the liner", |p| {
+        &mut p.contact.liner_poisson
+    });
+    t.parameter("contact.rho_ring", KilogramPerCubicMetre, None, (1000.0, 25000.0), "Ring material density", |p| {
+        &mut p.contact.ring_density
+    });
+    t.parameter(
+        "contact.penalty_factor",
+        Dimensionless,
+        None,
+        (1.0, 1e4),
+        "Flank hard-stop stiffness below zero gap, in Greenwood-Tripp slopes at contact",
+        |p| &mut p.contact.penalty_factor,
+    );
+    t.parameter(
+        "solver.relative_tolerance",
+        Dimensionless,
+        None,
+        (1e-10, 0.1),
+        "Relative tolerance of the integrator's local error",
+        |p| &mut p.solver.relative_tolerance,
+    );
+    t.parameter(
+        "solver.absolute_tolerance_factor",
+        Dimensionless,
+        None,
+        (1e-12, 0.1),
+        "Absolute tolerance as a fraction of each state's typical size",
+        |p| &mut p.solver.absolute_tolerance_factor,
+    );
     t.parameter("solver.max_step", Second, None, (1e-9, 1.0), "Largest internal step", |p| &mut p.solver.max_step);
-    t.parameter("solver.jacobian_reuse_error", Dimensionless, None, (0.0, 1e3), "Keep the Jacobian for the next step only while the error norm is below this", |p| &mut p.solver.jacobian_reuse_error);
+    t.parameter(
+        "solver.jacobian_reuse_error",
+        Dimensionless,
+        None,
+        (0.0, 1e3),
+        "Keep the Jacobian for the next step only while the error norm is below this",
+        |p| &mut p.solver.jacobian_reuse_error,
+    );
     t.variables
 }
 

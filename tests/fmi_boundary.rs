@@ -134,7 +134,14 @@ fn bad_inputs_are_refused_and_lose_nothing() {
     let c = initialised();
     let first = run(c, 0, 100);
     assert_eq!(first, reference_run[..100]);
-    for (name, value) in [("p_cyl", f64::NAN), ("p_cyl", f64::INFINITY), ("p_cyl", -1.0), ("p_crankcase", -5.0), ("omega", -1.0), ("T_liner", f64::NEG_INFINITY)] {
+    for (name, value) in [
+        ("p_cyl", f64::NAN),
+        ("p_cyl", f64::INFINITY),
+        ("p_cyl", -1.0),
+        ("p_crankcase", -5.0),
+        ("omega", -1.0),
+        ("T_liner", f64::NEG_INFINITY),
+    ] {
         assert_eq!(fmi2SetReal(c, &vr(name), 1, &value), ERROR, "{name} = {value}");
     }
     // A batch with one bad value changes nothing, not even the good ones.

@@ -143,7 +143,8 @@ fn analytic_linearisation_matches_finite_differences_along_a_run() {
             for row in 0..CORE_STATES {
                 let exact = analytic.core_by_core[(row, column)];
                 // Round-off floor: 1e-7 of the row's largest scaled entry.
-                let row_scale = (0..CORE_STATES).map(|c| analytic.core_by_core[(row, c)].abs() * scale[c]).fold(0.0, f64::max);
+                let row_scale =
+                    (0..CORE_STATES).map(|c| analytic.core_by_core[(row, c)].abs() * scale[c]).fold(0.0, f64::max);
                 assert!(
                     matches(exact, f0[row], fp[row], fm[row], 1e-3, 1e-7 * row_scale / scale[column]),
                     "J[{row},{column}] analytic {exact:e} vs numeric {:e} / {:e} at theta {}",
@@ -154,7 +155,11 @@ fn analytic_linearisation_matches_finite_differences_along_a_run() {
             }
             for row in 0..QUADRATURES {
                 let exact = analytic.quadrature_by_core[(row, column)];
-                assert!(matches(exact, q0[row], qp[row], qm[row], 1e-3, 1e-30), "Jq[{row},{column}]: {exact:e} at theta {}", s.state.theta);
+                assert!(
+                    matches(exact, q0[row], qp[row], qm[row], 1e-3, 1e-30),
+                    "Jq[{row},{column}]: {exact:e} at theta {}",
+                    s.state.theta
+                );
             }
         }
         // Time derivative from the input ramps and the piston jerk.

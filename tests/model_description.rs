@@ -90,7 +90,9 @@ fn guid_is_derived_from_the_content() {
 #[test]
 fn interface_variables_are_present_with_their_units() {
     let table = variables();
-    let unit_of = |name: &str| table.iter().find(|v| v.name == name).map(|v| v.unit.name()).unwrap_or_else(|| panic!("{name} missing"));
+    let unit_of = |name: &str| {
+        table.iter().find(|v| v.name == name).map(|v| v.unit.name()).unwrap_or_else(|| panic!("{name} missing"))
+    };
     for (name, unit) in [
         ("p_cyl", "Pa"),
         ("omega", "rad/s"),

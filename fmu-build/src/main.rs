@@ -48,7 +48,8 @@ fn run() -> Result<(), String> {
     let output_directory = target.join("fmu");
     std::fs::create_dir_all(&output_directory).map_err(|e| e.to_string())?;
     let fmu_path = output_directory.join(format!("{MODEL_IDENTIFIER}.fmu"));
-    let file = std::fs::File::create(&fmu_path).map_err(|error| format!("cannot create {}: {error}", fmu_path.display()))?;
+    let file =
+        std::fs::File::create(&fmu_path).map_err(|error| format!("cannot create {}: {error}", fmu_path.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
@@ -72,8 +73,9 @@ fn reference_cycle() -> Result<Vec<(f64, f64, f64, f64)>, String> {
     let trace = PressureTrace::reference().map_err(|error| format!("reference trace: {error}"))?;
     let omega = 3600.0 * std::f64::consts::PI / 30.0;
     let step = 1f64.to_radians() / omega;
-    let mut simulation = Simulation::new(Parameters::default(), Inputs { crank_speed: omega, ..Inputs::default() }, 0.0)
-        .map_err(|error| error.to_string())?;
+    let mut simulation =
+        Simulation::new(Parameters::default(), Inputs { crank_speed: omega, ..Inputs::default() }, 0.0)
+            .map_err(|error| error.to_string())?;
     let mut samples = Vec::new();
     for k in 0..4 * 720 {
         let theta = simulation.state.theta;
@@ -110,14 +112,32 @@ fn svg_plot(samples: &[(f64, f64, f64, f64)]) -> String {
         r = width - margin
     );
     for angle in (0..=720).step_by(180) {
-        svg += &format!("<text x=\"{:.0}\" y=\"{:.0}\" text-anchor=\"middle\">{angle}</text>\n", x(angle as f64), height - margin + 15.0);
+        svg += &format!(
+            "<text x=\"{:.0}\" y=\"{:.0}\" text-anchor=\"middle\">{angle}</text>\n",
+            x(angle as f64),
+            height - margin + 15.0
+        );
     }
-    svg += &format!("<text x=\"{:.0}\" y=\"{:.0}\" text-anchor=\"middle\">crank angle (deg, 0 = firing TDC)</text>\n", width / 2.0, height - 5.0);
+    svg += &format!(
+        "<text x=\"{:.0}\" y=\"{:.0}\" text-anchor=\"middle\">crank angle (deg, 0 = firing TDC)</text>\n",
+        width / 2.0,
+        height - 5.0
+    );
     svg += &format!("<text x=\"5\" y=\"{:.0}\">{peak:.1} bar</text>\n", margin - 5.0);
-    svg += &format!("<polyline fill=\"none\" stroke=\"#1f77b4\" stroke-width=\"1.5\" points=\"{}\"/>\n", line(&|s| s.2));
-    svg += &format!("<polyline fill=\"none\" stroke=\"#d62728\" stroke-width=\"1.5\" points=\"{}\"/>\n", line(&|s| s.3));
-    svg += &format!("<text x=\"{:.0}\" y=\"{:.0}\" fill=\"#1f77b4\">second land (land2.p)</text>\n", width - 260.0, margin + 10.0);
-    svg += &format!("<text x=\"{:.0}\" y=\"{:.0}\" fill=\"#d62728\">third land (land3.p)</text>\n", width - 260.0, margin + 26.0);
+    svg +=
+        &format!("<polyline fill=\"none\" stroke=\"#1f77b4\" stroke-width=\"1.5\" points=\"{}\"/>\n", line(&|s| s.2));
+    svg +=
+        &format!("<polyline fill=\"none\" stroke=\"#d62728\" stroke-width=\"1.5\" points=\"{}\"/>\n", line(&|s| s.3));
+    svg += &format!(
+        "<text x=\"{:.0}\" y=\"{:.0}\" fill=\"#1f77b4\">second land (land2.p)</text>\n",
+        width - 260.0,
+        margin + 10.0
+    );
+    svg += &format!(
+        "<text x=\"{:.0}\" y=\"{:.0}\" fill=\"#d62728\">third land (land3.p)</text>\n",
+        width - 260.0,
+        margin + 26.0
+    );
     svg += "</svg>\n";
     svg
 }

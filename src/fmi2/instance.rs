@@ -30,7 +30,9 @@ impl Mode {
     }
     fn from_code(code: u64) -> Option<Self> {
         use Mode::*;
-        [Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error, Fatal].get(code as usize).copied()
+        [Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error, Fatal]
+            .get(code as usize)
+            .copied()
     }
 }
 
@@ -532,9 +534,9 @@ fn visit_copy(copy: &mut StateCopy, v: &mut impl crate::model::simulation::Field
     v.flag(&mut present);
     if present {
         let mut state = copy.simulation.unwrap_or_else(|| {
-            Simulation::new(copy.parameters, copy.inputs, copy.start_time)
-                .map(|s| s.state)
-                .unwrap_or_else(|_| Simulation::new(Parameters::default(), Inputs::default(), 0.0).expect("defaults are valid").state)
+            Simulation::new(copy.parameters, copy.inputs, copy.start_time).map(|s| s.state).unwrap_or_else(|_| {
+                Simulation::new(Parameters::default(), Inputs::default(), 0.0).expect("defaults are valid").state
+            })
         });
         state.visit(v);
         copy.simulation = Some(state);

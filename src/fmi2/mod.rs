@@ -17,7 +17,12 @@ use types::*;
 /// Run `body` on the instance behind `component`: refuse a NULL pointer, refuse a call in
 /// the wrong state, catch any panic (it becomes `fmi2Fatal` with its message logged), and
 /// log a refusal's message before returning its status.
-fn guard(component: fmi2Component, function: &str, allowed_modes: u32, body: impl FnOnce(&mut Instance) -> Outcome) -> fmi2Status {
+fn guard(
+    component: fmi2Component,
+    function: &str,
+    allowed_modes: u32,
+    body: impl FnOnce(&mut Instance) -> Outcome,
+) -> fmi2Status {
     if component.is_null() {
         return fmi2Status::fmi2Error;
     }
@@ -112,7 +117,8 @@ pub extern "C" fn fmi2Instantiate(
         // SAFETY: non-null, points to the master's callback struct; copied, not kept.
         let callbacks = unsafe { *functions };
         let name = c_string(instance_name).unwrap_or_default();
-        let instance = Instance::new(CString::new(name.clone()).unwrap_or_default(), callbacks, logging_on != FMI2_FALSE);
+        let instance =
+            Instance::new(CString::new(name.clone()).unwrap_or_default(), callbacks, logging_on != FMI2_FALSE);
         let fail = |message: String| {
             instance.log(fmi2Status::fmi2Error, ERROR, &message);
             std::ptr::null_mut()
@@ -372,7 +378,11 @@ pub extern "C" fn fmi2FreeFMUstate(component: fmi2Component, state: *mut fmi2FMU
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2SerializedFMUstateSize(component: fmi2Component, state: fmi2FMUstate, size: *mut size_t) -> fmi2Status {
+pub extern "C" fn fmi2SerializedFMUstateSize(
+    component: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut size_t,
+) -> fmi2Status {
     guard(component, "fmi2SerializedFMUstateSize", allowed::ANY, |_| {
         if state.is_null() || size.is_null() {
             return Err(instance::refuse("FMUstate or size is NULL"));
@@ -513,13 +523,19 @@ pub extern "C" fn fmi2GetStatus(component: fmi2Component, kind: fmi2StatusKind, 
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2GetRealStatus(component: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
+pub extern "C" fn fmi2GetRealStatus(
+    component: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Real,
+) -> fmi2Status {
     guard(component, "fmi2GetRealStatus", allowed::STATUS, |instance| {
         if value.is_null() {
             return Err(instance::refuse("value is NULL"));
         }
         if kind != FMI2_LAST_SUCCESSFUL_TIME {
-            return Err(instance::refuse(format!("fmi2GetRealStatus: kind {kind} has no Real value (use fmi2LastSuccessfulTime)")));
+            return Err(instance::refuse(format!(
+                "fmi2GetRealStatus: kind {kind} has no Real value (use fmi2LastSuccessfulTime)"
+            )));
         }
         // SAFETY: non-null pointer to the master's fmi2Real.
         unsafe { *value = instance.last_successful_time() };
@@ -528,20 +544,30 @@ pub extern "C" fn fmi2GetRealStatus(component: fmi2Component, kind: fmi2StatusKi
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2GetIntegerStatus(component: fmi2Component, kind: fmi2StatusKind, _value: *mut fmi2Integer) -> fmi2Status {
+pub extern "C" fn fmi2GetIntegerStatus(
+    component: fmi2Component,
+    kind: fmi2StatusKind,
+    _value: *mut fmi2Integer,
+) -> fmi2Status {
     guard(component, "fmi2GetIntegerStatus", allowed::STATUS, |_| {
         not_supported("fmi2GetIntegerStatus", &format!("the standard defines no Integer status (kind {kind})"))
     })
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2GetBooleanStatus(component: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
+pub extern "C" fn fmi2GetBooleanStatus(
+    component: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     guard(component, "fmi2GetBooleanStatus", allowed::STATUS, |instance| {
         if value.is_null() {
             return Err(instance::refuse("value is NULL"));
         }
         if kind != FMI2_TERMINATED {
-            return Err(instance::refuse(format!("fmi2GetBooleanStatus: kind {kind} has no Boolean value (use fmi2Terminated)")));
+            return Err(instance::refuse(format!(
+                "fmi2GetBooleanStatus: kind {kind} has no Boolean value (use fmi2Terminated)"
+            )));
         }
         // True once terminated, or after a discarded step (see Instance::step_discarded).
         let terminated = instance.mode == Mode::Terminated || instance.step_discarded;
@@ -552,9 +578,16 @@ pub extern "C" fn fmi2GetBooleanStatus(component: fmi2Component, kind: fmi2Statu
 }
 
 #[no_mangle]
-pub extern "C" fn fmi2GetStringStatus(component: fmi2Component, kind: fmi2StatusKind, _value: *mut fmi2String) -> fmi2Status {
+pub extern "C" fn fmi2GetStringStatus(
+    component: fmi2Component,
+    kind: fmi2StatusKind,
+    _value: *mut fmi2String,
+) -> fmi2Status {
     guard(component, "fmi2GetStringStatus", allowed::STATUS, |_| {
-        not_supported("fmi2GetStringStatus", &format!("no String status is provided (kind {kind}; fmi2PendingStatus needs asynchronous steps)"))
+        not_supported(
+            "fmi2GetStringStatus",
+            &format!("no String status is provided (kind {kind}; fmi2PendingStatus needs asynchronous steps)"),
+        )
     })
 }
 

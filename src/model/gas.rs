@@ -200,7 +200,13 @@ impl OrificeLaw {
 
     /// Whether the laminar flank law at `gap` with upstream pressure `upstream` is certainly
     /// below its orifice cap, so the cap need not be evaluated.
-    pub fn laminar_certainly_below_cap(&self, upstream: f64, gap: f64, circumference: f64, laminar_coefficient: f64) -> bool {
+    pub fn laminar_certainly_below_cap(
+        &self,
+        upstream: f64,
+        gap: f64,
+        circumference: f64,
+        laminar_coefficient: f64,
+    ) -> bool {
         laminar_coefficient * gap * gap * upstream * self.laminar_to_orifice_bound
             < circumference * self.inverse_sqrt_rt
     }
@@ -331,7 +337,8 @@ mod tests {
             let mut worst: f64 = 0.0;
             let mut worst_slope: f64 = 0.0;
             for k in 0..=10_000 {
-                let ratio = law.critical_ratio + (1.0 - OrificeLaw::LINEAR_BAND - law.critical_ratio) * k as f64 / 10_000.0;
+                let ratio =
+                    law.critical_ratio + (1.0 - OrificeLaw::LINEAR_BAND - law.critical_ratio) * k as f64 / 10_000.0;
                 let (exact, exact_slope) = law.subsonic_factor_and_slope_exact(ratio);
                 let (table, table_slope) = law.subsonic_factor_and_slope(ratio);
                 worst = worst.max((table - exact).abs() / exact);
@@ -355,7 +362,10 @@ mod tests {
             let fd2 = central_difference(|p| law.mass_flow(p1, p, area), p2);
             let fda = central_difference(|a| law.mass_flow(p1, p2, a), area);
             for (analytic, numeric) in [(d1, fd1), (d2, fd2), (da, fda)] {
-                assert!((analytic - numeric).abs() < 1e-5 * numeric.abs().max(1e-14), "{p1} {p2}: {analytic} vs {numeric}");
+                assert!(
+                    (analytic - numeric).abs() < 1e-5 * numeric.abs().max(1e-14),
+                    "{p1} {p2}: {analytic} vs {numeric}"
+                );
             }
         }
     }
@@ -373,7 +383,10 @@ mod tests {
             let fd2 = central_difference(|p| flow(p1, p, h), p2);
             let fdh = central_difference(|x| flow(p1, p2, x), h);
             for (analytic, numeric) in [(d1, fd1), (d2, fd2), (dh, fdh)] {
-                assert!((analytic - numeric).abs() < 1e-5 * numeric.abs().max(1e-14), "{p1} {p2} {h}: {analytic} vs {numeric}");
+                assert!(
+                    (analytic - numeric).abs() < 1e-5 * numeric.abs().max(1e-14),
+                    "{p1} {p2} {h}: {analytic} vs {numeric}"
+                );
             }
         }
     }
@@ -426,7 +439,13 @@ mod tests {
             assert_eq!(flow, laminar.min(orifice));
         }
         // At 1 um laminar governs; at 70 um the orifice cap does.
-        assert_eq!(flank_flow(3e5, 1e5, 1e-6, circumference, coefficient, &law), laminar_flank_flow(3e5, 1e5, 1e-6, coefficient));
-        assert!(flank_flow(3e5, 1e5, 70e-6, circumference, coefficient, &law) < laminar_flank_flow(3e5, 1e5, 70e-6, coefficient));
+        assert_eq!(
+            flank_flow(3e5, 1e5, 1e-6, circumference, coefficient, &law),
+            laminar_flank_flow(3e5, 1e5, 1e-6, coefficient)
+        );
+        assert!(
+            flank_flow(3e5, 1e5, 70e-6, circumference, coefficient, &law)
+                < laminar_flank_flow(3e5, 1e5, 70e-6, coefficient)
+        );
     }
 }

@@ -86,7 +86,8 @@ impl CrankGeometry {
     pub fn jerk_from_sin_cos(&self, sin: f64, cos: f64, omega: f64, omega_dot: f64) -> f64 {
         const DELTA: f64 = 1e-4;
         // sin and cos of DELTA by their series (exact to round-off at this size).
-        let (sin_delta, cos_delta) = (DELTA * (1.0 - DELTA * DELTA / 6.0), 1.0 - DELTA * DELTA / 2.0 * (1.0 - DELTA * DELTA / 12.0));
+        let (sin_delta, cos_delta) =
+            (DELTA * (1.0 - DELTA * DELTA / 6.0), 1.0 - DELTA * DELTA / 2.0 * (1.0 - DELTA * DELTA / 12.0));
         let ahead = self.pin_from_sin_cos(sin * cos_delta + cos * sin_delta, cos * cos_delta - sin * sin_delta);
         let behind = self.pin_from_sin_cos(sin * cos_delta - cos * sin_delta, cos * cos_delta + sin * sin_delta);
         let here = self.pin_from_sin_cos(sin, cos);

@@ -17,8 +17,8 @@ pub fn roelands_viscosity(oil: &OilParameters, t: f64, p: f64) -> f64 {
     let pressure_index = oil.pressure_viscosity_coefficient * ROELANDS_PRESSURE / log_ratio;
     let temperature_index =
         oil.temperature_viscosity_coefficient * (oil.reference_temperature - ROELANDS_TEMPERATURE) / log_ratio;
-    let temperature_term = ((t - ROELANDS_TEMPERATURE) / (oil.reference_temperature - ROELANDS_TEMPERATURE))
-        .powf(-temperature_index);
+    let temperature_term =
+        ((t - ROELANDS_TEMPERATURE) / (oil.reference_temperature - ROELANDS_TEMPERATURE)).powf(-temperature_index);
     let pressure_term = (1.0 + p.max(0.0) / ROELANDS_PRESSURE).powf(pressure_index);
     eta0 * (log_ratio * (temperature_term * pressure_term - 1.0)).exp()
 }

@@ -29,7 +29,8 @@ pub const LAND3_MASS: usize = 3;
 pub const GROOVE3_MASS: usize = 4;
 /// Gas-mass states in top-to-bottom order.
 pub const GAS_MASSES: [usize; 5] = [GROOVE1_MASS, LAND2_MASS, GROOVE2_MASS, LAND3_MASS, GROOVE3_MASS];
-const _: () = assert!(GROOVE1_MASS == 0 && LAND2_MASS == 1 && GROOVE2_MASS == 2 && LAND3_MASS == 3 && GROOVE3_MASS == 4);
+const _: () =
+    assert!(GROOVE1_MASS == 0 && LAND2_MASS == 1 && GROOVE2_MASS == 2 && LAND3_MASS == 3 && GROOVE3_MASS == 4);
 /// Ring lift `z_i` (m), 0 = seated on the lower flank.
 pub const RING_LIFT: [usize; RING_COUNT] = [5, 7, 9];
 /// Ring lift rate (m/s).
@@ -123,8 +124,12 @@ impl PackConstants {
                 twist_edge_offset: 0.5 * ring.radial_width * ring.static_twist,
             }
         });
-        let modulus =
-            equivalent_modulus(contact.ring_modulus, contact.ring_poisson, contact.liner_modulus, contact.liner_poisson);
+        let modulus = equivalent_modulus(
+            contact.ring_modulus,
+            contact.ring_poisson,
+            contact.liner_modulus,
+            contact.liner_poisson,
+        );
         let reference_pressure = 1.013e5;
         let mut core_scale = CoreState::zeros();
         for (k, &state) in GAS_MASSES.iter().enumerate() {
@@ -260,11 +265,19 @@ impl PackEvaluation {
     }
     /// Pressure above ring `i`.
     pub fn pressure_above(&self, ring: usize) -> f64 {
-        if ring == 0 { self.cylinder_pressure } else { self.pressures[2 * ring - 1] }
+        if ring == 0 {
+            self.cylinder_pressure
+        } else {
+            self.pressures[2 * ring - 1]
+        }
     }
     /// Pressure below ring `i`.
     pub fn pressure_below(&self, ring: usize) -> f64 {
-        if ring + 1 == RING_COUNT { self.crankcase_pressure } else { self.pressures[2 * ring + 1] }
+        if ring + 1 == RING_COUNT {
+            self.crankcase_pressure
+        } else {
+            self.pressures[2 * ring + 1]
+        }
     }
     /// Mass flow into the crankcase (kg/s): ring 3's end gap and lower flank.
     pub fn blowby_flow(&self) -> f64 {
@@ -343,11 +356,12 @@ impl PackSystem<'_> {
             // so that round-off does not make it appear.
             let gas_force = 0.5 * ring.flank_area * (below - above);
             let inertia_force = -ring.mass * motion.acceleration;
-            let contact_force = ring.flank_area
-                * (constants.contact.pressure(lower_gap) - constants.contact.pressure(upper_gap));
+            let contact_force =
+                ring.flank_area * (constants.contact.pressure(lower_gap) - constants.contact.pressure(upper_gap));
             let viscosity = inputs.oil_viscosity;
-            let squeeze = squeeze_force(lower_gap, lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer)
-                - squeeze_force(upper_gap, -lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer);
+            let squeeze =
+                squeeze_force(lower_gap, lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer)
+                    - squeeze_force(upper_gap, -lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer);
             let total = gas_force + inertia_force + contact_force + squeeze;
             evaluation.rings[i] = RingEvaluation {
                 upper_flank_flow,
@@ -397,12 +411,18 @@ impl PackSystem<'_> {
             // Each of (p_above, p_groove, p_below): value, and its state column with
             // d p / d m, or for a boundary its input rate d p / dt.
             let (above, above_column, above_rate) = match REGION_ABOVE[i] {
-                Some(state) => { let (p, slope) = pressure(state); (p, Some((state, slope)), 0.0) }
+                Some(state) => {
+                    let (p, slope) = pressure(state);
+                    (p, Some((state, slope)), 0.0)
+                }
                 None => (cylinder_pressure, None, inputs.cylinder_pressure_rate),
             };
             let (groove, groove_slope) = pressure(GROOVE[i]);
             let (below, below_column, below_rate) = match REGION_BELOW[i] {
-                Some(state) => { let (p, slope) = pressure(state); (p, Some((state, slope)), 0.0) }
+                Some(state) => {
+                    let (p, slope) = pressure(state);
+                    (p, Some((state, slope)), 0.0)
+                }
                 None => (crankcase_pressure, None, inputs.crankcase_pressure_rate),
             };
             let lift = core[RING_LIFT[i]];
@@ -411,8 +431,24 @@ impl PackSystem<'_> {
             let leak = constants.flank_leak_gap;
             let circumference = constants.circumference;
             let orifice = &constants.orifice;
-            let upper = flank_flow_with_derivatives(above, groove, upper_gap, leak, circumference, ring.laminar_coefficient, orifice);
-            let lower = flank_flow_with_derivatives(groove, below, lower_gap, leak, circumference, ring.laminar_coefficient, orifice);
+            let upper = flank_flow_with_derivatives(
+                above,
+                groove,
+                upper_gap,
+                leak,
+                circumference,
+                ring.laminar_coefficient,
+                orifice,
+            );
+            let lower = flank_flow_with_derivatives(
+                groove,
+                below,
+                lower_gap,
+                leak,
+                circumference,
+                ring.laminar_coefficient,
+                orifice,
+            );
             let gap = orifice.mass_flow_with_derivatives(above, below, ring.end_gap_area);
             // Partials with respect to (p_above, p_groove, p_below, lift); the upper gap
             // closes as the lift grows.
@@ -422,10 +458,20 @@ impl PackSystem<'_> {
             let area = ring.flank_area;
             let contact_by_lift =
                 area * (constants.contact.pressure_slope(lower_gap) + constants.contact.pressure_slope(upper_gap));
-            let (lower_by_gap, lower_by_rate) =
-                squeeze_force_derivatives(lower_gap, lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer);
-            let (upper_by_gap, upper_by_rate) =
-                squeeze_force_derivatives(upper_gap, -lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer);
+            let (lower_by_gap, lower_by_rate) = squeeze_force_derivatives(
+                lower_gap,
+                lift_rate,
+                viscosity,
+                ring.squeeze_coefficient,
+                ring.flank_oil_layer,
+            );
+            let (upper_by_gap, upper_by_rate) = squeeze_force_derivatives(
+                upper_gap,
+                -lift_rate,
+                viscosity,
+                ring.squeeze_coefficient,
+                ring.flank_oil_layer,
+            );
             let force_partials = [-0.5 * area, 0.0, 0.5 * area, contact_by_lift + lower_by_gap + upper_by_gap];
             let rate_row = RING_LIFT_RATE[i];
             jacobian[(RING_LIFT[i], rate_row)] = 1.0;

@@ -244,7 +244,11 @@ impl Simulation {
 
     fn input_rate(&self, input: Input) -> f64 {
         let index = input as usize;
-        if self.state.input_rates_given[index] { self.state.input_rates[index] } else { 0.0 }
+        if self.state.input_rates_given[index] {
+            self.state.input_rates[index]
+        } else {
+            0.0
+        }
     }
 
     /// Input ramp for a step starting now.

@@ -92,7 +92,6 @@ pub struct SolverSettings {
     pub max_steps_per_call: u32,
 }
 
-
 impl Default for SolverSettings {
     fn default() -> Self {
         Self {
@@ -133,10 +132,9 @@ pub enum SolverError {
 impl std::fmt::Display for SolverError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            SolverError::StepTooSmall { time, step } => write!(
-                f,
-                "solver step fell to {step:e} s at t = {time} s without meeting the tolerance"
-            ),
+            SolverError::StepTooSmall { time, step } => {
+                write!(f, "solver step fell to {step:e} s at t = {time} s without meeting the tolerance")
+            }
             SolverError::TooManySteps { time, target } => {
                 write!(f, "solver needed too many steps between t = {time} s and t = {target} s")
             }
@@ -217,25 +215,11 @@ impl Tableau {
             [gamma, 0.0, 0.0, 0.0],
             [-8.717_330_430_169_180_1e-1, gamma, 0.0, 0.0],
             [-9.033_805_701_304_408_2e-1, 5.418_067_238_809_532_6e-2, gamma, 0.0],
-            [
-                2.421_238_070_609_534_6e-1,
-                -1.223_250_583_904_514_7,
-                5.452_602_553_351_021_4e-1,
-                gamma,
-            ],
+            [2.421_238_070_609_534_6e-1, -1.223_250_583_904_514_7, 5.452_602_553_351_021_4e-1, gamma],
         ];
-        let b = [
-            2.421_238_070_609_534_6e-1,
-            -1.223_250_583_904_514_7,
-            1.545_260_255_335_102_0,
-            4.358_665_215_084_590_0e-1,
-        ];
-        let b_embedded = [
-            3.781_090_314_581_936_9e-1,
-            -9.604_229_221_242_317_8e-2,
-            0.5,
-            2.179_332_607_542_295_0e-1,
-        ];
+        let b =
+            [2.421_238_070_609_534_6e-1, -1.223_250_583_904_514_7, 1.545_260_255_335_102_0, 4.358_665_215_084_590_0e-1];
+        let b_embedded = [3.781_090_314_581_936_9e-1, -9.604_229_221_242_317_8e-2, 0.5, 2.179_332_607_542_295_0e-1];
         Self::transform(gamma, &alpha, &gamma_full, &b, &b_embedded)
     }
 
@@ -419,12 +403,8 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
             let actual = perturbed[column] - original;
             let (f_core, f_quad) = system.rhs(state.time, &perturbed);
             perturbed[column] = original;
-            state
-                .jacobian_core
-                .set_column(column, &((f_core - f0_core) / actual));
-            state
-                .jacobian_quadrature
-                .set_column(column, &((f_quad - f0_quad) / actual));
+            state.jacobian_core.set_column(column, &((f_core - f0_core) / actual));
+            state.jacobian_quadrature.set_column(column, &((f_quad - f0_quad) / actual));
         }
         state.statistics.rhs_evaluations += NC as u64;
     }

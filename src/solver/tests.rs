@@ -24,25 +24,25 @@ impl OdeSystem<3, 0> for Robertson {
 
 #[test]
 fn robertson_matches_reference_at_t40() {
-  for jacobian_max_age in [1, 8] {
-    let mut solver = Rosenbrock::<3, 0>::new(SolverSettings {
-        relative_tolerance: 1e-6,
-        absolute_tolerance_factor: 1e-6,
-        max_step: 10.0,
-        jacobian_max_age,
-        ..SolverSettings::default()
-    });
-    let mut state = SolverState::new(0.0, Vector3::new(1.0, 0.0, 0.0), SVector::zeros());
-    solver.advance_to(&Robertson, &mut state, 40.0).unwrap();
-    let reference = [0.715_827_068_7, 9.185_534_764e-6, 0.284_163_745_7];
-    for k in 0..3 {
-        let relative = (state.core[k] - reference[k]).abs() / reference[k];
-        assert!(relative < 2e-4, "y{k} = {} vs {}", state.core[k], reference[k]);
+    for jacobian_max_age in [1, 8] {
+        let mut solver = Rosenbrock::<3, 0>::new(SolverSettings {
+            relative_tolerance: 1e-6,
+            absolute_tolerance_factor: 1e-6,
+            max_step: 10.0,
+            jacobian_max_age,
+            ..SolverSettings::default()
+        });
+        let mut state = SolverState::new(0.0, Vector3::new(1.0, 0.0, 0.0), SVector::zeros());
+        solver.advance_to(&Robertson, &mut state, 40.0).unwrap();
+        let reference = [0.715_827_068_7, 9.185_534_764e-6, 0.284_163_745_7];
+        for k in 0..3 {
+            let relative = (state.core[k] - reference[k]).abs() / reference[k];
+            assert!(relative < 2e-4, "y{k} = {} vs {}", state.core[k], reference[k]);
+        }
+        // Linear invariant y1 + y2 + y3 = 1 holds to round-off for a Rosenbrock method.
+        assert!((state.core.sum() - 1.0).abs() < 1e-13);
+        assert!(state.statistics.accepted_steps < 400, "{:?}", state.statistics);
     }
-    // Linear invariant y1 + y2 + y3 = 1 holds to round-off for a Rosenbrock method.
-    assert!((state.core.sum() - 1.0).abs() < 1e-13);
-    assert!(state.statistics.accepted_steps < 400, "{:?}", state.statistics);
-  }
 }
 
 /// Prothero-Robinson: y' = lambda (y - g(t)) + g'(t), exact y = g(t) = sin t. Very stiff
@@ -119,23 +119,23 @@ fn decay_matches_exponential_and_conserves_the_invariant() {
 #[test]
 fn tighter_tolerance_reduces_error_at_third_order_rate() {
     // Error ~ tol: the global error should fall roughly with the tolerance.
-  for jacobian_max_age in [1, 8] {
-    let mut errors = Vec::new();
-    for tolerance in [1e-4, 1e-6, 1e-8] {
-        let mut solver = Rosenbrock::<1, 1>::new(SolverSettings {
-            relative_tolerance: tolerance,
-            absolute_tolerance_factor: tolerance,
-            max_step: 1.0,
-            jacobian_max_age,
-            ..SolverSettings::default()
-        });
-        let mut state = SolverState::new(0.0, Vector1::new(1.0), Vector1::new(0.0));
-        solver.advance_to(&Decay, &mut state, 0.1).unwrap();
-        errors.push((state.core[0] - (-5.0f64).exp()).abs());
+    for jacobian_max_age in [1, 8] {
+        let mut errors = Vec::new();
+        for tolerance in [1e-4, 1e-6, 1e-8] {
+            let mut solver = Rosenbrock::<1, 1>::new(SolverSettings {
+                relative_tolerance: tolerance,
+                absolute_tolerance_factor: tolerance,
+                max_step: 1.0,
+                jacobian_max_age,
+                ..SolverSettings::default()
+            });
+            let mut state = SolverState::new(0.0, Vector1::new(1.0), Vector1::new(0.0));
+            solver.advance_to(&Decay, &mut state, 0.1).unwrap();
+            errors.push((state.core[0] - (-5.0f64).exp()).abs());
+        }
+        assert!(errors[1] < errors[0] / 10.0, "{errors:?}");
+        assert!(errors[2] < errors[1] / 10.0, "{errors:?}");
     }
-    assert!(errors[1] < errors[0] / 10.0, "{errors:?}");
-    assert!(errors[2] < errors[1] / 10.0, "{errors:?}");
-  }
 }
 
 #[test]
@@ -199,7 +199,7 @@ fn fixed_step_convergence_is_third_order() {
                 relative_tolerance: 1e3,
                 absolute_tolerance_factor: 1e3,
                 max_step: 1.0 / steps as f64,
-                    jacobian_max_age: 1,
+                jacobian_max_age: 1,
                 ..SolverSettings::default()
             });
             let mut state = SolverState::new(0.0, Vector1::new(1.0), SVector::zeros());

@@ -1,6 +1,7 @@
 //! Where the solver spends its steps over one periodic cycle of the reference case:
-//! accepted and rejected steps per 30-degree window, beside the ring lifts.
-//! Run: `cargo run --release --example step_profile`.
+//! accepted and rejected steps per 30-degree window, beside the ring lifts, with the
+//! cylinder pressure piecewise linear (value and derivative at each 1-degree point).
+//! Run: `cargo run --release --example step_profile [-- JACOBIAN_REUSE_ERROR]`.
 
 use ringpack::model::{Input, Inputs, Parameters, Simulation};
 use ringpack::reference::PressureTrace;
@@ -10,15 +11,18 @@ fn main() {
     let omega = 3600.0 * std::f64::consts::PI / 30.0;
     let step = 1f64.to_radians() / omega;
     let mut parameters = Parameters::default();
-    if let Some(age) = std::env::args().nth(1) {
-        parameters.solver.jacobian_max_age = age.parse().unwrap();
+    if let Some(error) = std::env::args().nth(1) {
+        parameters.solver.jacobian_reuse_error = error.parse().unwrap();
     }
     let mut simulation = Simulation::new(parameters, Inputs { crank_speed: omega, ..Inputs::default() }, 0.0).unwrap();
     let mut windows = vec![(0u64, 0u64, [0.0f64; 3]); 24];
     for cycle in 0..4 {
         for degree in 0..720 {
             let theta = simulation.state.theta;
-            simulation.set_input(Input::CylinderPressure, trace.pressure(theta)).unwrap();
+            let pressure = trace.pressure(theta);
+            simulation.set_input(Input::CylinderPressure, pressure).unwrap();
+            let rate = (trace.pressure(theta + 1f64.to_radians()) - pressure) / step;
+            simulation.set_input_rate(Input::CylinderPressure, rate).unwrap();
             let before = simulation.statistics();
             simulation.do_step(simulation.time(), step).unwrap();
             if cycle == 3 {

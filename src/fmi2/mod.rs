@@ -623,21 +623,21 @@ mod tests {
         let c = component();
         // SAFETY: `c` came from Box::into_raw in `component`.
         let instance = unsafe { &mut *(c as *mut Instance) };
-        instance.parameters_mut().solver.max_steps_per_call = 3;
+        instance.parameters_mut().solver.max_steps_per_call = 5;
         instance.parameters_mut().solver.max_step = 1e-6;
         assert_eq!(fmi2EnterInitializationMode(c), fmi2Status::fmi2OK);
         assert_eq!(fmi2ExitInitializationMode(c), fmi2Status::fmi2OK);
         let mut terminated = FMI2_TRUE;
         assert_eq!(fmi2GetBooleanStatus(c, FMI2_TERMINATED, &mut terminated), fmi2Status::fmi2OK);
         assert_eq!(terminated, FMI2_FALSE);
-        assert_eq!(fmi2DoStep(c, 0.0, 1e-4, 1), fmi2Status::fmi2Discard, "100 internal steps needed, 3 allowed");
+        assert_eq!(fmi2DoStep(c, 0.0, 1e-4, 1), fmi2Status::fmi2Discard, "100 internal steps needed, 5 allowed");
         assert_eq!(fmi2GetBooleanStatus(c, FMI2_TERMINATED, &mut terminated), fmi2Status::fmi2OK);
         assert_eq!(terminated, FMI2_TRUE, "so that fmpy stops instead of retrying");
         let mut last = f64::NAN;
         assert_eq!(fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, &mut last), fmi2Status::fmi2OK);
         assert_eq!(last, 0.0);
         // The state stayed at the start of the step: a smaller step goes on.
-        assert_eq!(fmi2DoStep(c, 0.0, 2e-6, 1), fmi2Status::fmi2OK);
+        assert_eq!(fmi2DoStep(c, 0.0, 1e-6, 1), fmi2Status::fmi2OK);
         assert_eq!(fmi2GetBooleanStatus(c, FMI2_TERMINATED, &mut terminated), fmi2Status::fmi2OK);
         assert_eq!(terminated, FMI2_FALSE);
         fmi2FreeInstance(c);

@@ -3,6 +3,10 @@
 //! `tests/test_solver_reference.py`) can integrate exactly the model the FMU integrates.
 //! Not part of the FMU's interface; masters never call them.
 
+// The exported functions take the master's raw pointers by the C contract of the
+// standard; each checks for NULL before it dereferences anything.
+#![allow(clippy::not_unsafe_ptr_arg_deref)]
+
 use crate::model::oil::roelands_viscosity;
 use crate::model::pack::{CoreState, InputRamp, PackConstants, PackSystem, CORE_STATES, QUADRATURES};
 use crate::model::parameters::Parameters;

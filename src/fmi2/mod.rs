@@ -2,6 +2,10 @@
 //! lines that go through [`guard`] (null check, mode check, `catch_unwind`, status and
 //! logging) into [`instance::Instance`], where the work happens in safe Rust.
 
+// The exported functions take the master's raw pointers by the C contract of the
+// standard; each checks for NULL before it dereferences anything.
+#![allow(clippy::not_unsafe_ptr_arg_deref)]
+
 pub mod instance;
 pub mod types;
 

@@ -4,6 +4,7 @@
 pub mod contact;
 pub mod gas;
 pub mod kinematics;
+pub mod lubrication;
 pub mod oil;
 pub mod pack;
 pub mod parameters;

@@ -1,0 +1,497 @@
+//! Ring-liner lubrication (MODEL.md 2.7, paper Eqs. 18-27): the averaged Reynolds
+//! equation across the ring face with Patir-Cheng flow factors and Reynolds (Swift-Stieber)
+//! cavitation, the hydrodynamic and asperity loads, and the friction they produce.
+//!
+//! Building blocks for the film-thickness state of issue 3; the ring-pack ODE does not use
+//! them yet. Coordinates: `x` runs axially across the face from its upper edge (0) to its
+//! lower edge (`width`); `h(x) = h_min + profile(x)`. Velocities are those of the two
+//! surfaces in the ring's frame: the ring face is at rest and the liner slides with
+//! `sliding_velocity` (positive towards the lower edge, i.e. the piston moving up).
+//! Pressures are absolute (Pa); loads and forces are per unit length of circumference
+//! (N/m): multiply by `pi D` for the ring.
+//!
+//! Discretisation: finite volumes on a uniform grid of `N` nodes, the face values of
+//! `phi_x h^3 / (12 eta)` at the cell faces, boundary pressures at the two edges. The
+//! cavitation condition `p >= p_cav` with its complementary residual is solved by an
+//! active-set iteration of tridiagonal (Thomas) solves; on an M-matrix it terminates, in
+//! two to four solves for ring faces.
+
+use super::contact::{f_two, AsperityContact};
+
+/// Patir-Cheng pressure flow factor for isotropic roughness (`gamma = 1`, Patir & Cheng
+/// 1978, Table 1): `phi_x = 1 - 0.90 exp(-0.56 H)`, `H = h / sigma`. Tends to 1 for a
+/// thick film; kept positive (`H >= 0.5` is the fit's range, below it is clamped).
+pub fn pressure_flow_factor(film_ratio: f64) -> f64 {
+    1.0 - 0.90 * (-0.56 * film_ratio.max(0.5)).exp()
+}
+
+/// Patir-Cheng shear flow factor for isotropic roughness (Patir & Cheng 1979, Table 2):
+/// `phi_s = 1.899 H^0.98 exp(-0.92 H + 0.05 H^2)` for `H <= 5`, `1.126 exp(-0.25 H)`
+/// above. It carries the extra flow that roughness drags along.
+pub fn shear_flow_factor(film_ratio: f64) -> f64 {
+    let h = film_ratio.max(0.0);
+    if h <= 5.0 {
+        1.899 * h.powf(0.98) * (-0.92 * h + 0.05 * h * h).exp()
+    } else {
+        1.126 * (-0.25 * h).exp()
+    }
+}
+
+/// Face profile of a ring, `profile(x) >= 0` above the minimum gap.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FaceProfile {
+    /// Symmetric barrel: `crown (2x/b - 1)^2` (m), minimum at mid-face.
+    Barrel { crown_height: f64 },
+    /// Taper, gap growing towards the upper edge: `tan(angle) (b - x)`, minimum at the lower
+    /// edge (the scraping edge).
+    Taper { angle: f64 },
+    /// Parallel face (an oil-ring rail).
+    Flat,
+    /// Inclined pad `slope (b - x)` is the taper; a linear pad growing downward:
+    /// `slope x` (for tests of the diverging wedge).
+    Ramp { slope: f64 },
+}
+
+impl FaceProfile {
+    pub fn at(&self, x: f64, width: f64) -> f64 {
+        match *self {
+            FaceProfile::Barrel { crown_height } => {
+                let s = 2.0 * x / width - 1.0;
+                crown_height * s * s
+            }
+            FaceProfile::Taper { angle } => angle.tan() * (width - x),
+            FaceProfile::Flat => 0.0,
+            FaceProfile::Ramp { slope } => slope * x,
+        }
+    }
+}
+
+/// One Reynolds problem across a face.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FilmConditions {
+    /// Face width (axial), m.
+    pub width: f64,
+    /// Minimum film thickness (m).
+    pub minimum_gap: f64,
+    pub profile: FaceProfile,
+    /// Liner velocity relative to the ring (m/s), positive towards `x = width`.
+    pub sliding_velocity: f64,
+    /// `d h_min / dt` (m/s): negative while the film is squeezed.
+    pub squeeze_rate: f64,
+    /// Dynamic viscosity (Pa s).
+    pub viscosity: f64,
+    /// Pressure at the upper edge (`x = 0`) and lower edge (`x = width`), Pa.
+    pub pressure_upper: f64,
+    pub pressure_lower: f64,
+    /// Cavitation pressure (Pa, absolute).
+    pub cavitation_pressure: f64,
+    /// Composite roughness (m) for the flow factors; 0 = smooth surfaces.
+    pub roughness: f64,
+}
+
+/// Pressure field and its integrals.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FilmSolution<const N: usize> {
+    pub pressure: [f64; N],
+    /// Nodes at the cavitation pressure.
+    pub cavitated: [bool; N],
+    /// `integral p dx` (N/m), absolute pressure.
+    pub load: f64,
+    /// Viscous friction on the ring face over the full-film region (N/m), positive in the
+    /// direction of the liner's motion (the liner drags the ring along).
+    pub viscous_friction: f64,
+    /// Active-set iterations used.
+    pub iterations: u32,
+}
+
+/// Node positions and gaps of a face on `N` uniform nodes.
+fn gaps<const N: usize>(conditions: &FilmConditions) -> ([f64; N], f64) {
+    let spacing = conditions.width / (N - 1) as f64;
+    let gap =
+        std::array::from_fn(|i| conditions.minimum_gap + conditions.profile.at(i as f64 * spacing, conditions.width));
+    (gap, spacing)
+}
+
+/// Solve the averaged Reynolds equation
+/// `d/dx (phi_x h^3/(12 eta) dp/dx) = (U/2) d/dx (h + sigma phi_s) + dh/dt`
+/// with the edge pressures as boundary conditions and `p >= p_cav`.
+pub fn solve_film<const N: usize>(conditions: &FilmConditions) -> FilmSolution<N> {
+    assert!(N >= 3, "at least one interior node");
+    let (gap, spacing) = gaps::<N>(conditions);
+    let sigma = conditions.roughness;
+    let twelve_eta = 12.0 * conditions.viscosity;
+    // Face coefficients k_{i+1/2} / dx and the transported gap g = h + sigma phi_s.
+    let mut conductance = [0.0; N];
+    let mut transported = [0.0; N];
+    for i in 0..N - 1 {
+        let h = 0.5 * (gap[i] + gap[i + 1]);
+        let (phi_x, phi_s) =
+            if sigma > 0.0 { (pressure_flow_factor(h / sigma), shear_flow_factor(h / sigma)) } else { (1.0, 0.0) };
+        conductance[i] = phi_x * h * h * h / twelve_eta / spacing;
+        transported[i] = h + sigma * phi_s;
+    }
+    // Row i (interior): c_{i-1} p_{i-1} - (c_{i-1} + c_i) p_i + c_i p_{i+1} = rhs_i.
+    let half_u = 0.5 * conditions.sliding_velocity;
+    let mut rhs = [0.0; N];
+    for i in 1..N - 1 {
+        rhs[i] = half_u * (transported[i] - transported[i - 1]) + conditions.squeeze_rate * spacing;
+    }
+    let p_cav = conditions.cavitation_pressure;
+    let mut cavitated = [false; N];
+    let mut pressure = [0.0; N];
+    let mut iterations = 0;
+    loop {
+        iterations += 1;
+        solve_tridiagonal(&conductance, &rhs, &cavitated, conditions, &mut pressure);
+        let mut changed = false;
+        for i in 1..N - 1 {
+            if !cavitated[i] && pressure[i] < p_cav {
+                cavitated[i] = true;
+                changed = true;
+            } else if cavitated[i] {
+                // Residual of the clamped node. The row decreases with p_i, so a positive
+                // residual means the free equation would put p_i above p_cav: release it.
+                let residual = conductance[i - 1] * pressure[i - 1]
+                    - (conductance[i - 1] + conductance[i]) * pressure[i]
+                    + conductance[i] * pressure[i + 1]
+                    - rhs[i];
+                if residual > 0.0 {
+                    cavitated[i] = false;
+                    changed = true;
+                }
+            }
+        }
+        if !changed || iterations >= N as u32 {
+            break;
+        }
+    }
+    // Integrals: trapezoidal load; shear on the ring face tau = eta U / h - (h/2) dp/dx
+    // (Couette plus Poiseuille part at the stationary surface), over full-film cells.
+    let mut load = 0.0;
+    let mut viscous_friction = 0.0;
+    for i in 0..N - 1 {
+        load += 0.5 * (pressure[i] + pressure[i + 1]) * spacing;
+        if !(cavitated[i] && cavitated[i + 1]) {
+            let h = 0.5 * (gap[i] + gap[i + 1]);
+            let gradient = (pressure[i + 1] - pressure[i]) / spacing;
+            viscous_friction += (conditions.viscosity * conditions.sliding_velocity / h - 0.5 * h * gradient) * spacing;
+        }
+    }
+    FilmSolution { pressure, cavitated, load, viscous_friction, iterations }
+}
+
+/// Thomas algorithm for the interior rows with the edge pressures and the cavitated nodes
+/// fixed (rows replaced by `p_i = p_cav`).
+fn solve_tridiagonal<const N: usize>(
+    conductance: &[f64; N],
+    rhs: &[f64; N],
+    cavitated: &[bool; N],
+    conditions: &FilmConditions,
+    pressure: &mut [f64; N],
+) {
+    let mut upper = [0.0; N];
+    let mut right = [0.0; N];
+    pressure[0] = conditions.pressure_upper;
+    pressure[N - 1] = conditions.pressure_lower;
+    // Forward sweep over rows 1..N-2 (row 0 is the known edge pressure).
+    for i in 1..N - 1 {
+        let (a, b, c, d) = if cavitated[i] {
+            (0.0, 1.0, 0.0, conditions.cavitation_pressure)
+        } else {
+            let west = conductance[i - 1];
+            let east = conductance[i];
+            let mut d = rhs[i];
+            let mut a = west;
+            let mut c = east;
+            if i == 1 {
+                d -= west * conditions.pressure_upper;
+                a = 0.0;
+            }
+            if i == N - 2 {
+                d -= east * conditions.pressure_lower;
+                c = 0.0;
+            }
+            (a, -(west + east), c, d)
+        };
+        // Eliminate the sub-diagonal with the previous row.
+        let (b, d) = if i > 1 { (b - a * upper[i - 1], d - a * right[i - 1]) } else { (b, d) };
+        upper[i] = c / b;
+        right[i] = d / b;
+    }
+    for i in (1..N - 1).rev() {
+        pressure[i] = if i == N - 2 { right[i] } else { right[i] - upper[i] * pressure[i + 1] };
+    }
+}
+
+/// Greenwood-Tripp asperity load across the face (N/m), Eq. 22 integrated over `x`.
+pub fn asperity_load<const N: usize>(conditions: &FilmConditions, contact: &AsperityContact) -> f64 {
+    let (gap, spacing) = gaps::<N>(conditions);
+    let mut load = 0.0;
+    for i in 0..N - 1 {
+        load += 0.5 * (contact.pressure(gap[i]) + contact.pressure(gap[i + 1])) * spacing;
+    }
+    load
+}
+
+/// Boundary friction (Eqs. 20-21, 26-27) across the face (N/m): `tau0 A_e + zeta W_a`,
+/// with the effective contact area `A_e = pi^2 (sigma beta xi)^2 F_2(lambda) A` per unit
+/// circumference.
+pub fn boundary_friction<const N: usize>(
+    conditions: &FilmConditions,
+    contact: &AsperityContact,
+    roughness_density: f64,
+    limiting_shear_stress: f64,
+    asperity_friction_coefficient: f64,
+) -> f64 {
+    let (gap, spacing) = gaps::<N>(conditions);
+    let area_factor = std::f64::consts::PI.powi(2) * roughness_density * roughness_density;
+    let mut area = 0.0;
+    let f2 = |h: f64| f_two(h / contact.roughness);
+    for i in 0..N - 1 {
+        area += 0.5 * (f2(gap[i]) + f2(gap[i + 1])) * area_factor * spacing;
+    }
+    limiting_shear_stress * area + asperity_friction_coefficient * asperity_load::<N>(conditions, contact)
+}
+
+/// Minimum gap (m) at which film and asperity loads carry `applied_load` (N/m, absolute:
+/// back-face gas pressure times width plus the elastic load) without squeeze: the
+/// quasi-static film of a ring sliding at constant speed. Bisection on `ln h` between
+/// 1 nm and 1 mm (both loads fall monotonically with the gap).
+pub fn equilibrium_gap<const N: usize>(template: &FilmConditions, contact: &AsperityContact, applied_load: f64) -> f64 {
+    let carried = |gap: f64| {
+        let conditions = FilmConditions { minimum_gap: gap, squeeze_rate: 0.0, ..*template };
+        solve_film::<N>(&conditions).load + asperity_load::<N>(&conditions, contact)
+    };
+    let (mut low, mut high) = (1e-9f64.ln(), 1e-3f64.ln());
+    for _ in 0..60 {
+        let middle = 0.5 * (low + high);
+        if carried(middle.exp()) > applied_load {
+            low = middle;
+        } else {
+            high = middle;
+        }
+    }
+    (0.5 * (low + high)).exp()
+}
+
+/// Elastic radial load of a ring on the liner per unit circumference (N/m), from its
+/// tangential force `F_t` (N): `P_k = 2 F_t / (D b)` (MODEL.md 2.7) over the face width `b`.
+pub fn elastic_load(tangential_force: f64, bore: f64) -> f64 {
+    2.0 * tangential_force / bore
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn inclined_pad(a: f64) -> FilmConditions {
+        // h(x) from a h2 at the inlet (x = 0) to h2 at the outlet: the taper profile.
+        let width = 2e-3;
+        let h2 = 2e-6;
+        FilmConditions {
+            width,
+            minimum_gap: h2,
+            profile: FaceProfile::Taper { angle: ((a - 1.0) * h2 / width).atan() },
+            sliding_velocity: 10.0,
+            squeeze_rate: 0.0,
+            viscosity: 0.005,
+            pressure_upper: 1e5,
+            pressure_lower: 1e5,
+            cavitation_pressure: 0.0,
+            roughness: 0.0,
+        }
+    }
+
+    /// Fixed-incline slider, inlet gap `a h2`, outlet `h2` (Hamrock, Fundamentals of Fluid
+    /// Film Lubrication, ch. 8): `W = 6 eta U L^2 / (h2^2 (a-1)^2) (ln a - 2 (a-1)/(a+1))`.
+    /// Friction on the stationary (ring) face, from `tau = eta U/h - (h/2) p'` with
+    /// `p' = 6 eta U (h - h_m)/h^3`, `h_m = 2 a h2/(a+1)`, integrated by hand:
+    /// `F = eta U L / (h2 (a-1)) (6 (a-1)/(a+1) - 2 ln a)` (on the moving surface it is
+    /// the textbook `4 ln a - 6 (a-1)/(a+1)`).
+    fn inclined_pad_closed_form(c: &FilmConditions, a: f64) -> (f64, f64) {
+        let (eta, u, l, h2) = (c.viscosity, c.sliding_velocity, c.width, c.minimum_gap);
+        let ln = a.ln();
+        let load = 6.0 * eta * u * l * l / (h2 * h2 * (a - 1.0).powi(2)) * (ln - 2.0 * (a - 1.0) / (a + 1.0));
+        let friction = eta * u * l / (h2 * (a - 1.0)) * (6.0 * (a - 1.0) / (a + 1.0) - 2.0 * ln);
+        (load, friction)
+    }
+
+    #[test]
+    fn inclined_pad_load_and_friction_match_closed_form_on_the_default_grid() {
+        for a in [1.5, 2.0, 3.0] {
+            let c = inclined_pad(a);
+            let solution = solve_film::<41>(&c);
+            let (load, friction) = inclined_pad_closed_form(&c, a);
+            let hydrodynamic = solution.load - 1e5 * c.width;
+            assert!(solution.cavitated.iter().all(|&x| !x), "a converging pad does not cavitate");
+            assert!((hydrodynamic - load).abs() < 0.01 * load, "a {a}: load {hydrodynamic} vs {load}");
+            // Shear on the stationary face: tau = eta U/h - (h/2) dp/dx integrated.
+            assert!(
+                (solution.viscous_friction - friction).abs() < 0.01 * friction,
+                "a {a}: friction {} vs {friction}",
+                solution.viscous_friction
+            );
+        }
+    }
+
+    #[test]
+    fn inclined_pad_converges_at_second_order() {
+        let c = inclined_pad(2.0);
+        let (load, _) = inclined_pad_closed_form(&c, 2.0);
+        let error = |value: f64| (value - 1e5 * c.width - load).abs();
+        let e21 = error(solve_film::<21>(&c).load);
+        let e41 = error(solve_film::<41>(&c).load);
+        let e81 = error(solve_film::<81>(&c).load);
+        let order = (e41 / e81).log2();
+        assert!(e41 < e21 && e81 < e41);
+        assert!((1.7..2.3).contains(&order), "observed order {order} ({e21:e} {e41:e} {e81:e})");
+    }
+
+    #[test]
+    fn pure_squeeze_of_a_flat_pad_matches_closed_form_and_the_flank_law() {
+        // Parallel plates closing at V: p = 6 eta V x (L - x) / h^3, W = eta V L^3 / h^3.
+        let (width, h, v, eta) = (3.2e-3, 3e-6, 0.02, 0.004);
+        let c = FilmConditions {
+            width,
+            minimum_gap: h,
+            profile: FaceProfile::Flat,
+            sliding_velocity: 0.0,
+            squeeze_rate: -v,
+            viscosity: eta,
+            pressure_upper: 0.0,
+            pressure_lower: 0.0,
+            cavitation_pressure: 0.0,
+            roughness: 0.0,
+        };
+        let solution = solve_film::<41>(&c);
+        let closed_form = eta * v * width.powi(3) / h.powi(3);
+        assert!((solution.load - closed_form).abs() < 1e-3 * closed_form, "{} vs {closed_form}", solution.load);
+        // The flank squeeze law of MODEL.md 2.5 is the same film with an infinite layer.
+        let circumference = std::f64::consts::PI * 0.078;
+        let flank = crate::model::contact::squeeze_force(h, -v, eta, circumference * width.powi(3), f64::INFINITY);
+        assert!((flank - solution.load * circumference).abs() < 1e-3 * flank);
+    }
+
+    #[test]
+    fn gas_pressure_alone_drops_linearly_across_a_flat_face() {
+        let c = FilmConditions {
+            width: 2e-3,
+            minimum_gap: 5e-6,
+            profile: FaceProfile::Flat,
+            sliding_velocity: 0.0,
+            squeeze_rate: 0.0,
+            viscosity: 0.005,
+            pressure_upper: 50e5,
+            pressure_lower: 2e5,
+            cavitation_pressure: 0.0,
+            roughness: 0.0,
+        };
+        let solution = solve_film::<41>(&c);
+        for (i, p) in solution.pressure.iter().enumerate() {
+            let expected = 50e5 + (2e5 - 50e5) * i as f64 / 40.0;
+            assert!((p - expected).abs() < 1e-6 * 50e5);
+        }
+        assert!((solution.load - 26e5 * 2e-3).abs() < 1e-9 * solution.load);
+    }
+
+    #[test]
+    fn barrel_face_cavitates_with_reynolds_conditions_and_converges_with_the_grid() {
+        let c = FilmConditions {
+            width: 2e-3,
+            minimum_gap: 1.5e-6,
+            profile: FaceProfile::Barrel { crown_height: 5e-6 },
+            sliding_velocity: 10.0,
+            squeeze_rate: 0.0,
+            viscosity: 0.004,
+            pressure_upper: 1e5,
+            pressure_lower: 1e5,
+            cavitation_pressure: 0.3e5,
+            roughness: 0.5e-6,
+        };
+        let coarse = solve_film::<41>(&c);
+        let fine = solve_film::<641>(&c);
+        assert!(coarse.cavitated.iter().any(|&x| x), "the diverging half must cavitate");
+        assert!(coarse.pressure.iter().all(|&p| p >= c.cavitation_pressure - 1e-6));
+        assert!(fine.pressure.iter().all(|&p| p >= c.cavitation_pressure - 1e-6));
+        let hydrodynamic = |s: &FilmSolution<41>| s.load;
+        assert!(
+            (hydrodynamic(&coarse) - fine.load).abs() < 0.01 * (fine.load - 1e5 * c.width).abs(),
+            "{} vs {}",
+            coarse.load,
+            fine.load
+        );
+        // Reynolds condition: the pressure gradient vanishes where the film ruptures.
+        let first = fine.cavitated.iter().position(|&x| x).unwrap();
+        let dx = c.width / 640.0;
+        let gradient = (fine.pressure[first] - fine.pressure[first - 1]) / dx;
+        let peak_gradient = fine.pressure.windows(2).map(|w| ((w[1] - w[0]) / dx).abs()).fold(0.0, f64::max);
+        assert!(gradient.abs() < 0.02 * peak_gradient, "{gradient} vs {peak_gradient}");
+        assert!(coarse.iterations <= 6, "active set took {} solves", coarse.iterations);
+    }
+
+    /// The top ring at mid-stroke of compression: 5 bar above and in the groove, 2 bar on
+    /// the second land, a 10 N tangential force on the 78 mm bore.
+    fn top_ring(speed: f64) -> (FilmConditions, AsperityContact) {
+        use crate::model::contact::equivalent_modulus;
+        let modulus = equivalent_modulus(110e9, 0.3, 110e9, 0.3);
+        let contact = AsperityContact::new(0.5e-6, 0.04, 0.001, modulus, 10.0);
+        let conditions = FilmConditions {
+            width: 2e-3,
+            minimum_gap: 1e-6,
+            profile: FaceProfile::Barrel { crown_height: 5e-6 },
+            sliding_velocity: speed,
+            squeeze_rate: 0.0,
+            viscosity: crate::model::oil::roelands_viscosity(&crate::model::Parameters::default().oil, 430.0, 0.0),
+            pressure_upper: 5e5,
+            pressure_lower: 2e5,
+            cavitation_pressure: 0.3e5,
+            roughness: 0.5e-6,
+        };
+        (conditions, contact)
+    }
+
+    #[test]
+    fn top_ring_film_is_microns_at_mid_stroke_and_mixed_near_dead_centre() {
+        // 256 N/m elastic plus 5 bar behind the 2 mm face. Mid-stroke at 3600 rpm: 12 m/s.
+        // Published film thicknesses of top rings at mid-stroke are 1-5 um (e.g. Tian,
+        // Tribology International 2002), from a fully flooded inlet as here.
+        let applied = elastic_load(10.0, 0.078) + 5e5 * 2e-3;
+        let (fast, contact) = top_ring(12.0);
+        let mid_stroke = equilibrium_gap::<41>(&fast, &contact, applied);
+        assert!((0.5e-6..5e-6).contains(&mid_stroke), "mid-stroke film {mid_stroke:e} m");
+        let (slow, _) = top_ring(0.3);
+        let near_dead_centre = equilibrium_gap::<41>(&slow, &contact, applied);
+        assert!(near_dead_centre < 0.6 * mid_stroke);
+        let at_slow = FilmConditions { minimum_gap: near_dead_centre, ..slow };
+        assert!(asperity_load::<41>(&at_slow, &contact) > 0.0, "asperities carry load near the dead centres");
+        // Hydrodynamic scaling of a rigid parabolic slider: h ~ (eta U / W)^(1/2) when the
+        // film is well above the roughness.
+        let (faster, _) = top_ring(24.0);
+        let exponent = (equilibrium_gap::<41>(&faster, &contact, applied) / mid_stroke).ln() / 2f64.ln();
+        assert!((0.3..0.7).contains(&exponent), "film-speed exponent {exponent}");
+    }
+
+    #[test]
+    fn friction_at_mid_stroke_is_viscous_and_in_the_published_range() {
+        let applied = elastic_load(10.0, 0.078) + 5e5 * 2e-3;
+        let (fast, contact) = top_ring(12.0);
+        let gap = equilibrium_gap::<41>(&fast, &contact, applied);
+        let at = FilmConditions { minimum_gap: gap, ..fast };
+        let film = solve_film::<41>(&at);
+        let boundary = boundary_friction::<41>(&at, &contact, 0.04, 2e6, 0.17);
+        let ring_force = (film.viscous_friction + boundary) * std::f64::consts::PI * 0.078;
+        // Top-ring friction of small gasoline and diesel engines at mid-stroke: a few newtons
+        // up to about 20 N (Tian; Mishra et al., Tribology International 2009).
+        assert!((1.0..25.0).contains(&ring_force), "{ring_force} N");
+        assert!(boundary < 0.1 * film.viscous_friction, "full film at mid-stroke");
+    }
+
+    #[test]
+    fn patir_cheng_factors_by_hand() {
+        assert!((pressure_flow_factor(3.0) - (1.0 - 0.9 * (-1.68f64).exp())).abs() < 1e-15);
+        assert!((pressure_flow_factor(50.0) - 1.0).abs() < 1e-12);
+        // phi_s(1) = 1.899 exp(-0.87) = 0.79575.
+        assert!((shear_flow_factor(1.0) - 1.899 * (-0.87f64).exp()).abs() < 1e-12);
+        assert!((shear_flow_factor(8.0) - 1.126 * (-2.0f64).exp()).abs() < 1e-12);
+    }
+}

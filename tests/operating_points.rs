@@ -1,0 +1,67 @@
+//! Away from the reference case: other speeds, loads, communication steps and a speed
+//! ramp must run without a solver failure, and blow-by must follow the physics: more time
+//! per cycle (lower speed) or more pressure (load) lets more gas through.
+
+use ringpack::model::{Input, Inputs, Parameters, Simulation};
+use ringpack::reference::PressureTrace;
+
+/// Mean blow-by (kg/cycle) of cycles 4 and 5.
+fn blowby(rpm: f64, load: f64, step_degrees: f64, ramp_rpm_per_second: f64) -> f64 {
+    let trace = PressureTrace::reference().unwrap();
+    let omega = rpm * std::f64::consts::PI / 30.0;
+    let mut simulation =
+        Simulation::new(Parameters::default(), Inputs { crank_speed: omega, ..Inputs::default() }, 0.0).unwrap();
+    let pressure = |angle: f64| 1.0e5 + load * (trace.pressure(angle) - 1.0e5);
+    let mut per_cycle = Vec::new();
+    let mut previous = None;
+    while per_cycle.len() < 5 {
+        let theta = simulation.state.theta;
+        let step = step_degrees.to_radians() / simulation.state.inputs.crank_speed;
+        let p = pressure(theta);
+        simulation.set_input(Input::CylinderPressure, p).unwrap();
+        simulation
+            .set_input_rate(Input::CylinderPressure, (pressure(theta + step_degrees.to_radians()) - p) / step)
+            .unwrap();
+        if ramp_rpm_per_second != 0.0 {
+            simulation.set_input_rate(Input::CrankSpeed, ramp_rpm_per_second * std::f64::consts::PI / 30.0).unwrap();
+        }
+        simulation.do_step(simulation.time(), step).unwrap_or_else(|e| {
+            panic!("{rpm} rpm, load {load}, {step_degrees} deg: {e} at {:.1} deg", theta.to_degrees())
+        });
+        if simulation.state.last_cycle != previous {
+            previous = simulation.state.last_cycle;
+            per_cycle.push(previous.unwrap().blowby);
+        }
+    }
+    0.5 * (per_cycle[3] + per_cycle[4])
+}
+
+#[test]
+fn blowby_falls_with_speed() {
+    let (slow, reference, fast) =
+        (blowby(1500.0, 1.0, 1.0, 0.0), blowby(3600.0, 1.0, 1.0, 0.0), blowby(4500.0, 1.0, 1.0, 0.0));
+    assert!(slow > reference && reference > fast, "{slow:e} {reference:e} {fast:e}");
+}
+
+#[test]
+fn blowby_rises_with_load() {
+    let (motoring, reference, overload) =
+        (blowby(3600.0, 0.2, 1.0, 0.0), blowby(3600.0, 1.0, 1.0, 0.0), blowby(3600.0, 1.3, 1.0, 0.0));
+    assert!(motoring < reference && reference < overload, "{motoring:e} {reference:e} {overload:e}");
+}
+
+#[test]
+fn coarse_and_fine_communication_steps_agree_within_a_few_percent() {
+    // 10-degree steps sample the pressure trace coarsely (the peak is cut), so allow more.
+    let reference = blowby(3600.0, 1.0, 1.0, 0.0);
+    let fine = blowby(3600.0, 1.0, 0.25, 0.0);
+    let coarse = blowby(3600.0, 1.0, 10.0, 0.0);
+    assert!((fine / reference - 1.0).abs() < 0.05, "fine {fine:e} vs {reference:e}");
+    assert!((coarse / reference - 1.0).abs() < 0.15, "coarse {coarse:e} vs {reference:e}");
+}
+
+#[test]
+fn an_accelerating_engine_runs_through() {
+    let accelerating = blowby(2000.0, 1.0, 1.0, 2000.0);
+    assert!(accelerating > 0.0);
+}

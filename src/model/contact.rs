@@ -89,6 +89,84 @@ impl AsperityContact {
     pub fn onset_gap(&self) -> f64 {
         F52_CUTOFF * self.roughness
     }
+
+    /// Dimensionless contact law `G(lambda) = P / pressure_scale` and its antiderivatives
+    /// `A1 = int_0^lambda G`, `A2 = int_0^lambda mu G(mu) dmu`, piecewise exact.
+    fn law(&self, lambda: f64) -> (f64, f64, f64) {
+        let residual = f_five_halves(F52_CUTOFF);
+        let contact_value = f_five_halves(0.0) - residual;
+        if lambda < 0.0 {
+            let k = self.penalty_slope;
+            let value = contact_value - k * lambda;
+            (
+                value,
+                contact_value * lambda - 0.5 * k * lambda * lambda,
+                0.5 * contact_value * lambda * lambda - k * lambda.powi(3) / 3.0,
+            )
+        } else {
+            let l = lambda.min(F52_CUTOFF);
+            let value = if lambda >= F52_CUTOFF { 0.0 } else { f_five_halves(l) - residual };
+            // Coefficients of F_5/2 from lambda^0 to lambda^5 (Eq. 23).
+            const C: [f64; 6] = [0.6167, -1.0776, 0.7844, -0.2958, 0.0574, -0.0046];
+            let (mut first, mut second, mut power) = (0.0, 0.0, l);
+            for (n, c) in C.iter().enumerate() {
+                first += c * power / (n + 1) as f64;
+                second += c * power * l / (n + 2) as f64;
+                power *= l;
+            }
+            (value, first - residual * l, second - 0.5 * residual * l * l)
+        }
+    }
+
+    /// Contact over a flank of radial `width` whose gap varies linearly,
+    /// `g(r) = gap + slope r` for `r` in `[-width/2, width/2]`: `int P dr` (N/m per unit
+    /// circumference), `int P r dr` (N) and their partial derivatives with respect to
+    /// `gap` and `slope`, in closed form from the antiderivatives of Eq. 23.
+    pub fn flank_integrals(&self, gap: f64, slope: f64, width: f64) -> FlankIntegrals {
+        let sigma = self.roughness;
+        let half = 0.5 * width;
+        let scale = self.pressure_scale;
+        let (start, end) = ((gap - slope * half) / sigma, (gap + slope * half) / sigma);
+        if (slope * width).abs() < 1e-6 * sigma {
+            // Parallel flank: the first-order expansion about the centre.
+            let (value, _, _) = self.law(gap / sigma);
+            let derivative = self.pressure_slope(gap) / scale * sigma;
+            return FlankIntegrals {
+                force: scale * value * width,
+                moment: scale * derivative * slope / sigma * width.powi(3) / 12.0,
+                force_by_gap: scale * derivative / sigma * width,
+                force_by_slope: 0.0,
+                moment_by_gap: 0.0,
+                moment_by_slope: scale * derivative / sigma * width.powi(3) / 12.0,
+            };
+        }
+        let (value_start, first_start, second_start) = self.law(start);
+        let (value_end, first_end, second_end) = self.law(end);
+        let force = sigma / slope * (first_end - first_start);
+        let moment = sigma / (slope * slope) * (sigma * (second_end - second_start) - gap * (first_end - first_start));
+        // By parts: int G' r dr = (sigma/s)([G r] - F), int G' r^2 dr = (sigma/s)([G r^2] - 2 M).
+        let edge_sum = half * (value_end + value_start);
+        let edge_difference = half * half * (value_end - value_start);
+        FlankIntegrals {
+            force: scale * force,
+            moment: scale * moment,
+            force_by_gap: scale * (value_end - value_start) / slope,
+            force_by_slope: scale * (edge_sum - force) / slope,
+            moment_by_gap: scale * (edge_sum - force) / slope,
+            moment_by_slope: scale * (edge_difference - 2.0 * moment) / slope,
+        }
+    }
+}
+
+/// Contact force and moment over one flank, with their partial derivatives.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FlankIntegrals {
+    pub force: f64,
+    pub moment: f64,
+    pub force_by_gap: f64,
+    pub force_by_slope: f64,
+    pub moment_by_gap: f64,
+    pub moment_by_slope: f64,
 }
 
 /// Smallest gap the squeeze law is evaluated at (m): keeps `1/h^3` finite for a ring
@@ -174,6 +252,57 @@ mod tests {
             previous = p;
         }
         assert!(contact.pressure(-0.5e-6) > 5.0 * contact.pressure(0.0));
+    }
+
+    #[test]
+    fn flank_integrals_match_quadrature_and_their_derivatives_match_differences() {
+        let contact = AsperityContact::new(0.5e-6, 0.04, 0.001, 60e9, 10.0);
+        let width = 3.2e-3;
+        let quadrature = |gap: f64, slope: f64| {
+            let n = 20_000;
+            let (mut force, mut moment) = (0.0, 0.0);
+            for k in 0..n {
+                let r = -0.5 * width + (k as f64 + 0.5) * width / n as f64;
+                let p = contact.pressure(gap + slope * r);
+                force += p * width / n as f64;
+                moment += p * r * width / n as f64;
+            }
+            (force, moment)
+        };
+        // Parallel, tilted across contact onset, tilted into the hard stop, no contact.
+        for (gap, slope) in [(0.6e-6, 0.0), (0.8e-6, 4e-4), (0.3e-6, -6e-4), (0.2e-6, 2e-3), (5e-6, 1e-4)] {
+            let exact = contact.flank_integrals(gap, slope, width);
+            let (force, moment) = quadrature(gap, slope);
+            let force_scale = contact.pressure_scale * width;
+            assert!(
+                (exact.force - force).abs() < 1e-6 * force_scale,
+                "force {gap} {slope}: {} vs {force}",
+                exact.force
+            );
+            assert!(
+                (exact.moment - moment).abs() < 1e-6 * force_scale * width,
+                "moment {gap} {slope}: {} vs {moment}",
+                exact.moment
+            );
+            let (dg, ds) = (1e-10, 1e-7);
+            let gap_plus = contact.flank_integrals(gap + dg, slope, width);
+            let gap_minus = contact.flank_integrals(gap - dg, slope, width);
+            let slope_plus = contact.flank_integrals(gap, slope + ds, width);
+            let slope_minus = contact.flank_integrals(gap, slope - ds, width);
+            let checks = [
+                (exact.force_by_gap, (gap_plus.force - gap_minus.force) / (2.0 * dg), force_scale / 1e-6),
+                (exact.moment_by_gap, (gap_plus.moment - gap_minus.moment) / (2.0 * dg), force_scale * width / 1e-6),
+                (exact.force_by_slope, (slope_plus.force - slope_minus.force) / (2.0 * ds), force_scale),
+                (exact.moment_by_slope, (slope_plus.moment - slope_minus.moment) / (2.0 * ds), force_scale * width),
+            ];
+            for (k, (analytic, numeric, scale)) in checks.iter().enumerate() {
+                let tolerance = 1e-3 * analytic.abs().max(numeric.abs()) + 1e-9 * scale;
+                assert!(
+                    (analytic - numeric).abs() < tolerance,
+                    "derivative {k} at {gap} {slope}: {analytic} vs {numeric}"
+                );
+            }
+        }
     }
 
     #[test]

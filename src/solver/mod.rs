@@ -469,7 +469,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
     ) -> Result<StepOutcome, SolverError> {
         let pairs = S::KINEMATIC_PAIRS;
         self.factorise(state, step, pairs)?;
-        let tableau = self.tableau;
+        let tableau = &self.tableau;
         let (lu, built_for) = self.lu.as_ref().expect("factorised above");
         // The quadrature block of the iteration matrix is diagonal, 1/(h gamma), taken
         // with the same step the core LU was built for so that the whole matrix is one

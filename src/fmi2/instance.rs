@@ -5,7 +5,7 @@ use std::ffi::CString;
 
 use super::types::*;
 use crate::model::parameters::Parameters;
-use crate::model::simulation::{Input, Inputs, Simulation, SimulationState, StepError};
+use crate::model::simulation::{visit_jacobian, Input, Inputs, PackJacobian, Simulation, SimulationState, StepError};
 use crate::model_description::{guid, LOG_CATEGORIES};
 use crate::variables::{self, check_parameters, input_value, variables, Access, OutputContext};
 
@@ -90,7 +90,7 @@ pub struct StateCopy {
     start_time: f64,
     parameters: Parameters,
     inputs: Inputs,
-    simulation: Option<SimulationState>,
+    simulation: Option<(SimulationState, PackJacobian)>,
     last_successful_time: f64,
 }
 
@@ -420,17 +420,17 @@ impl Instance {
             start_time: self.start_time,
             parameters: self.parameters,
             inputs: self.inputs,
-            simulation: self.simulation.as_ref().map(|s| s.state),
+            simulation: self.simulation.as_ref().map(|s| (s.state, s.jacobian())),
             last_successful_time: self.last_successful_time,
         }
     }
 
     pub fn restore_state(&mut self, copy: &StateCopy) -> Outcome {
         let simulation = match copy.simulation {
-            Some(state) => {
+            Some((state, jacobian)) => {
                 let mut simulation = Simulation::new(copy.parameters, copy.inputs, copy.start_time)
                     .map_err(|error| refuse(format!("the FMU state holds invalid parameters: {error}")))?;
-                simulation.restore(state);
+                simulation.restore(state, jacobian);
                 Some(simulation)
             }
             None => None,
@@ -533,13 +533,16 @@ fn visit_copy(copy: &mut StateCopy, v: &mut impl crate::model::simulation::Field
     let mut present = copy.simulation.is_some();
     v.flag(&mut present);
     if present {
-        let mut state = copy.simulation.unwrap_or_else(|| {
-            Simulation::new(copy.parameters, copy.inputs, copy.start_time).map(|s| s.state).unwrap_or_else(|_| {
-                Simulation::new(Parameters::default(), Inputs::default(), 0.0).expect("defaults are valid").state
-            })
+        // Reading: start from a blank simulation of these parameters and overwrite it.
+        let (mut state, mut jacobian) = copy.simulation.unwrap_or_else(|| {
+            let blank = Simulation::new(copy.parameters, copy.inputs, copy.start_time).unwrap_or_else(|_| {
+                Simulation::new(Parameters::default(), Inputs::default(), 0.0).expect("defaults are valid")
+            });
+            (blank.state, blank.jacobian())
         });
         state.visit(v);
-        copy.simulation = Some(state);
+        visit_jacobian(&mut jacobian, v);
+        copy.simulation = Some((state, jacobian));
     }
 }
 

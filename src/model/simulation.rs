@@ -5,7 +5,10 @@
 use super::oil::roelands_viscosity;
 use super::pack::*;
 use super::parameters::{ParameterError, Parameters, RING_COUNT};
-use crate::solver::{Rosenbrock, SolverError, SolverState, SolverStatistics};
+use crate::solver::{JacobianCache, Rosenbrock, SolverError, SolverState, SolverStatistics};
+
+/// The integrator's kept Jacobian for this model.
+pub type PackJacobian = JacobianCache<CORE_STATES, QUADRATURES>;
 
 pub const FOUR_PI: f64 = 4.0 * std::f64::consts::PI;
 
@@ -195,11 +198,16 @@ impl Simulation {
         self.state.integrator.statistics
     }
 
-    /// Replace the evolving state (FMU state restore). The LU cache is rebuilt from the
-    /// restored Jacobian, so the continuation repeats bit for bit.
-    pub fn restore(&mut self, state: SimulationState) {
+    /// Replace the evolving state and the kept Jacobian (FMU state restore). The LU is
+    /// rebuilt from the Jacobian, so the continuation repeats bit for bit.
+    pub fn restore(&mut self, state: SimulationState, jacobian: PackJacobian) {
         self.state = state;
-        self.solver.forget_factorisation();
+        self.solver.restore_cache(jacobian);
+    }
+
+    /// The integrator's kept Jacobian (with [`Self::state`], an FMU state).
+    pub fn jacobian(&self) -> PackJacobian {
+        self.solver.cache
     }
 
     pub fn check_input(input: Input, value: f64) -> Result<(), InputError> {
@@ -309,7 +317,10 @@ impl Simulation {
                 Ok(())
             }
             Err(error) => {
-                self.restore(saved);
+                // The solution rolls back; the Jacobian the failed attempt may have
+                // replaced is evaluated afresh at the next step.
+                self.state = saved;
+                self.solver.invalidate_jacobian();
                 Err(StepError::Solver(error))
             }
         }
@@ -475,13 +486,6 @@ impl SimulationState {
         integrator.core.iter_mut().for_each(|x| v.real(x));
         integrator.quadrature.iter_mut().for_each(|x| v.real(x));
         v.real(&mut integrator.next_step);
-        integrator.jacobian_core.iter_mut().for_each(|x| v.real(x));
-        integrator.jacobian_quadrature.iter_mut().for_each(|x| v.real(x));
-        integrator.time_derivative_core.iter_mut().for_each(|x| v.real(x));
-        integrator.time_derivative_quadrature.iter_mut().for_each(|x| v.real(x));
-        let mut age = integrator.jacobian_age as u64;
-        v.count(&mut age);
-        integrator.jacobian_age = age.min(u32::MAX as u64) as u32;
         let statistics = &mut integrator.statistics;
         for counter in [
             &mut statistics.accepted_steps,
@@ -523,6 +527,17 @@ impl SimulationState {
             *index = bits as i64;
         }
     }
+}
+
+/// Visits the kept Jacobian in a fixed order (the serialized FMU state's second part).
+pub fn visit_jacobian(jacobian: &mut PackJacobian, v: &mut impl FieldVisitor) {
+    jacobian.jacobian_core.iter_mut().for_each(|x| v.real(x));
+    jacobian.jacobian_quadrature.iter_mut().for_each(|x| v.real(x));
+    jacobian.time_derivative_core.iter_mut().for_each(|x| v.real(x));
+    jacobian.time_derivative_quadrature.iter_mut().for_each(|x| v.real(x));
+    let mut age = jacobian.jacobian_age as u64;
+    v.count(&mut age);
+    jacobian.jacobian_age = age.min(u32::MAX as u64) as u32;
 }
 
 fn visit_option<T: Default, V: FieldVisitor>(v: &mut V, value: &mut Option<T>, fields: impl FnOnce(&mut V, &mut T)) {

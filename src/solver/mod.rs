@@ -160,7 +160,7 @@ impl std::fmt::Display for SolverError {
     }
 }
 
-/// Everything the integrator carries from step to step. Plain data.
+/// The solution the integrator carries from step to step. Plain data.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SolverState<const NC: usize, const NQ: usize> {
     pub time: f64,
@@ -168,6 +168,20 @@ pub struct SolverState<const NC: usize, const NQ: usize> {
     pub quadrature: SVector<f64, NQ>,
     /// Step the controller proposes next (s); 0 = not yet chosen.
     pub next_step: f64,
+    pub statistics: SolverStatistics,
+}
+
+impl<const NC: usize, const NQ: usize> SolverState<NC, NQ> {
+    pub fn new(time: f64, core: SVector<f64, NC>, quadrature: SVector<f64, NQ>) -> Self {
+        Self { time, core, quadrature, next_step: 0.0, statistics: SolverStatistics::default() }
+    }
+}
+
+/// The Jacobian the integrator keeps between steps, apart from the solution: a failed
+/// communication step rolls back the (small) [`SolverState`] and simply invalidates this,
+/// while an FMU state copy takes both, so that a restored run repeats bit for bit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JacobianCache<const NC: usize, const NQ: usize> {
     /// Core Jacobian `d f_core / d core`.
     pub jacobian_core: SMatrix<f64, NC, NC>,
     /// Quadrature Jacobian `d f_quad / d core`.
@@ -177,22 +191,16 @@ pub struct SolverState<const NC: usize, const NQ: usize> {
     pub time_derivative_quadrature: SVector<f64, NQ>,
     /// Accepted steps since the Jacobian was evaluated; `u32::MAX` = no valid Jacobian.
     pub jacobian_age: u32,
-    pub statistics: SolverStatistics,
 }
 
-impl<const NC: usize, const NQ: usize> SolverState<NC, NQ> {
-    pub fn new(time: f64, core: SVector<f64, NC>, quadrature: SVector<f64, NQ>) -> Self {
+impl<const NC: usize, const NQ: usize> Default for JacobianCache<NC, NQ> {
+    fn default() -> Self {
         Self {
-            time,
-            core,
-            quadrature,
-            next_step: 0.0,
             jacobian_core: SMatrix::zeros(),
             jacobian_quadrature: SMatrix::zeros(),
             time_derivative_core: SVector::zeros(),
             time_derivative_quadrature: SVector::zeros(),
             jacobian_age: u32::MAX,
-            statistics: SolverStatistics::default(),
         }
     }
 }
@@ -277,24 +285,28 @@ impl Tableau {
 pub struct Rosenbrock<const NC: usize, const NQ: usize> {
     pub settings: SolverSettings,
     tableau: Tableau,
+    /// The Jacobian kept between steps (part of an FMU state).
+    pub cache: JacobianCache<NC, NQ>,
+    /// LU of the iteration matrix: derived from `cache` and the step, never saved.
     lu: Option<(DenseLu<NC>, f64)>,
 }
 
 impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
     pub fn new(settings: SolverSettings) -> Self {
-        Self { settings, tableau: Tableau::ros34pw2(), lu: None }
+        Self { settings, tableau: Tableau::ros34pw2(), cache: JacobianCache::default(), lu: None }
     }
 
     /// Forget the Jacobian and LU: the next step evaluates a fresh one. Call after the
-    /// state was replaced from outside (restore, reset).
-    pub fn invalidate_jacobian(&mut self, state: &mut SolverState<NC, NQ>) {
-        state.jacobian_age = u32::MAX;
+    /// state was replaced from outside without its cache (a rolled-back step).
+    pub fn invalidate_jacobian(&mut self) {
+        self.cache.jacobian_age = u32::MAX;
         self.lu = None;
     }
 
-    /// Drop only the cached LU (it is rebuilt from the state's Jacobian): after a restore
-    /// this makes the continuation repeat bit for bit.
-    pub fn forget_factorisation(&mut self) {
+    /// Take a saved Jacobian back (FMU state restore); the LU is rebuilt from it, so the
+    /// continuation repeats bit for bit.
+    pub fn restore_cache(&mut self, cache: JacobianCache<NC, NQ>) {
+        self.cache = cache;
         self.lu = None;
     }
 
@@ -338,15 +350,15 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
             if !all_finite(&f0_core) || !all_finite(&f0_quad) {
                 return Err(SolverError::NonFiniteRhs { time: state.time });
             }
-            if state.jacobian_age >= self.settings.jacobian_max_age {
+            if self.cache.jacobian_age >= self.settings.jacobian_max_age {
                 self.evaluate_jacobian(system, state, &f0_core, &f0_quad, &core_scale, step);
             }
             match self.try_step(system, state, step, &f0_core, &f0_quad, &core_scale, &quadrature_scale)? {
                 StepOutcome::Accepted { error_norm } => {
                     state.time = if hits_target { target_time } else { state.time + step };
                     state.statistics.accepted_steps += 1;
-                    state.jacobian_age = if error_norm <= self.settings.jacobian_reuse_error {
-                        state.jacobian_age.saturating_add(1)
+                    self.cache.jacobian_age = if error_norm <= self.settings.jacobian_reuse_error {
+                        self.cache.jacobian_age.saturating_add(1)
                     } else {
                         u32::MAX
                     };
@@ -361,9 +373,9 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
                     state.statistics.rejected_steps += 1;
                     let factor = if error_norm.is_finite() { step_factor(error_norm).min(0.9) } else { 0.25 };
                     state.next_step = step * factor;
-                    if state.jacobian_age > 0 {
+                    if self.cache.jacobian_age > 0 {
                         // A stale Jacobian is the first suspect.
-                        state.jacobian_age = u32::MAX;
+                        self.cache.jacobian_age = u32::MAX;
                     }
                 }
             }
@@ -381,20 +393,20 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         step: f64,
     ) {
         if let Some(linearisation) = system.linearise(state.time, &state.core) {
-            state.jacobian_core = linearisation.core_by_core;
-            state.jacobian_quadrature = linearisation.quadrature_by_core;
-            state.time_derivative_core = linearisation.core_by_time;
-            state.time_derivative_quadrature = linearisation.quadrature_by_time;
+            self.cache.jacobian_core = linearisation.core_by_core;
+            self.cache.jacobian_quadrature = linearisation.quadrature_by_core;
+            self.cache.time_derivative_core = linearisation.core_by_time;
+            self.cache.time_derivative_quadrature = linearisation.quadrature_by_time;
         } else {
             self.finite_difference_jacobian(system, state, f0_core, f0_quad, core_scale);
             let time_increment = f64::EPSILON.sqrt() * state.time.abs().max(step);
             let (f_core, f_quad) = system.rhs(state.time + time_increment, &state.core);
-            state.time_derivative_core = (f_core - f0_core) / time_increment;
-            state.time_derivative_quadrature = (f_quad - f0_quad) / time_increment;
+            self.cache.time_derivative_core = (f_core - f0_core) / time_increment;
+            self.cache.time_derivative_quadrature = (f_quad - f0_quad) / time_increment;
             state.statistics.rhs_evaluations += 1;
         }
         state.statistics.jacobian_evaluations += 1;
-        state.jacobian_age = 0;
+        self.cache.jacobian_age = 0;
         self.lu = None;
     }
 
@@ -415,8 +427,8 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
             let actual = perturbed[column] - original;
             let (f_core, f_quad) = system.rhs(state.time, &perturbed);
             perturbed[column] = original;
-            state.jacobian_core.set_column(column, &((f_core - f0_core) / actual));
-            state.jacobian_quadrature.set_column(column, &((f_quad - f0_quad) / actual));
+            self.cache.jacobian_core.set_column(column, &((f_core - f0_core) / actual));
+            self.cache.jacobian_quadrature.set_column(column, &((f_quad - f0_quad) / actual));
         }
         state.statistics.rhs_evaluations += NC as u64;
     }
@@ -436,7 +448,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         };
         if !reusable {
             let diagonal = 1.0 / (step * self.tableau.gamma);
-            let mut matrix = SMatrix::<f64, NC, NC>::from_diagonal_element(diagonal) - state.jacobian_core;
+            let mut matrix = SMatrix::<f64, NC, NC>::from_diagonal_element(diagonal) - self.cache.jacobian_core;
             // Row `position` of the matrix is `d e_position - e_velocity`: substitute
             // u_position = (r_position + u_velocity) / d into the other rows and factorise
             // only the rest (see `solve_reduced`).
@@ -478,7 +490,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         // Plain arrays and explicit loops: at these sizes nalgebra's generic operators
         // cost twice as much (measured with callgrind).
         let core0 = state.core.data.0[0];
-        let jacobian_quadrature = &state.jacobian_quadrature.data.0;
+        let jacobian_quadrature = &self.cache.jacobian_quadrature.data.0;
         let mut stages_core = [[0.0; NC]; STAGES];
         let mut stages_quad = [[0.0; NQ]; STAGES];
         for i in 0..STAGES {
@@ -503,9 +515,9 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
                 axpy(&mut rhs_quad, coefficient, &stages_quad[j]);
             }
             let time_coefficient = tableau.gamma_sum[i] * step;
-            axpy(&mut rhs_core, time_coefficient, &state.time_derivative_core.data.0[0]);
-            axpy(&mut rhs_quad, time_coefficient, &state.time_derivative_quadrature.data.0[0]);
-            let u_core = solve_reduced(lu, *built_for * tableau.gamma, &state.jacobian_core, pairs, rhs_core);
+            axpy(&mut rhs_core, time_coefficient, &self.cache.time_derivative_core.data.0[0]);
+            axpy(&mut rhs_quad, time_coefficient, &self.cache.time_derivative_quadrature.data.0[0]);
+            let u_core = solve_reduced(lu, *built_for * tableau.gamma, &self.cache.jacobian_core, pairs, rhs_core);
             for (column, &value) in u_core.iter().enumerate() {
                 axpy(&mut rhs_quad, value, &jacobian_quadrature[column]);
             }

@@ -309,6 +309,17 @@ pub fn elastic_load(tangential_force: f64, bore: f64) -> f64 {
     2.0 * tangential_force / bore
 }
 
+/// Specific contact pressure of a ring from its free gap (Pa), paper Eqs. 29-30:
+/// `sigma_b = 3 E b f / (2 L^2)`, `P_k = sigma_b b^2 / (3 D (D - b))`, with `b` the radial
+/// width, `f` the free gap (free minus closed end gap) and `L` the ring's length, here the
+/// closed ring's circumference `pi D`. The tangential-force form above overrides it when a
+/// ring's force is known.
+pub fn elastic_pressure_from_free_gap(free_gap: f64, radial_width: f64, bore: f64, modulus: f64) -> f64 {
+    let length = std::f64::consts::PI * bore;
+    let bending_stress = 3.0 * modulus * radial_width * free_gap / (2.0 * length * length);
+    bending_stress * radial_width * radial_width / (3.0 * bore * (bore - radial_width))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -525,6 +536,20 @@ mod tests {
             assert!((x - pressure_flow_factor(h)).abs() < tolerance, "phi_x at {h}");
             assert!((shear - shear_flow_factor(h)).abs() < tolerance, "phi_s at {h}");
         }
+    }
+
+    #[test]
+    fn elastic_pressure_by_hand_and_against_the_tangential_force_form() {
+        // Top ring, 10 mm free gap: 110e9 (3.2e-3)^3 0.01 / (2 pi^2 0.078^3 (0.0748)) = 51.4 kPa.
+        let pressure = elastic_pressure_from_free_gap(0.010, 3.2e-3, 0.078, 110e9);
+        let by_hand = 110e9 * 3.2e-3f64.powi(3) * 0.01
+            / (2.0 * std::f64::consts::PI.powi(2) * 0.078f64.powi(3) * (0.078 - 3.2e-3));
+        assert!((pressure - by_hand).abs() < 1e-9 * by_hand);
+        assert!((pressure - 51.4e3).abs() < 0.1e3, "{pressure}");
+        // The same wall pressure as a tangential force: F_t = P_k D h / 2 = 4.0 N on a 2 mm ring,
+        // the low end of the 5-20 N of small compression rings.
+        let tangential = pressure * 0.078 * 2e-3 / 2.0;
+        assert!((elastic_load(tangential, 0.078) - pressure * 2e-3).abs() < 1e-9);
     }
 
     #[test]

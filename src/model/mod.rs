@@ -9,6 +9,7 @@ pub mod oil;
 pub mod pack;
 pub mod parameters;
 pub mod simulation;
+pub mod twist;
 
 pub use parameters::{Parameters, RING_COUNT};
 pub use simulation::{Input, Inputs, Simulation};

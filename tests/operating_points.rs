@@ -65,3 +65,37 @@ fn an_accelerating_engine_runs_through() {
     let accelerating = blowby(2000.0, 1.0, 1.0, 2000.0);
     assert!(accelerating > 0.0);
 }
+
+#[test]
+fn extreme_inputs_are_carried_through() {
+    // A stopped engine, vacuum and 300 bar above the top ring, a one-second step, a cold
+    // liner: no failure, and the pack's pressures stay physical.
+    let omega = 377.0;
+    let mut simulation =
+        Simulation::new(Parameters::default(), Inputs { crank_speed: omega, ..Inputs::default() }, 0.0).unwrap();
+    let degree = 1f64.to_radians() / omega;
+    let mut step = |simulation: &mut Simulation, h: f64, count: usize| {
+        for _ in 0..count {
+            simulation.do_step(simulation.time(), h).unwrap();
+        }
+    };
+    step(&mut simulation, degree, 720);
+    simulation.set_input(Input::CrankSpeed, 0.0).unwrap();
+    let theta = simulation.state.theta;
+    step(&mut simulation, 1e-3, 100);
+    assert_eq!(simulation.state.theta, theta, "a stopped crank does not turn");
+    simulation.set_input(Input::CrankSpeed, omega).unwrap();
+    simulation.set_input(Input::CylinderPressure, 0.0).unwrap();
+    step(&mut simulation, degree, 100);
+    simulation.set_input(Input::CylinderPressure, 300e5).unwrap();
+    step(&mut simulation, degree, 100);
+    let land2 = simulation.evaluate().pressures[1];
+    assert!(land2 > 10e5 && land2 < 300e5, "land 2 at {land2} Pa after 300 bar above");
+    simulation.set_input(Input::CylinderPressure, 1e5).unwrap();
+    step(&mut simulation, 1.0, 1);
+    // A second at 1 bar everywhere: the pack has vented to the cylinder and crankcase.
+    let evaluation = simulation.evaluate();
+    assert!(evaluation.pressures.iter().all(|&p| (p - 1.01e5).abs() < 0.02e5), "{:?}", evaluation.pressures);
+    simulation.set_input(Input::LinerTemperature, 250.0).unwrap();
+    step(&mut simulation, degree, 10);
+}

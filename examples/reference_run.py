@@ -176,9 +176,10 @@ def input_signals(cycles, step_degrees):
 # failure) raises an error here instead of being retried.
 
 
-def simulate(fmu_path, cycles, step_degrees):
+def simulate(fmu_path, cycles, step_degrees, parameters=None):
     """Run the FMU for `cycles` cycles; returns a structured array (time, OUTPUTS...)
-    with one row at the start and one after every communication step."""
+    with one row at the start and one after every communication step. `parameters`
+    maps variable names to start values set before initialization ends."""
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
 
@@ -203,6 +204,10 @@ def simulate(fmu_path, cycles, step_degrees):
         slave.enterInitializationMode()
         slave.setReal([references["omega"], references["p_crankcase"], references["T_liner"]],
                       [CRANK_SPEED, CRANKCASE_PRESSURE, LINER_TEMPERATURE])
+        for name, value in (parameters or {}).items():
+            if name not in references:
+                raise ReferenceRunError(f"{fmu_path} has no variable named {name!r}")
+            slave.setReal([references[name]], [float(value)])
         slave.exitInitializationMode()
         p_cyl = references["p_cyl"]
         result[0] = (0.0, *slave.getReal(output_references))

@@ -1,5 +1,6 @@
 //! Quasi-static film thickness and friction of the top ring against sliding speed at
 //! mid-compression loads (lubrication building blocks of issue 3; not yet in the FMU).
+//! Also the cost of one Reynolds solve, by the active set and in one pass.
 //! Run: `cargo run --release --example film_check`.
 
 use ringpack::model::contact::{equivalent_modulus, AsperityContact};
@@ -56,7 +57,17 @@ fn main() {
         sum += solve_film::<41>(&conditions).load;
     }
     println!(
-        "one 41-node Reynolds solve with cavitation: {:.2} us (checksum {sum:.3e})",
+        "one 41-node Reynolds solve with cavitation (active set): {:.2} us (checksum {sum:.3e})",
+        started.elapsed().as_secs_f64() * 10.0
+    );
+    let started = std::time::Instant::now();
+    let mut sum = 0.0;
+    for k in 0..100_000 {
+        let conditions = FilmConditions { minimum_gap: 2e-6 + k as f64 * 1e-12, ..template };
+        sum += film_load_direct::<81>(&conditions).unwrap_or(f64::NAN);
+    }
+    println!(
+        "one 81-node one-pass load (film_load_direct): {:.2} us (checksum {sum:.3e})",
         started.elapsed().as_secs_f64() * 10.0
     );
 }

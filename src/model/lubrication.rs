@@ -208,6 +208,152 @@ pub fn solve_film<const N: usize>(conditions: &FilmConditions) -> FilmSolution<N
     FilmSolution { pressure, cavitated, load, viscous_friction, iterations }
 }
 
+/// Load `int p dx` (N/m) of the same Reynolds problem as [`solve_film`], in one pass
+/// instead of an active-set iteration, or `None` where its assumption fails (then use
+/// `solve_film`).
+///
+/// Integrated once, the equation reads `k p' = (U/2) g + hdot x + C` in each full-film
+/// region, `k = phi_x h^3/(12 eta)`, `g = h + sigma phi_s`. With one cavitated interval
+/// `[x1, x2]` the solution of the complementarity problem is C1, so `p = p_cav` and
+/// `p' = 0` at both ends: the upstream condition fixes `C` and the zero of
+/// `p_u - p_cav + int_0^x1 ((U/2)(g - g(x1)) + hdot (s - x1))/k ds` fixes `x1`, and likewise
+/// from the lower edge for `x2`; the load follows by parts. Everything is cumulative
+/// integrals of `1/k`, `g/k`, `x/k`, `x g/k`, `x^2/k`, exact in each cell for a gap linear
+/// between nodes; the free boundaries are interpolated inside their cells.
+///
+/// Measured (`examples/film_check.rs`): a taper face on 41 nodes is within 0.1 % of the
+/// converged load (the active set on 41 nodes is 6 % low); a cavitating barrel needs 81
+/// nodes for 1 % of its hydrodynamic part. It is not faster: 3.3 us on 81 nodes, a
+/// logarithm and three flow-factor look-ups per cell. It assumes at most one cavitated
+/// interval (true for barrel and taper faces) and returns `None` when the result
+/// contradicts that.
+pub fn film_load_direct<const N: usize>(conditions: &FilmConditions) -> Option<f64> {
+    let (gap, spacing) = gaps::<N>(conditions);
+    let sigma = conditions.roughness;
+    let twelve_eta = 12.0 * conditions.viscosity;
+    let half_u = 0.5 * conditions.sliding_velocity;
+    let squeeze = conditions.squeeze_rate;
+    let (p_u, p_d, p_cav) = (conditions.pressure_upper, conditions.pressure_lower, conditions.cavitation_pressure);
+    // Cumulative integrals of 1/k, g/k and x/k. Within a cell the gap is taken linear
+    // between its nodes and integrated exactly (`int dx/h^3`, `int dx/h^2` in closed
+    // form), the flow factors at the cell's middle: a taper's gap varies thirty-fold across
+    // the face and a trapezoid rule on 1/h^3 would need hundreds of nodes.
+    let mut transported = [0.0; N];
+    for i in 0..N {
+        let phi_s = if sigma > 0.0 { flow_factors(gap[i] / sigma).1 } else { 0.0 };
+        transported[i] = gap[i] + sigma * phi_s;
+    }
+    // Also the moments int x g/k and int x^2/k, for the load by parts.
+    let (mut i0, mut ig, mut ix) = ([0.0; N], [0.0; N], [0.0; N]);
+    let (mut jg, mut jx) = ([0.0; N], [0.0; N]);
+    for i in 1..N {
+        let (ha, hb) = (gap[i - 1], gap[i]);
+        let xa = (i - 1) as f64 * spacing;
+        let middle = 0.5 * (ha + hb);
+        // The flow factors change fast near a thin edge: average 1/phi_x over the cell with
+        // Simpson weights times 1/h^3, the weight the integral gives it.
+        let (inverse_phi, phi_s) = if sigma > 0.0 {
+            let factors = [flow_factors(ha / sigma), flow_factors(middle / sigma), flow_factors(hb / sigma)];
+            let weights = [1.0 / (ha * ha * ha), 4.0 / (middle * middle * middle), 1.0 / (hb * hb * hb)];
+            let total: f64 = weights.iter().sum();
+            let inverse = (0..3).map(|k| weights[k] / factors[k].0).sum::<f64>() / total;
+            let shear = (0..3).map(|k| weights[k] * factors[k].1).sum::<f64>() / total;
+            (inverse, shear)
+        } else {
+            (1.0, 0.0)
+        };
+        let scale = twelve_eta * inverse_phi;
+        // Exact integrals over the cell for h linear in x: with s = dh/dx and
+        // A = x_a - h_a/s, x = A + h/s, so int x^n/h^m follows from int dx/h^k.
+        let cube = spacing * (ha + hb) / (2.0 * ha * ha * hb * hb);
+        let square = spacing / (ha * hb);
+        let (x_cube, x_square, xx_cube) = if (hb - ha).abs() > 1e-4 * ha {
+            let slope = (hb - ha) / spacing;
+            let offset = xa - ha / slope;
+            let single = (hb / ha).ln() / slope;
+            (
+                offset * cube + square / slope,
+                offset * square + single / slope,
+                offset * offset * cube + 2.0 * offset / slope * square + single / (slope * slope),
+            )
+        } else {
+            let xm = xa + 0.5 * spacing;
+            (xm * cube, xm * square, (xm * xm + spacing * spacing / 12.0) * cube)
+        };
+        i0[i] = i0[i - 1] + scale * cube;
+        ig[i] = ig[i - 1] + scale * (square + sigma * phi_s * cube);
+        ix[i] = ix[i - 1] + scale * x_cube;
+        jg[i] = jg[i - 1] + scale * (x_square + sigma * phi_s * x_cube);
+        jx[i] = jx[i - 1] + scale * xx_cube;
+    }
+    let last = N - 1;
+    // Full film: p(x) = p_u + (U/2) Ig + hdot Ix + C I0 with p(b) = p_d.
+    let constant = (p_d - p_u - half_u * ig[last] - squeeze * ix[last]) / i0[last];
+    let full: [f64; N] = std::array::from_fn(|i| p_u + half_u * ig[i] + squeeze * ix[i] + constant * i0[i]);
+    let width = conditions.width;
+    if full.iter().all(|&p| p >= p_cav) {
+        // By parts: int p dx = b p_d - int x p' dx, with k p' = (U/2) g + hdot x + C.
+        return Some(width * p_d - (half_u * jg[last] + squeeze * jx[last] + constant * ix[last]));
+    }
+    // Rupture x1: first zero of the upstream residual (positive at the upper edge).
+    let upstream = |i: usize| {
+        let x = i as f64 * spacing;
+        p_u - p_cav + half_u * (ig[i] - transported[i] * i0[i]) + squeeze * (ix[i] - x * i0[i])
+    };
+    let rupture = (1..N).find(|&i| upstream(i) < 0.0)?;
+    // Reformation x2: first zero of the downstream residual scanning up from the lower edge.
+    let downstream = |i: usize| {
+        let x = i as f64 * spacing;
+        p_cav - p_d
+            + half_u * ((ig[last] - ig[i]) - transported[i] * (i0[last] - i0[i]))
+            + squeeze * ((ix[last] - ix[i]) - x * (i0[last] - i0[i]))
+    };
+    let reformation = (0..last).rev().find(|&i| downstream(i) > 0.0).map(|i| i + 1).unwrap_or(0);
+    if reformation < rupture {
+        return None;
+    }
+    // Free boundaries inside their cells by linear interpolation of the residuals; the
+    // cumulative integrals and g are interpolated to them in the same way.
+    let interpolate = |values: &[f64; N], i: usize, t: f64| values[i] + t * (values[i + 1] - values[i]);
+    let (before, after) = (upstream(rupture - 1), upstream(rupture));
+    let t1 = before / (before - after);
+    let x1 = (rupture - 1) as f64 * spacing + t1 * spacing;
+    let g1 = interpolate(&transported, rupture - 1, t1);
+    let (inside, outside) = (downstream(reformation), downstream(reformation - 1));
+    // downstream() is <= 0 at `reformation` and > 0 one node above.
+    let t2 = outside / (outside - inside);
+    let x2 = (reformation - 1) as f64 * spacing + t2 * spacing;
+    if x2 < x1 {
+        return None;
+    }
+    let g2 = interpolate(&transported, reformation - 1, t2);
+    // Region A on the nodes before x1, region B on the nodes after x2.
+    let region_a = |i: usize| p_u + half_u * (ig[i] - g1 * i0[i]) + squeeze * (ix[i] - x1 * i0[i]);
+    let region_b = |i: usize| {
+        p_d - half_u * ((ig[last] - ig[i]) - g2 * (i0[last] - i0[i]))
+            - squeeze * ((ix[last] - ix[i]) - x2 * (i0[last] - i0[i]))
+    };
+    // Loads by parts, with the cumulative integrals interpolated to x1 and x2:
+    // region A: x1 p_cav - int_0^x1 x p' dx; region B: b p_d - x2 p_cav - int_x2^b x p' dx.
+    let at = |values: &[f64; N], x: f64| {
+        let position = (x / spacing).min((N - 1) as f64);
+        let index = (position as usize).min(N - 2);
+        interpolate(values, index, position - index as f64)
+    };
+    let (ix1, jg1, jx1) = (at(&ix, x1), at(&jg, x1), at(&jx, x1));
+    let (ix2, jg2, jx2) = (at(&ix, x2), at(&jg, x2), at(&jx, x2));
+    let region_a_load = x1 * p_cav - (half_u * (jg1 - g1 * ix1) + squeeze * (jx1 - x1 * ix1));
+    let region_b_load = width * p_d
+        - x2 * p_cav
+        - (half_u * ((jg[last] - jg2) - g2 * (ix[last] - ix2)) + squeeze * ((jx[last] - jx2) - x2 * (ix[last] - ix2)));
+    let load = region_a_load + (x2 - x1) * p_cav + region_b_load;
+    let minimum = (1..rupture).map(region_a).chain((reformation..N).map(region_b)).fold(f64::INFINITY, f64::min);
+    if minimum < p_cav - 1e-6 * p_u.abs().max(p_d.abs()).max(1.0) {
+        return None;
+    }
+    Some(load)
+}
+
 /// Thomas algorithm for the interior rows with the edge pressures and the cavitated nodes
 /// fixed (rows replaced by `p_i = p_cav`).
 fn solve_tridiagonal<const N: usize>(
@@ -550,6 +696,53 @@ mod tests {
         // the low end of the 5-20 N of small compression rings.
         let tangential = pressure * 0.078 * 2e-3 / 2.0;
         assert!((elastic_load(tangential, 0.078) - pressure * 2e-3).abs() < 1e-9);
+    }
+
+    #[test]
+    fn direct_load_agrees_with_the_active_set_solution() {
+        let base = FilmConditions {
+            width: 2e-3,
+            minimum_gap: 1.5e-6,
+            profile: FaceProfile::Barrel { crown_height: 5e-6 },
+            sliding_velocity: 10.0,
+            squeeze_rate: 0.0,
+            viscosity: 0.004,
+            pressure_upper: 1e5,
+            pressure_lower: 1e5,
+            cavitation_pressure: 0.3e5,
+            roughness: 0.5e-6,
+        };
+        let cases = [
+            base,
+            FilmConditions { sliding_velocity: -8.0, ..base },
+            FilmConditions { minimum_gap: 4e-6, sliding_velocity: 2.0, ..base },
+            FilmConditions { pressure_upper: 40e5, pressure_lower: 3e5, ..base },
+            FilmConditions { pressure_upper: 3e5, pressure_lower: 20e5, sliding_velocity: 5.0, ..base },
+            FilmConditions { squeeze_rate: -2e-4, sliding_velocity: 1.0, ..base },
+            FilmConditions { squeeze_rate: 5e-4, sliding_velocity: 0.5, ..base },
+            FilmConditions { profile: FaceProfile::Taper { angle: 1f64.to_radians() }, minimum_gap: 1e-6, ..base },
+        ];
+        let mut direct_cases = 0;
+        for (k, c) in cases.iter().enumerate() {
+            // Converged reference: the active-set solution on a fine grid.
+            let reference = solve_film::<2561>(c).load;
+            let hydrodynamic = (reference - 0.5 * (c.pressure_upper + c.pressure_lower) * c.width).abs();
+            // 81 nodes: the free boundaries of a cavitating barrel need them for 1 % of the
+            // hydrodynamic part (plus 0.2 % of the whole, for the nearly gas-borne cases).
+            if let Some(load) = film_load_direct::<81>(c) {
+                direct_cases += 1;
+                let tolerance = 0.01 * hydrodynamic + 0.002 * reference;
+                assert!((load - reference).abs() < tolerance, "case {k}: {load} vs {reference}");
+            }
+        }
+        // A taper's film is exact per cell: 41 nodes match the converged load to 0.1 %
+        // (the active-set solution on 41 nodes is 6 % low there).
+        let taper = cases[7];
+        let reference = solve_film::<2561>(&taper).load;
+        let hydrodynamic = reference - 1e5 * taper.width;
+        let direct = film_load_direct::<41>(&taper).unwrap();
+        assert!((direct - reference).abs() < 1e-3 * hydrodynamic, "{direct} vs {reference}");
+        assert!(direct_cases >= 6, "the one-pass solution should cover ring faces: {direct_cases} of {}", cases.len());
     }
 
     #[test]

@@ -247,3 +247,47 @@ fn cycle_boundaries_are_found_with_uneven_steps() {
     }
     assert_eq!(boundaries, 3);
 }
+
+#[test]
+fn a_seated_ring_lifts_exactly_when_inertia_beats_the_gas_load() {
+    // Ring 2 resting at the onset of flank contact, at rest (no squeeze), piston at TDC
+    // where a = -r omega^2 (1 + r/l) (decelerating upward motion): inertia pulls the ring
+    // up with m r omega^2 (1 + r/l). The gas load A_f (p_above - p_below)/2 holds it down.
+    // Threshold by hand: delta p* = 2 m r omega^2 (1 + r/l) / A_f.
+    let parameters = Parameters::default();
+    let constants = PackConstants::new(&parameters);
+    let ring = &constants.rings[1];
+    let (r, l) = (0.5 * parameters.engine.stroke, parameters.engine.rod_length);
+    let inertia = ring.mass * r * OMEGA * OMEGA * (1.0 + r / l);
+    let threshold = 2.0 * inertia / ring.flank_area;
+    // m = 7300 pi (78 - 3.2) mm 3.2 mm 2 mm = 10.98 g; r omega^2 (1 + r/l) = 5788 m/s2:
+    // 63.5 N up against 0.784e-3 m2: 1.62 bar.
+    assert!((ring.mass - 10.98e-3).abs() < 0.01e-3);
+    assert!((threshold - 1.62e5).abs() < 0.01e5, "{threshold}");
+    let acceleration_at = |delta_p: f64| {
+        let mut core = constants.initial_state(1.013e5);
+        let below = 2.0e5;
+        core[LAND2_MASS] = (below + delta_p) / constants.pressure_per_mass[LAND2_MASS];
+        core[GROOVE2_MASS] = (below + delta_p) / constants.pressure_per_mass[GROOVE2_MASS];
+        core[LAND3_MASS] = below / constants.pressure_per_mass[LAND3_MASS];
+        let inputs = InputRamp {
+            start_time: 0.0,
+            cylinder_pressure: 1e5,
+            cylinder_pressure_rate: 0.0,
+            crankcase_pressure: 1e5,
+            crankcase_pressure_rate: 0.0,
+            theta: 0.0,
+            omega: OMEGA,
+            omega_rate: 0.0,
+            kinematic_omega_rate: 0.0,
+            start_sin_cos: (0.0, 1.0),
+            oil_viscosity: 0.004,
+        };
+        let system = PackSystem { constants: &constants, inputs };
+        system.evaluate(0.0, &core).rings[1].acceleration
+    };
+    assert!(acceleration_at(0.98 * threshold) > 0.0, "just below the threshold the ring lifts");
+    assert!(acceleration_at(1.02 * threshold) < 0.0, "just above it the gas holds it down");
+    // At the threshold the net force vanishes: inertia equals the gas load.
+    assert!((acceleration_at(threshold) * ring.mass).abs() < 1e-6 * inertia);
+}

@@ -807,11 +807,3 @@ pub fn check_parameters(parameters: &Parameters) -> Result<(), crate::model::par
     }
     parameters.check_consistency()
 }
-
-/// Read a parameter by its variable.
-pub fn parameter_value(variable: &Variable, parameters: &Parameters) -> Option<f64> {
-    match &variable.access {
-        Access::Parameter(field) => Some(*field(&mut { *parameters })),
-        _ => None,
-    }
-}

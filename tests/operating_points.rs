@@ -74,7 +74,7 @@ fn extreme_inputs_are_carried_through() {
     let mut simulation =
         Simulation::new(Parameters::default(), Inputs { crank_speed: omega, ..Inputs::default() }, 0.0).unwrap();
     let degree = 1f64.to_radians() / omega;
-    let mut step = |simulation: &mut Simulation, h: f64, count: usize| {
+    let step = |simulation: &mut Simulation, h: f64, count: usize| {
         for _ in 0..count {
             simulation.do_step(simulation.time(), h).unwrap();
         }

@@ -470,6 +470,22 @@ pub fn elastic_pressure_from_free_gap(free_gap: f64, radial_width: f64, bore: f6
 mod tests {
     use super::*;
 
+    /// A 2 mm barrel face (5 um crown) at 1.5 um, 10 m/s, 1 bar on both edges: it cavitates.
+    fn barrel_face() -> FilmConditions {
+        FilmConditions {
+            width: 2e-3,
+            minimum_gap: 1.5e-6,
+            profile: FaceProfile::Barrel { crown_height: 5e-6 },
+            sliding_velocity: 10.0,
+            squeeze_rate: 0.0,
+            viscosity: 0.004,
+            pressure_upper: 1e5,
+            pressure_lower: 1e5,
+            cavitation_pressure: 0.3e5,
+            roughness: 0.5e-6,
+        }
+    }
+
     fn inclined_pad(a: f64) -> FilmConditions {
         // h(x) from a h2 at the inlet (x = 0) to h2 at the outlet: the taper profile.
         let width = 2e-3;
@@ -582,18 +598,7 @@ mod tests {
 
     #[test]
     fn barrel_face_cavitates_with_reynolds_conditions_and_converges_with_the_grid() {
-        let c = FilmConditions {
-            width: 2e-3,
-            minimum_gap: 1.5e-6,
-            profile: FaceProfile::Barrel { crown_height: 5e-6 },
-            sliding_velocity: 10.0,
-            squeeze_rate: 0.0,
-            viscosity: 0.004,
-            pressure_upper: 1e5,
-            pressure_lower: 1e5,
-            cavitation_pressure: 0.3e5,
-            roughness: 0.5e-6,
-        };
+        let c = barrel_face();
         let coarse = solve_film::<41>(&c);
         let fine = solve_film::<641>(&c);
         assert!(coarse.cavitated.iter().any(|&x| x), "the diverging half must cavitate");
@@ -700,18 +705,7 @@ mod tests {
 
     #[test]
     fn direct_load_agrees_with_the_active_set_solution() {
-        let base = FilmConditions {
-            width: 2e-3,
-            minimum_gap: 1.5e-6,
-            profile: FaceProfile::Barrel { crown_height: 5e-6 },
-            sliding_velocity: 10.0,
-            squeeze_rate: 0.0,
-            viscosity: 0.004,
-            pressure_upper: 1e5,
-            pressure_lower: 1e5,
-            cavitation_pressure: 0.3e5,
-            roughness: 0.5e-6,
-        };
+        let base = barrel_face();
         let cases = [
             base,
             FilmConditions { sliding_velocity: -8.0, ..base },

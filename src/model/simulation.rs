@@ -4,7 +4,7 @@
 
 use super::oil::roelands_viscosity;
 use super::pack::*;
-use super::parameters::{ParameterError, Parameters, RING_COUNT};
+use super::parameters::{ParameterError, Parameters};
 use crate::solver::{JacobianCache, Rosenbrock, SolverError, SolverState, SolverStatistics};
 
 /// The integrator's kept Jacobian for this model.
@@ -418,10 +418,6 @@ impl Simulation {
         let offset = self.constants.rings[ring].twist_edge_offset;
         let clearance = self.parameters.rings[ring].groove_clearance;
         ((lift + offset).clamp(0.0, clearance), (lift - offset).clamp(0.0, clearance))
-    }
-
-    pub fn ring_count(&self) -> usize {
-        RING_COUNT
     }
 }
 

@@ -1,11 +1,12 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{f321c33e-0647-7cc6-1852-842209249deb}" description="Piston ring pack of a diesel engine: axial dynamics of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{014e6a82-5bb7-92b6-0b20-bf6a08103617}" description="Piston ring pack of a diesel engine: axial dynamics of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RingPack" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
       <BaseUnit kg="1" m="-1" s="-2"/>
       <DisplayUnit name="bar" factor="1e-5"/>
       <DisplayUnit name="kPa" factor="0.001"/>
+      <DisplayUnit name="MPa" factor="1e-6"/>
     </Unit>
     <Unit name="rad/s">
       <BaseUnit s="-1" rad="1"/>
@@ -164,403 +165,479 @@
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="ring1.F_friction" valueReference="18" description="Ring 1 ring-liner friction force (not modelled yet: 0)" causality="output" variability="continuous">
+    <ScalarVariable name="ring1.F_friction" valueReference="18" description="Ring-liner friction force on ring 1, up positive (against the piston&apos;s motion)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 20 -->
-    <ScalarVariable name="ring1.mdot_gap" valueReference="19" description="Mass flow through ring 1&apos;s end gap, positive downward" causality="output" variability="continuous">
-      <Real unit="kg/s" displayUnit="g/s"/>
+    <ScalarVariable name="ring1.h_film" valueReference="19" description="Minimum oil film thickness between ring 1&apos;s face and the liner" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
     <!-- index 21 -->
-    <ScalarVariable name="ring1.mdot_flank" valueReference="20" description="Mass flow from groove 1 over ring 1&apos;s lower flank, positive downward" causality="output" variability="continuous">
-      <Real unit="kg/s" displayUnit="g/s"/>
+    <ScalarVariable name="ring1.W_asperity" valueReference="20" description="Asperity contact load between ring 1&apos;s face and the liner (Greenwood-Tripp)" causality="output" variability="continuous">
+      <Real unit="N"/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="ring1.mdot_upper_flank" valueReference="21" description="Mass flow over ring 1&apos;s upper flank into groove 1, positive downward" causality="output" variability="continuous">
+    <ScalarVariable name="ring1.mdot_gap" valueReference="21" description="Mass flow through ring 1&apos;s end gap, positive downward" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
     <!-- index 23 -->
-    <ScalarVariable name="ring2.lift" valueReference="22" description="Ring 2 normalised lift z/c: 0 on the lower groove flank, 1 on the upper" causality="output" variability="continuous">
-      <Real unit="1"/>
+    <ScalarVariable name="ring1.mdot_flank" valueReference="22" description="Mass flow from groove 1 over ring 1&apos;s lower flank, positive downward" causality="output" variability="continuous">
+      <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
     <!-- index 24 -->
-    <ScalarVariable name="ring2.z" valueReference="23" description="Ring 2 axial lift in its groove, clamped to [0, c]" causality="output" variability="continuous">
-      <Real unit="m" displayUnit="um"/>
+    <ScalarVariable name="ring1.mdot_upper_flank" valueReference="23" description="Mass flow over ring 1&apos;s upper flank into groove 1, positive downward" causality="output" variability="continuous">
+      <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
     <!-- index 25 -->
-    <ScalarVariable name="ring2.lift_ID" valueReference="24" description="Ring 2 inner-edge lift over c (static twist)" causality="output" variability="continuous">
+    <ScalarVariable name="ring2.lift" valueReference="24" description="Ring 2 normalised lift z/c: 0 on the lower groove flank, 1 on the upper" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 26 -->
-    <ScalarVariable name="ring2.lift_OD" valueReference="25" description="Ring 2 outer-edge lift over c (static twist)" causality="output" variability="continuous">
-      <Real unit="1"/>
-    </ScalarVariable>
-    <!-- index 27 -->
-    <ScalarVariable name="ring2.twist" valueReference="26" description="Ring 2 twist (static twist until the twist model lands)" causality="output" variability="continuous">
-      <Real unit="rad" displayUnit="deg"/>
-    </ScalarVariable>
-    <!-- index 28 -->
-    <ScalarVariable name="ring2.F_friction" valueReference="27" description="Ring 2 ring-liner friction force (not modelled yet: 0)" causality="output" variability="continuous">
-      <Real unit="N"/>
-    </ScalarVariable>
-    <!-- index 29 -->
-    <ScalarVariable name="ring2.mdot_gap" valueReference="28" description="Mass flow through ring 2&apos;s end gap, positive downward" causality="output" variability="continuous">
-      <Real unit="kg/s" displayUnit="g/s"/>
-    </ScalarVariable>
-    <!-- index 30 -->
-    <ScalarVariable name="ring2.mdot_flank" valueReference="29" description="Mass flow from groove 2 over ring 2&apos;s lower flank, positive downward" causality="output" variability="continuous">
-      <Real unit="kg/s" displayUnit="g/s"/>
-    </ScalarVariable>
-    <!-- index 31 -->
-    <ScalarVariable name="ring2.mdot_upper_flank" valueReference="30" description="Mass flow over ring 2&apos;s upper flank into groove 2, positive downward" causality="output" variability="continuous">
-      <Real unit="kg/s" displayUnit="g/s"/>
-    </ScalarVariable>
-    <!-- index 32 -->
-    <ScalarVariable name="ring3.lift" valueReference="31" description="Ring 3 normalised lift z/c: 0 on the lower groove flank, 1 on the upper" causality="output" variability="continuous">
-      <Real unit="1"/>
-    </ScalarVariable>
-    <!-- index 33 -->
-    <ScalarVariable name="ring3.z" valueReference="32" description="Ring 3 axial lift in its groove, clamped to [0, c]" causality="output" variability="continuous">
+    <ScalarVariable name="ring2.z" valueReference="25" description="Ring 2 axial lift in its groove, clamped to [0, c]" causality="output" variability="continuous">
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
-    <!-- index 34 -->
-    <ScalarVariable name="ring3.lift_ID" valueReference="33" description="Ring 3 inner-edge lift over c (static twist)" causality="output" variability="continuous">
+    <!-- index 27 -->
+    <ScalarVariable name="ring2.lift_ID" valueReference="26" description="Ring 2 inner-edge lift over c (static twist)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- index 35 -->
-    <ScalarVariable name="ring3.lift_OD" valueReference="34" description="Ring 3 outer-edge lift over c (static twist)" causality="output" variability="continuous">
+    <!-- index 28 -->
+    <ScalarVariable name="ring2.lift_OD" valueReference="27" description="Ring 2 outer-edge lift over c (static twist)" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- index 36 -->
-    <ScalarVariable name="ring3.twist" valueReference="35" description="Ring 3 twist (static twist until the twist model lands)" causality="output" variability="continuous">
+    <!-- index 29 -->
+    <ScalarVariable name="ring2.twist" valueReference="28" description="Ring 2 twist (static twist until the twist model lands)" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <!-- index 37 -->
-    <ScalarVariable name="ring3.F_friction" valueReference="36" description="Ring 3 ring-liner friction force (not modelled yet: 0)" causality="output" variability="continuous">
+    <!-- index 30 -->
+    <ScalarVariable name="ring2.F_friction" valueReference="29" description="Ring-liner friction force on ring 2, up positive (against the piston&apos;s motion)" causality="output" variability="continuous">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index 38 -->
-    <ScalarVariable name="ring3.mdot_gap" valueReference="37" description="Mass flow through ring 3&apos;s end gap, positive downward" causality="output" variability="continuous">
+    <!-- index 31 -->
+    <ScalarVariable name="ring2.h_film" valueReference="30" description="Minimum oil film thickness between ring 2&apos;s face and the liner" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="ring2.W_asperity" valueReference="31" description="Asperity contact load between ring 2&apos;s face and the liner (Greenwood-Tripp)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="ring2.mdot_gap" valueReference="32" description="Mass flow through ring 2&apos;s end gap, positive downward" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="ring2.mdot_flank" valueReference="33" description="Mass flow from groove 2 over ring 2&apos;s lower flank, positive downward" causality="output" variability="continuous">
+      <Real unit="kg/s" displayUnit="g/s"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="ring2.mdot_upper_flank" valueReference="34" description="Mass flow over ring 2&apos;s upper flank into groove 2, positive downward" causality="output" variability="continuous">
+      <Real unit="kg/s" displayUnit="g/s"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="ring3.lift" valueReference="35" description="Ring 3 normalised lift z/c: 0 on the lower groove flank, 1 on the upper" causality="output" variability="continuous">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="ring3.z" valueReference="36" description="Ring 3 axial lift in its groove, clamped to [0, c]" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="ring3.lift_ID" valueReference="37" description="Ring 3 inner-edge lift over c (static twist)" causality="output" variability="continuous">
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="ring3.mdot_flank" valueReference="38" description="Mass flow from groove 3 over ring 3&apos;s lower flank, positive downward" causality="output" variability="continuous">
-      <Real unit="kg/s" displayUnit="g/s"/>
+    <ScalarVariable name="ring3.lift_OD" valueReference="38" description="Ring 3 outer-edge lift over c (static twist)" causality="output" variability="continuous">
+      <Real unit="1"/>
     </ScalarVariable>
     <!-- index 40 -->
-    <ScalarVariable name="ring3.mdot_upper_flank" valueReference="39" description="Mass flow over ring 3&apos;s upper flank into groove 3, positive downward" causality="output" variability="continuous">
-      <Real unit="kg/s" displayUnit="g/s"/>
+    <ScalarVariable name="ring3.twist" valueReference="39" description="Ring 3 twist (static twist until the twist model lands)" causality="output" variability="continuous">
+      <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 41 -->
-    <ScalarVariable name="blowby.mdot" valueReference="40" description="Blow-by mass flow into the crankcase (ring 3 end gap and lower flank)" causality="output" variability="continuous">
-      <Real unit="kg/s" displayUnit="g/s"/>
+    <ScalarVariable name="ring3.F_friction" valueReference="40" description="Ring-liner friction force on ring 3, up positive (against the piston&apos;s motion)" causality="output" variability="continuous">
+      <Real unit="N"/>
     </ScalarVariable>
     <!-- index 42 -->
-    <ScalarVariable name="blowby.mass" valueReference="41" description="Blow-by mass since the start" causality="output" variability="continuous">
-      <Real unit="kg" displayUnit="mg"/>
+    <ScalarVariable name="ring3.h_film" valueReference="41" description="Minimum oil film thickness between ring 3&apos;s face and the liner" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="blowby.per_cycle" valueReference="42" description="Blow-by over the last completed 720-degree cycle (0 until one is complete)" causality="output" variability="continuous">
-      <Real unit="kg/cycle" displayUnit="mg/cycle"/>
+    <ScalarVariable name="ring3.W_asperity" valueReference="42" description="Asperity contact load between ring 3&apos;s face and the liner (Greenwood-Tripp)" causality="output" variability="continuous">
+      <Real unit="N"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="blowby.Vdot" valueReference="43" description="Volumetric blow-by at crankcase conditions (the current p_crankcase), averaged over the last completed cycle" causality="output" variability="continuous">
-      <Real unit="m3/s" displayUnit="L/min"/>
+    <ScalarVariable name="ring3.mdot_gap" valueReference="43" description="Mass flow through ring 3&apos;s end gap, positive downward" causality="output" variability="continuous">
+      <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="blowby.fraction" valueReference="44" description="Last cycle&apos;s blow-by over the mass trapped at inlet valve closing (0 until both are known)" causality="output" variability="continuous">
-      <Real unit="1" displayUnit="%"/>
+    <ScalarVariable name="ring3.mdot_flank" valueReference="44" description="Mass flow from groove 3 over ring 3&apos;s lower flank, positive downward" causality="output" variability="continuous">
+      <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="blowback.mdot" valueReference="45" description="Reverse blow-by: gas leaving land 2 upward through ring 1&apos;s end gap and lower flank" causality="output" variability="continuous">
+    <ScalarVariable name="ring3.mdot_upper_flank" valueReference="45" description="Mass flow over ring 3&apos;s upper flank into groove 3, positive downward" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="blowback.per_cycle" valueReference="46" description="Reverse blow-by over the last completed cycle" causality="output" variability="continuous">
-      <Real unit="kg/cycle" displayUnit="mg/cycle"/>
-    </ScalarVariable>
-    <!-- index 48 -->
-    <ScalarVariable name="crevice.mdot_return" valueReference="47" description="Groove-1 gas returning to the cylinder over ring 1&apos;s upper flank" causality="output" variability="continuous">
+    <ScalarVariable name="blowby.mdot" valueReference="46" description="Blow-by mass flow into the crankcase (ring 3 end gap and lower flank)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
+    <!-- index 48 -->
+    <ScalarVariable name="blowby.mass" valueReference="47" description="Blow-by mass since the start" causality="output" variability="continuous">
+      <Real unit="kg" displayUnit="mg"/>
+    </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="crevice.per_cycle" valueReference="48" description="Crevice return over the last completed cycle" causality="output" variability="continuous">
+    <ScalarVariable name="blowby.per_cycle" valueReference="48" description="Blow-by over the last completed 720-degree cycle (0 until one is complete)" causality="output" variability="continuous">
       <Real unit="kg/cycle" displayUnit="mg/cycle"/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="cylinder.outflow_mass" valueReference="49" description="Net gas mass that left the cylinder into the ring pack since the start" causality="output" variability="continuous">
-      <Real unit="kg" displayUnit="mg"/>
+    <ScalarVariable name="blowby.Vdot" valueReference="49" description="Volumetric blow-by at crankcase conditions (the current p_crankcase), averaged over the last completed cycle" causality="output" variability="continuous">
+      <Real unit="m3/s" displayUnit="L/min"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="pack.stored_mass" valueReference="50" description="Gas mass stored in the grooves and lands" causality="output" variability="continuous">
-      <Real unit="kg" displayUnit="mg"/>
+    <ScalarVariable name="blowby.fraction" valueReference="50" description="Last cycle&apos;s blow-by over the mass trapped at inlet valve closing (0 until both are known)" causality="output" variability="continuous">
+      <Real unit="1" displayUnit="%"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="engine.trapped_mass" valueReference="51" description="Cylinder mass at the last inlet valve closing, from p_cyl there (0 before the first)" causality="output" variability="continuous">
-      <Real unit="kg" displayUnit="g"/>
+    <ScalarVariable name="blowback.mdot" valueReference="51" description="Reverse blow-by: gas leaving land 2 upward through ring 1&apos;s end gap and lower flank" causality="output" variability="continuous">
+      <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
     <!-- index 53 -->
-    <ScalarVariable name="friction.F" valueReference="52" description="Ring-pack friction force (not modelled yet: 0)" causality="output" variability="continuous">
-      <Real unit="N"/>
+    <ScalarVariable name="blowback.per_cycle" valueReference="52" description="Reverse blow-by over the last completed cycle" causality="output" variability="continuous">
+      <Real unit="kg/cycle" displayUnit="mg/cycle"/>
     </ScalarVariable>
     <!-- index 54 -->
-    <ScalarVariable name="friction.power" valueReference="53" description="Ring-pack friction power (not modelled yet: 0)" causality="output" variability="continuous">
-      <Real unit="W"/>
+    <ScalarVariable name="crevice.mdot_return" valueReference="53" description="Groove-1 gas returning to the cylinder over ring 1&apos;s upper flank" causality="output" variability="continuous">
+      <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
     <!-- index 55 -->
-    <ScalarVariable name="theta_start" valueReference="54" description="Crank angle at the start time, 0 = firing TDC" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="0.0" min="0.0" max="12.566370614359172"/>
+    <ScalarVariable name="crevice.per_cycle" valueReference="54" description="Crevice return over the last completed cycle" causality="output" variability="continuous">
+      <Real unit="kg/cycle" displayUnit="mg/cycle"/>
     </ScalarVariable>
     <!-- index 56 -->
-    <ScalarVariable name="engine.bore" valueReference="55" description="Cylinder bore, also the rings&apos; outer diameter" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.078" min="0.02" max="0.5"/>
+    <ScalarVariable name="cylinder.outflow_mass" valueReference="55" description="Net gas mass that left the cylinder into the ring pack since the start" causality="output" variability="continuous">
+      <Real unit="kg" displayUnit="mg"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="engine.stroke" valueReference="56" description="Piston stroke (crank radius is half)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.06257" min="0.02" max="0.6"/>
+    <ScalarVariable name="pack.stored_mass" valueReference="56" description="Gas mass stored in the grooves and lands" causality="output" variability="continuous">
+      <Real unit="kg" displayUnit="mg"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="engine.rod_length" valueReference="57" description="Connecting rod length" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.104" min="0.03" max="1.5"/>
+    <ScalarVariable name="engine.trapped_mass" valueReference="57" description="Cylinder mass at the last inlet valve closing, from p_cyl there (0 before the first)" causality="output" variability="continuous">
+      <Real unit="kg" displayUnit="g"/>
     </ScalarVariable>
     <!-- index 59 -->
-    <ScalarVariable name="engine.pin_offset" valueReference="58" description="Piston pin offset from the cylinder axis" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.0" min="-0.01" max="0.01"/>
+    <ScalarVariable name="friction.F" valueReference="58" description="Ring-pack friction force on the rings, up positive" causality="output" variability="continuous">
+      <Real unit="N"/>
     </ScalarVariable>
     <!-- index 60 -->
-    <ScalarVariable name="engine.compression_ratio" valueReference="59" description="Geometric compression ratio (for the trapped mass)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="20.0" min="2.0" max="40.0"/>
+    <ScalarVariable name="friction.power" valueReference="59" description="Power the piston spends against ring-pack friction, -F v" causality="output" variability="continuous">
+      <Real unit="W"/>
     </ScalarVariable>
     <!-- index 61 -->
-    <ScalarVariable name="engine.ivc_angle" valueReference="60" description="Crank angle of inlet valve closing, where the trapped mass is taken" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="10.035643198967396" min="0.0" max="12.566370614359172"/>
+    <ScalarVariable name="friction.fmep" valueReference="60" description="Ring-pack friction mean effective pressure over the last completed cycle (0 until one is complete)" causality="output" variability="continuous">
+      <Real unit="Pa" displayUnit="bar"/>
     </ScalarVariable>
     <!-- index 62 -->
-    <ScalarVariable name="engine.T_ivc" valueReference="61" description="Charge temperature at inlet valve closing" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="K" start="330.0" min="200.0" max="600.0"/>
+    <ScalarVariable name="oil.eta" valueReference="61" description="Oil viscosity at the liner temperature (Roelands, zero gauge pressure)" causality="output" variability="continuous">
+      <Real unit="Pa.s" displayUnit="mPa.s"/>
     </ScalarVariable>
     <!-- index 63 -->
-    <ScalarVariable name="engine.T_crankcase" valueReference="62" description="Crankcase gas temperature, for the volumetric blow-by" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="K" start="373.15" min="250.0" max="500.0"/>
+    <ScalarVariable name="theta_start" valueReference="62" description="Crank angle at the start time, 0 = firing TDC" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.0" min="0.0" max="12.566370614359172"/>
     </ScalarVariable>
     <!-- index 64 -->
-    <ScalarVariable name="piston.T_land" valueReference="63" description="Piston land temperature: land and groove gas is isothermal at it" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="K" start="470.0" min="250.0" max="800.0"/>
+    <ScalarVariable name="engine.bore" valueReference="63" description="Cylinder bore, also the rings&apos; outer diameter" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.078" min="0.02" max="0.5"/>
     </ScalarVariable>
     <!-- index 65 -->
-    <ScalarVariable name="land2.volume" valueReference="64" description="Second-land gas volume" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m3" displayUnit="cm3" start="4e-7" min="1e-9" max="0.0001"/>
+    <ScalarVariable name="engine.stroke" valueReference="64" description="Piston stroke (crank radius is half)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.06257" min="0.02" max="0.6"/>
     </ScalarVariable>
     <!-- index 66 -->
-    <ScalarVariable name="land3.volume" valueReference="65" description="Third-land gas volume" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m3" displayUnit="cm3" start="4e-7" min="1e-9" max="0.0001"/>
+    <ScalarVariable name="engine.rod_length" valueReference="65" description="Connecting rod length" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.104" min="0.03" max="1.5"/>
     </ScalarVariable>
     <!-- index 67 -->
-    <ScalarVariable name="groove1.volume" valueReference="66" description="Free gas volume of the groove behind ring 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m3" displayUnit="cm3" start="2.8e-7" min="1e-9" max="0.0001"/>
+    <ScalarVariable name="engine.pin_offset" valueReference="66" description="Piston pin offset from the cylinder axis" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.0" min="-0.01" max="0.01"/>
     </ScalarVariable>
     <!-- index 68 -->
-    <ScalarVariable name="ring1.axial_height" valueReference="67" description="Ring 1 axial height" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.002" min="0.0003" max="0.01"/>
+    <ScalarVariable name="engine.compression_ratio" valueReference="67" description="Geometric compression ratio (for the trapped mass)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="20.0" min="2.0" max="40.0"/>
     </ScalarVariable>
     <!-- index 69 -->
-    <ScalarVariable name="ring1.radial_width" valueReference="68" description="Ring 1 radial width (= radial flank length)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.0032" min="0.0003" max="0.01"/>
+    <ScalarVariable name="engine.ivc_angle" valueReference="68" description="Crank angle of inlet valve closing, where the trapped mass is taken" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="10.035643198967396" min="0.0" max="12.566370614359172"/>
     </ScalarVariable>
     <!-- index 70 -->
-    <ScalarVariable name="ring1.end_gap" valueReference="69" description="Ring 1 end gap in the running bore" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.00025" min="1e-6" max="0.005"/>
+    <ScalarVariable name="engine.T_ivc" valueReference="69" description="Charge temperature at inlet valve closing" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="K" start="330.0" min="200.0" max="600.0"/>
     </ScalarVariable>
     <!-- index 71 -->
-    <ScalarVariable name="ring1.gap_depth" valueReference="70" description="Ring 1 radial depth of the end-gap flow area" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.0003" min="1e-6" max="0.005"/>
+    <ScalarVariable name="engine.T_crankcase" valueReference="70" description="Crankcase gas temperature, for the volumetric blow-by" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="K" start="373.15" min="250.0" max="500.0"/>
     </ScalarVariable>
     <!-- index 72 -->
-    <ScalarVariable name="ring1.groove_clearance" valueReference="71" description="Ring 1 axial clearance in its groove" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="um" start="7e-5" min="5e-6" max="0.001"/>
+    <ScalarVariable name="piston.T_land" valueReference="71" description="Piston land temperature: land and groove gas is isothermal at it" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="K" start="470.0" min="250.0" max="800.0"/>
     </ScalarVariable>
     <!-- index 73 -->
-    <ScalarVariable name="ring1.static_twist" valueReference="72" description="Ring 1 static twist, positive = inner diameter up" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="0.0" min="-0.05" max="0.05"/>
+    <ScalarVariable name="land2.volume" valueReference="72" description="Second-land gas volume" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3" displayUnit="cm3" start="4e-7" min="1e-9" max="0.0001"/>
     </ScalarVariable>
     <!-- index 74 -->
-    <ScalarVariable name="ring1.mass" valueReference="73" description="Ring 1 mass; 0 = from geometry and contact.ring_density" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" displayUnit="g" start="0.0" min="0.0" max="1.0"/>
+    <ScalarVariable name="land3.volume" valueReference="73" description="Third-land gas volume" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3" displayUnit="cm3" start="4e-7" min="1e-9" max="0.0001"/>
     </ScalarVariable>
     <!-- index 75 -->
-    <ScalarVariable name="ring1.flank_oil_layer" valueReference="74" description="Oil layer on ring 1&apos;s flanks; the squeeze film acts below this gap" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="um" start="5e-6" min="1e-8" max="0.01"/>
+    <ScalarVariable name="groove1.volume" valueReference="74" description="Free gas volume of the groove behind ring 1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3" displayUnit="cm3" start="2.8e-7" min="1e-9" max="0.0001"/>
     </ScalarVariable>
     <!-- index 76 -->
-    <ScalarVariable name="groove2.volume" valueReference="75" description="Free gas volume of the groove behind ring 2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m3" displayUnit="cm3" start="2.3e-7" min="1e-9" max="0.0001"/>
-    </ScalarVariable>
-    <!-- index 77 -->
-    <ScalarVariable name="ring2.axial_height" valueReference="76" description="Ring 2 axial height" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="ring1.axial_height" valueReference="75" description="Ring 1 axial height" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" start="0.002" min="0.0003" max="0.01"/>
     </ScalarVariable>
-    <!-- index 78 -->
-    <ScalarVariable name="ring2.radial_width" valueReference="77" description="Ring 2 radial width (= radial flank length)" causality="parameter" variability="fixed" initial="exact">
+    <!-- index 77 -->
+    <ScalarVariable name="ring1.radial_width" valueReference="76" description="Ring 1 radial width (= radial flank length)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" start="0.0032" min="0.0003" max="0.01"/>
     </ScalarVariable>
+    <!-- index 78 -->
+    <ScalarVariable name="ring1.end_gap" valueReference="77" description="Ring 1 end gap in the running bore" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.00025" min="1e-6" max="0.005"/>
+    </ScalarVariable>
     <!-- index 79 -->
-    <ScalarVariable name="ring2.end_gap" valueReference="78" description="Ring 2 end gap in the running bore" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.0004" min="1e-6" max="0.005"/>
+    <ScalarVariable name="ring1.gap_depth" valueReference="78" description="Ring 1 radial depth of the end-gap flow area" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.0003" min="1e-6" max="0.005"/>
     </ScalarVariable>
     <!-- index 80 -->
-    <ScalarVariable name="ring2.gap_depth" valueReference="79" description="Ring 2 radial depth of the end-gap flow area" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.0003" min="1e-6" max="0.005"/>
+    <ScalarVariable name="ring1.groove_clearance" valueReference="79" description="Ring 1 axial clearance in its groove" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="um" start="7e-5" min="5e-6" max="0.001"/>
     </ScalarVariable>
     <!-- index 81 -->
-    <ScalarVariable name="ring2.groove_clearance" valueReference="80" description="Ring 2 axial clearance in its groove" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="um" start="6e-5" min="5e-6" max="0.001"/>
+    <ScalarVariable name="ring1.static_twist" valueReference="80" description="Ring 1 static twist, positive = inner diameter up" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.0" min="-0.05" max="0.05"/>
     </ScalarVariable>
     <!-- index 82 -->
-    <ScalarVariable name="ring2.static_twist" valueReference="81" description="Ring 2 static twist, positive = inner diameter up" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="0.0" min="-0.05" max="0.05"/>
+    <ScalarVariable name="ring1.mass" valueReference="81" description="Ring 1 mass; 0 = from geometry and contact.ring_density" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" displayUnit="g" start="0.0" min="0.0" max="1.0"/>
     </ScalarVariable>
     <!-- index 83 -->
-    <ScalarVariable name="ring2.mass" valueReference="82" description="Ring 2 mass; 0 = from geometry and contact.ring_density" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" displayUnit="g" start="0.0" min="0.0" max="1.0"/>
+    <ScalarVariable name="ring1.tangential_force" valueReference="82" description="Ring 1 tangential force; &gt; 0 sets the elastic pressure 2 F_t / (D h_ax), 0 = from the free gap" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" start="11.7" min="0.0" max="1000.0"/>
     </ScalarVariable>
     <!-- index 84 -->
-    <ScalarVariable name="ring2.flank_oil_layer" valueReference="83" description="Oil layer on ring 2&apos;s flanks; the squeeze film acts below this gap" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="um" start="5e-6" min="1e-8" max="0.01"/>
+    <ScalarVariable name="ring1.free_gap" valueReference="83" description="Ring 1 free gap minus closed gap, for the elastic pressure (Eqs. 29-30)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.01" min="0.0" max="0.1"/>
     </ScalarVariable>
     <!-- index 85 -->
-    <ScalarVariable name="groove3.volume" valueReference="84" description="Free gas volume of the groove behind ring 3" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m3" displayUnit="cm3" start="2.5e-7" min="1e-9" max="0.0001"/>
+    <ScalarVariable name="ring1.crown_height" valueReference="84" description="Ring 1 barrel face: crown height over the face width" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="um" start="5e-6" min="0.0" max="0.0001"/>
     </ScalarVariable>
     <!-- index 86 -->
-    <ScalarVariable name="ring3.axial_height" valueReference="85" description="Ring 3 axial height" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.003" min="0.0003" max="0.01"/>
-    </ScalarVariable>
-    <!-- index 87 -->
-    <ScalarVariable name="ring3.radial_width" valueReference="86" description="Ring 3 radial width (= radial flank length)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.0025" min="0.0003" max="0.01"/>
-    </ScalarVariable>
-    <!-- index 88 -->
-    <ScalarVariable name="ring3.end_gap" valueReference="87" description="Ring 3 end gap in the running bore" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.00035" min="1e-6" max="0.005"/>
-    </ScalarVariable>
-    <!-- index 89 -->
-    <ScalarVariable name="ring3.gap_depth" valueReference="88" description="Ring 3 radial depth of the end-gap flow area" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0.0003" min="1e-6" max="0.005"/>
-    </ScalarVariable>
-    <!-- index 90 -->
-    <ScalarVariable name="ring3.groove_clearance" valueReference="89" description="Ring 3 axial clearance in its groove" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="um" start="4e-5" min="5e-6" max="0.001"/>
-    </ScalarVariable>
-    <!-- index 91 -->
-    <ScalarVariable name="ring3.static_twist" valueReference="90" description="Ring 3 static twist, positive = inner diameter up" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="0.0" min="-0.05" max="0.05"/>
-    </ScalarVariable>
-    <!-- index 92 -->
-    <ScalarVariable name="ring3.mass" valueReference="91" description="Ring 3 mass; 0 = from geometry and contact.ring_density" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" displayUnit="g" start="0.0" min="0.0" max="1.0"/>
-    </ScalarVariable>
-    <!-- index 93 -->
-    <ScalarVariable name="ring3.flank_oil_layer" valueReference="92" description="Oil layer on ring 3&apos;s flanks; the squeeze film acts below this gap" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="ring1.flank_oil_layer" valueReference="85" description="Oil layer on ring 1&apos;s flanks; the squeeze film acts below this gap" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="um" start="5e-6" min="1e-8" max="0.01"/>
     </ScalarVariable>
+    <!-- index 87 -->
+    <ScalarVariable name="groove2.volume" valueReference="86" description="Free gas volume of the groove behind ring 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3" displayUnit="cm3" start="2.3e-7" min="1e-9" max="0.0001"/>
+    </ScalarVariable>
+    <!-- index 88 -->
+    <ScalarVariable name="ring2.axial_height" valueReference="87" description="Ring 2 axial height" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.002" min="0.0003" max="0.01"/>
+    </ScalarVariable>
+    <!-- index 89 -->
+    <ScalarVariable name="ring2.radial_width" valueReference="88" description="Ring 2 radial width (= radial flank length)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.0032" min="0.0003" max="0.01"/>
+    </ScalarVariable>
+    <!-- index 90 -->
+    <ScalarVariable name="ring2.end_gap" valueReference="89" description="Ring 2 end gap in the running bore" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.0004" min="1e-6" max="0.005"/>
+    </ScalarVariable>
+    <!-- index 91 -->
+    <ScalarVariable name="ring2.gap_depth" valueReference="90" description="Ring 2 radial depth of the end-gap flow area" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.0003" min="1e-6" max="0.005"/>
+    </ScalarVariable>
+    <!-- index 92 -->
+    <ScalarVariable name="ring2.groove_clearance" valueReference="91" description="Ring 2 axial clearance in its groove" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="um" start="6e-5" min="5e-6" max="0.001"/>
+    </ScalarVariable>
+    <!-- index 93 -->
+    <ScalarVariable name="ring2.static_twist" valueReference="92" description="Ring 2 static twist, positive = inner diameter up" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.0" min="-0.05" max="0.05"/>
+    </ScalarVariable>
     <!-- index 94 -->
-    <ScalarVariable name="gas.R" valueReference="93" description="Specific gas constant of the blow-by gas" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="J/(kg.K)" start="287.0" min="50.0" max="5000.0"/>
+    <ScalarVariable name="ring2.mass" valueReference="93" description="Ring 2 mass; 0 = from geometry and contact.ring_density" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" displayUnit="g" start="0.0" min="0.0" max="1.0"/>
     </ScalarVariable>
     <!-- index 95 -->
-    <ScalarVariable name="gas.gamma" valueReference="94" description="Ratio of specific heats" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="1.33" min="1.01" max="1.7"/>
+    <ScalarVariable name="ring2.tangential_force" valueReference="94" description="Ring 2 tangential force; &gt; 0 sets the elastic pressure 2 F_t / (D h_ax), 0 = from the free gap" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" start="9.4" min="0.0" max="1000.0"/>
     </ScalarVariable>
     <!-- index 96 -->
-    <ScalarVariable name="gas.mu0" valueReference="95" description="Sutherland reference viscosity" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa.s" start="1.716e-5" min="1e-6" max="0.0001"/>
+    <ScalarVariable name="ring2.free_gap" valueReference="95" description="Ring 2 free gap minus closed gap, for the elastic pressure (Eqs. 29-30)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.01" min="0.0" max="0.1"/>
     </ScalarVariable>
     <!-- index 97 -->
-    <ScalarVariable name="gas.T0" valueReference="96" description="Sutherland reference temperature" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="K" start="273.15" min="100.0" max="500.0"/>
+    <ScalarVariable name="ring2.taper_angle" valueReference="96" description="Ring 2 taper face angle, gap growing towards the upper edge" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.017453292519943295" min="0.0" max="0.05"/>
     </ScalarVariable>
     <!-- index 98 -->
-    <ScalarVariable name="gas.S" valueReference="97" description="Sutherland constant" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="K" start="110.4" min="1.0" max="1000.0"/>
+    <ScalarVariable name="ring2.flank_oil_layer" valueReference="97" description="Oil layer on ring 2&apos;s flanks; the squeeze film acts below this gap" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="um" start="5e-6" min="1e-8" max="0.01"/>
     </ScalarVariable>
     <!-- index 99 -->
-    <ScalarVariable name="gas.flank_leak_gap" valueReference="98" description="Smallest flank gap for leakage (composite flank roughness)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="um" start="1e-6" min="1e-9" max="1e-5"/>
+    <ScalarVariable name="groove3.volume" valueReference="98" description="Free gas volume of the groove behind ring 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3" displayUnit="cm3" start="2.5e-7" min="1e-9" max="0.0001"/>
     </ScalarVariable>
     <!-- index 100 -->
-    <ScalarVariable name="oil.eta0" valueReference="99" description="Oil viscosity at oil.T0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa.s" displayUnit="mPa.s" start="0.092" min="0.0001" max="10.0"/>
+    <ScalarVariable name="ring3.axial_height" valueReference="99" description="Ring 3 axial height" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.003" min="0.0003" max="0.01"/>
     </ScalarVariable>
     <!-- index 101 -->
-    <ScalarVariable name="oil.T0" valueReference="100" description="Reference temperature of the oil properties" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="K" start="313.15" min="250.0" max="450.0"/>
+    <ScalarVariable name="ring3.radial_width" valueReference="100" description="Ring 3 radial width (= radial flank length)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.0025" min="0.0003" max="0.01"/>
     </ScalarVariable>
     <!-- index 102 -->
-    <ScalarVariable name="oil.beta0" valueReference="101" description="Roelands temperature-viscosity coefficient" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/K" start="0.04664" min="0.0001" max="1.0"/>
+    <ScalarVariable name="ring3.end_gap" valueReference="101" description="Ring 3 end gap in the running bore" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.00035" min="1e-6" max="0.005"/>
     </ScalarVariable>
     <!-- index 103 -->
-    <ScalarVariable name="oil.alpha0" valueReference="102" description="Pressure-viscosity coefficient" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/Pa" start="1.5e-8" min="0.0" max="1e-7"/>
+    <ScalarVariable name="ring3.gap_depth" valueReference="102" description="Ring 3 radial depth of the end-gap flow area" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.0003" min="1e-6" max="0.005"/>
     </ScalarVariable>
     <!-- index 104 -->
-    <ScalarVariable name="oil.rho0" valueReference="103" description="Oil density at oil.T0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg/m3" start="870.0" min="500.0" max="1500.0"/>
+    <ScalarVariable name="ring3.groove_clearance" valueReference="103" description="Ring 3 axial clearance in its groove" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="um" start="4e-5" min="5e-6" max="0.001"/>
     </ScalarVariable>
     <!-- index 105 -->
-    <ScalarVariable name="oil.thermal_expansion" valueReference="104" description="Oil volumetric thermal expansion coefficient" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/K" start="0.00064" min="0.0" max="0.01"/>
+    <ScalarVariable name="ring3.static_twist" valueReference="104" description="Ring 3 static twist, positive = inner diameter up" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.0" min="-0.05" max="0.05"/>
     </ScalarVariable>
     <!-- index 106 -->
-    <ScalarVariable name="contact.sigma" valueReference="105" description="Composite RMS roughness of the Greenwood-Tripp contact" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="um" start="5e-7" min="1e-9" max="1e-5"/>
+    <ScalarVariable name="ring3.mass" valueReference="105" description="Ring 3 mass; 0 = from geometry and contact.ring_density" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" displayUnit="g" start="0.0" min="0.0" max="1.0"/>
     </ScalarVariable>
     <!-- index 107 -->
-    <ScalarVariable name="contact.sigma_beta_xi" valueReference="106" description="Roughness parameter sigma beta xi" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="0.04" min="0.0001" max="1.0"/>
+    <ScalarVariable name="ring3.tangential_force" valueReference="106" description="Ring 3 tangential force; &gt; 0 sets the elastic pressure 2 F_t / (D h_ax), 0 = from the free gap" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" start="20.0" min="0.0" max="1000.0"/>
     </ScalarVariable>
     <!-- index 108 -->
-    <ScalarVariable name="contact.sigma_over_beta" valueReference="107" description="Asperity slope parameter sigma/beta" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="0.001" min="1e-6" max="1.0"/>
+    <ScalarVariable name="ring3.free_gap" valueReference="107" description="Ring 3 free gap minus closed gap, for the elastic pressure (Eqs. 29-30)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.01" min="0.0" max="0.1"/>
     </ScalarVariable>
     <!-- index 109 -->
-    <ScalarVariable name="contact.E_ring" valueReference="108" description="Young&apos;s modulus of the rings" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" start="110000000000.0" min="1000000000.0" max="1000000000000.0"/>
+    <ScalarVariable name="ring3.rail_width" valueReference="108" description="Ring 3 width of each of its two rails" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.0003" min="1e-5" max="0.005"/>
     </ScalarVariable>
     <!-- index 110 -->
-    <ScalarVariable name="contact.E_liner" valueReference="109" description="Young&apos;s modulus of the liner" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" start="110000000000.0" min="1000000000.0" max="1000000000000.0"/>
+    <ScalarVariable name="ring3.flank_oil_layer" valueReference="109" description="Oil layer on ring 3&apos;s flanks; the squeeze film acts below this gap" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="um" start="5e-6" min="1e-8" max="0.01"/>
     </ScalarVariable>
     <!-- index 111 -->
-    <ScalarVariable name="contact.nu_ring" valueReference="110" description="Poisson ratio of the rings" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="0.3" min="0.0" max="0.5"/>
+    <ScalarVariable name="gas.R" valueReference="110" description="Specific gas constant of the blow-by gas" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="J/(kg.K)" start="287.0" min="50.0" max="5000.0"/>
     </ScalarVariable>
     <!-- index 112 -->
-    <ScalarVariable name="contact.nu_liner" valueReference="111" description="Poisson ratio of the liner" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="0.3" min="0.0" max="0.5"/>
+    <ScalarVariable name="gas.gamma" valueReference="111" description="Ratio of specific heats" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="1.33" min="1.01" max="1.7"/>
     </ScalarVariable>
     <!-- index 113 -->
-    <ScalarVariable name="contact.rho_ring" valueReference="112" description="Ring material density" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg/m3" start="7300.0" min="1000.0" max="25000.0"/>
+    <ScalarVariable name="gas.mu0" valueReference="112" description="Sutherland reference viscosity" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa.s" start="1.716e-5" min="1e-6" max="0.0001"/>
     </ScalarVariable>
     <!-- index 114 -->
-    <ScalarVariable name="contact.penalty_factor" valueReference="113" description="Flank hard-stop stiffness below zero gap, in Greenwood-Tripp slopes at contact" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="10.0" min="1.0" max="10000.0"/>
+    <ScalarVariable name="gas.T0" valueReference="113" description="Sutherland reference temperature" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="K" start="273.15" min="100.0" max="500.0"/>
     </ScalarVariable>
     <!-- index 115 -->
-    <ScalarVariable name="solver.relative_tolerance" valueReference="114" description="Relative tolerance of the integrator&apos;s local error" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="0.0001" min="1e-10" max="0.1"/>
+    <ScalarVariable name="gas.S" valueReference="114" description="Sutherland constant" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="K" start="110.4" min="1.0" max="1000.0"/>
     </ScalarVariable>
     <!-- index 116 -->
-    <ScalarVariable name="solver.absolute_tolerance_factor" valueReference="115" description="Absolute tolerance as a fraction of each state&apos;s typical size" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="0.0001" min="1e-12" max="0.1"/>
+    <ScalarVariable name="gas.flank_leak_gap" valueReference="115" description="Smallest flank gap for leakage (composite flank roughness)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="um" start="1e-6" min="1e-9" max="1e-5"/>
     </ScalarVariable>
     <!-- index 117 -->
-    <ScalarVariable name="solver.max_step" valueReference="116" description="Largest internal step" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.001" min="1e-9" max="1.0"/>
+    <ScalarVariable name="oil.eta0" valueReference="116" description="Oil viscosity at oil.T0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa.s" displayUnit="mPa.s" start="0.092" min="0.0001" max="10.0"/>
     </ScalarVariable>
     <!-- index 118 -->
-    <ScalarVariable name="solver.jacobian_reuse_error" valueReference="117" description="Keep the Jacobian for the next step only while the error norm is below this" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="oil.T0" valueReference="117" description="Reference temperature of the oil properties" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="K" start="313.15" min="250.0" max="450.0"/>
+    </ScalarVariable>
+    <!-- index 119 -->
+    <ScalarVariable name="oil.beta0" valueReference="118" description="Roelands temperature-viscosity coefficient" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/K" start="0.04664" min="0.0001" max="1.0"/>
+    </ScalarVariable>
+    <!-- index 120 -->
+    <ScalarVariable name="oil.alpha0" valueReference="119" description="Pressure-viscosity coefficient" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/Pa" start="1.5e-8" min="0.0" max="1e-7"/>
+    </ScalarVariable>
+    <!-- index 121 -->
+    <ScalarVariable name="oil.rho0" valueReference="120" description="Oil density at oil.T0" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" start="870.0" min="500.0" max="1500.0"/>
+    </ScalarVariable>
+    <!-- index 122 -->
+    <ScalarVariable name="oil.thermal_expansion" valueReference="121" description="Oil volumetric thermal expansion coefficient" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/K" start="0.00064" min="0.0" max="0.01"/>
+    </ScalarVariable>
+    <!-- index 123 -->
+    <ScalarVariable name="contact.sigma" valueReference="122" description="Composite RMS roughness of the Greenwood-Tripp contact" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="um" start="5e-7" min="1e-9" max="1e-5"/>
+    </ScalarVariable>
+    <!-- index 124 -->
+    <ScalarVariable name="contact.sigma_beta_xi" valueReference="123" description="Roughness parameter sigma beta xi" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.04" min="0.0001" max="1.0"/>
+    </ScalarVariable>
+    <!-- index 125 -->
+    <ScalarVariable name="contact.sigma_over_beta" valueReference="124" description="Asperity slope parameter sigma/beta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.001" min="1e-6" max="1.0"/>
+    </ScalarVariable>
+    <!-- index 126 -->
+    <ScalarVariable name="contact.E_ring" valueReference="125" description="Young&apos;s modulus of the rings" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="110000000000.0" min="1000000000.0" max="1000000000000.0"/>
+    </ScalarVariable>
+    <!-- index 127 -->
+    <ScalarVariable name="contact.E_liner" valueReference="126" description="Young&apos;s modulus of the liner" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="110000000000.0" min="1000000000.0" max="1000000000000.0"/>
+    </ScalarVariable>
+    <!-- index 128 -->
+    <ScalarVariable name="contact.nu_ring" valueReference="127" description="Poisson ratio of the rings" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.3" min="0.0" max="0.5"/>
+    </ScalarVariable>
+    <!-- index 129 -->
+    <ScalarVariable name="contact.nu_liner" valueReference="128" description="Poisson ratio of the liner" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.3" min="0.0" max="0.5"/>
+    </ScalarVariable>
+    <!-- index 130 -->
+    <ScalarVariable name="contact.rho_ring" valueReference="129" description="Ring material density" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" start="7300.0" min="1000.0" max="25000.0"/>
+    </ScalarVariable>
+    <!-- index 131 -->
+    <ScalarVariable name="contact.penalty_factor" valueReference="130" description="Flank hard-stop stiffness below zero gap, in Greenwood-Tripp slopes at contact" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="10.0" min="1.0" max="10000.0"/>
+    </ScalarVariable>
+    <!-- index 132 -->
+    <ScalarVariable name="contact.tau0" valueReference="131" description="Limiting shear stress of the boundary film (Eq. 20)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" displayUnit="MPa" start="2000000.0" min="0.0" max="1000000000.0"/>
+    </ScalarVariable>
+    <!-- index 133 -->
+    <ScalarVariable name="contact.zeta" valueReference="132" description="Asperity friction coefficient (Eq. 20)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.17" min="0.0" max="1.0"/>
+    </ScalarVariable>
+    <!-- index 134 -->
+    <ScalarVariable name="solver.relative_tolerance" valueReference="133" description="Relative tolerance of the integrator&apos;s local error" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.0001" min="1e-10" max="0.1"/>
+    </ScalarVariable>
+    <!-- index 135 -->
+    <ScalarVariable name="solver.absolute_tolerance_factor" valueReference="134" description="Absolute tolerance as a fraction of each state&apos;s typical size" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.0001" min="1e-12" max="0.1"/>
+    </ScalarVariable>
+    <!-- index 136 -->
+    <ScalarVariable name="solver.max_step" valueReference="135" description="Largest internal step" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.001" min="1e-9" max="1.0"/>
+    </ScalarVariable>
+    <!-- index 137 -->
+    <ScalarVariable name="solver.jacobian_reuse_error" valueReference="136" description="Keep the Jacobian for the next step only while the error norm is below this" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.3" min="0.0" max="1000.0"/>
     </ScalarVariable>
   </ModelVariables>
@@ -580,18 +657,18 @@
       <Unknown index="16" dependencies="" dependenciesKind=""/>
       <Unknown index="17" dependencies="" dependenciesKind=""/>
       <Unknown index="18" dependencies="" dependenciesKind=""/>
-      <Unknown index="19" dependencies="" dependenciesKind=""/>
-      <Unknown index="20" dependencies="1" dependenciesKind="dependent"/>
+      <Unknown index="19" dependencies="2" dependenciesKind="dependent"/>
+      <Unknown index="20" dependencies="" dependenciesKind=""/>
       <Unknown index="21" dependencies="" dependenciesKind=""/>
       <Unknown index="22" dependencies="1" dependenciesKind="dependent"/>
       <Unknown index="23" dependencies="" dependenciesKind=""/>
-      <Unknown index="24" dependencies="" dependenciesKind=""/>
+      <Unknown index="24" dependencies="1" dependenciesKind="dependent"/>
       <Unknown index="25" dependencies="" dependenciesKind=""/>
       <Unknown index="26" dependencies="" dependenciesKind=""/>
       <Unknown index="27" dependencies="" dependenciesKind=""/>
       <Unknown index="28" dependencies="" dependenciesKind=""/>
       <Unknown index="29" dependencies="" dependenciesKind=""/>
-      <Unknown index="30" dependencies="" dependenciesKind=""/>
+      <Unknown index="30" dependencies="2" dependenciesKind="dependent"/>
       <Unknown index="31" dependencies="" dependenciesKind=""/>
       <Unknown index="32" dependencies="" dependenciesKind=""/>
       <Unknown index="33" dependencies="" dependenciesKind=""/>
@@ -599,23 +676,31 @@
       <Unknown index="35" dependencies="" dependenciesKind=""/>
       <Unknown index="36" dependencies="" dependenciesKind=""/>
       <Unknown index="37" dependencies="" dependenciesKind=""/>
-      <Unknown index="38" dependencies="3" dependenciesKind="dependent"/>
-      <Unknown index="39" dependencies="3" dependenciesKind="dependent"/>
+      <Unknown index="38" dependencies="" dependenciesKind=""/>
+      <Unknown index="39" dependencies="" dependenciesKind=""/>
       <Unknown index="40" dependencies="" dependenciesKind=""/>
-      <Unknown index="41" dependencies="3" dependenciesKind="dependent"/>
+      <Unknown index="41" dependencies="2" dependenciesKind="dependent"/>
       <Unknown index="42" dependencies="" dependenciesKind=""/>
       <Unknown index="43" dependencies="" dependenciesKind=""/>
       <Unknown index="44" dependencies="3" dependenciesKind="dependent"/>
-      <Unknown index="45" dependencies="" dependenciesKind=""/>
-      <Unknown index="46" dependencies="1" dependenciesKind="dependent"/>
-      <Unknown index="47" dependencies="" dependenciesKind=""/>
-      <Unknown index="48" dependencies="1" dependenciesKind="dependent"/>
+      <Unknown index="45" dependencies="3" dependenciesKind="dependent"/>
+      <Unknown index="46" dependencies="" dependenciesKind=""/>
+      <Unknown index="47" dependencies="3" dependenciesKind="dependent"/>
+      <Unknown index="48" dependencies="" dependenciesKind=""/>
       <Unknown index="49" dependencies="" dependenciesKind=""/>
-      <Unknown index="50" dependencies="" dependenciesKind=""/>
+      <Unknown index="50" dependencies="3" dependenciesKind="dependent"/>
       <Unknown index="51" dependencies="" dependenciesKind=""/>
-      <Unknown index="52" dependencies="" dependenciesKind=""/>
+      <Unknown index="52" dependencies="1" dependenciesKind="dependent"/>
       <Unknown index="53" dependencies="" dependenciesKind=""/>
-      <Unknown index="54" dependencies="" dependenciesKind=""/>
+      <Unknown index="54" dependencies="1" dependenciesKind="dependent"/>
+      <Unknown index="55" dependencies="" dependenciesKind=""/>
+      <Unknown index="56" dependencies="" dependenciesKind=""/>
+      <Unknown index="57" dependencies="" dependenciesKind=""/>
+      <Unknown index="58" dependencies="" dependenciesKind=""/>
+      <Unknown index="59" dependencies="2" dependenciesKind="dependent"/>
+      <Unknown index="60" dependencies="2" dependenciesKind="dependent"/>
+      <Unknown index="61" dependencies="" dependenciesKind=""/>
+      <Unknown index="62" dependencies="4" dependenciesKind="dependent"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="5"/>
@@ -668,6 +753,14 @@
       <Unknown index="52"/>
       <Unknown index="53"/>
       <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -7,7 +7,7 @@
 // standard; each checks for NULL before it dereferences anything.
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
-use crate::model::oil::roelands_viscosity;
+use crate::model::oil::{roelands_pressure_coefficient, roelands_viscosity};
 use crate::model::pack::{CoreState, InputRamp, PackConstants, PackSystem, CORE_STATES, QUADRATURES};
 use crate::model::parameters::Parameters;
 use crate::solver::OdeSystem;
@@ -32,7 +32,10 @@ pub extern "C" fn ringpack_diagnostic_initial_state(p_crankcase: f64, core: *mut
     if core.is_null() {
         return -1;
     }
-    let result = std::panic::catch_unwind(|| PackConstants::new(&Parameters::default()).initial_state(p_crankcase));
+    let result = std::panic::catch_unwind(|| {
+        let parameters = Parameters::default();
+        PackConstants::new(&parameters).initial_state(p_crankcase, 0.0, roelands_viscosity(&parameters.oil, 430.0, 0.0))
+    });
     let Ok(state) = result else { return -2 };
     // SAFETY: the caller provides CORE_STATES writable doubles.
     unsafe { std::slice::from_raw_parts_mut(core, CORE_STATES) }.copy_from_slice(state.as_slice());
@@ -75,6 +78,7 @@ pub extern "C" fn ringpack_diagnostic_rhs(
                 kinematic_omega_rate: 0.0,
                 start_sin_cos: theta.sin_cos(),
                 oil_viscosity: roelands_viscosity(&parameters.oil, t_liner, 0.0),
+                oil_pressure_coefficient: roelands_pressure_coefficient(&parameters.oil, t_liner),
             },
         };
         system.rhs(0.0, &state)

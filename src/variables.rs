@@ -7,7 +7,7 @@
 
 use std::sync::OnceLock;
 
-use crate::model::pack::PackEvaluation;
+use crate::model::pack::{PackEvaluation, FILM_GAP};
 use crate::model::parameters::{Parameters, RING_COUNT};
 use crate::model::simulation::{Input, Inputs, Simulation, FOUR_PI};
 
@@ -131,7 +131,7 @@ impl Unit {
             };
         }
         match self {
-            Unit::Pascal => &[du!("bar", 1e-5), du!("kPa", 1e-3)],
+            Unit::Pascal => &[du!("bar", 1e-5), du!("kPa", 1e-3), du!("MPa", 1e-6)],
             Unit::RadianPerSecond => &[du!("rpm", 30.0 / std::f64::consts::PI)],
             Unit::Radian => &[du!("deg", 180.0 / std::f64::consts::PI)],
             Unit::Kelvin => &[DisplayUnit { name: "degC", factor: 1.0, offset: -273.15 }],
@@ -399,9 +399,25 @@ fn build_table() -> Vec<Variable> {
             format!("ring{n}.F_friction"),
             Newton,
             None,
-            format!("Ring {n} ring-liner friction force (not modelled yet: 0)"),
+            format!("Ring-liner friction force on ring {n}, up positive (against the piston's motion)"),
+            &[CrankSpeed],
+            move |c| c.evaluation.rings[i].friction_force,
+        );
+        t.output(
+            format!("ring{n}.h_film"),
+            Metre,
+            UM,
+            format!("Minimum oil film thickness between ring {n}'s face and the liner"),
             &[],
-            |_| 0.0,
+            move |c| c.simulation.state.integrator.core[FILM_GAP[i]],
+        );
+        t.output(
+            format!("ring{n}.W_asperity"),
+            Newton,
+            None,
+            format!("Asperity contact load between ring {n}'s face and the liner (Greenwood-Tripp)"),
+            &[],
+            move |c| c.evaluation.rings[i].film.asperity_load * c.simulation.constants.circumference,
         );
         let above: &'static [Input] = if i == 0 { &[CylinderPressure] } else { &[] };
         let below: &'static [Input] = if i + 1 == RING_COUNT { &[CrankcasePressure] } else { &[] };
@@ -539,8 +555,43 @@ fn build_table() -> Vec<Variable> {
         &[],
         |c| c.simulation.state.trapped_mass,
     );
-    t.output("friction.F", Newton, None, "Ring-pack friction force (not modelled yet: 0)", &[], |_| 0.0);
-    t.output("friction.power", Watt, None, "Ring-pack friction power (not modelled yet: 0)", &[], |_| 0.0);
+    t.output("friction.F", Newton, None, "Ring-pack friction force on the rings, up positive", &[CrankSpeed], |c| {
+        c.evaluation.friction_force()
+    });
+    t.output(
+        "friction.power",
+        Watt,
+        None,
+        "Power the piston spends against ring-pack friction, -F v",
+        &[CrankSpeed],
+        |c| c.evaluation.friction_power(),
+    );
+    t.output(
+        "friction.fmep",
+        Pascal,
+        BAR,
+        "Ring-pack friction mean effective pressure over the last completed cycle (0 until one is complete)",
+        &[],
+        |c| {
+            let engine = &c.simulation.parameters.engine;
+            let displacement = 0.25 * std::f64::consts::PI * engine.bore * engine.bore * engine.stroke;
+            c.simulation.state.last_cycle.map_or(0.0, |cycle| cycle.friction_work / displacement)
+        },
+    );
+    t.output(
+        "oil.eta",
+        PascalSecond,
+        Some("mPa.s"),
+        "Oil viscosity at the liner temperature (Roelands, zero gauge pressure)",
+        &[LinerTemperature],
+        |c| {
+            crate::model::oil::roelands_viscosity(
+                &c.simulation.parameters.oil,
+                c.simulation.state.inputs.liner_temperature,
+                0.0,
+            )
+        },
+    );
 
     // Parameters.
     t.parameter("theta_start", Radian, DEG, (0.0, FOUR_PI), "Crank angle at the start time, 0 = firing TDC", |p| {
@@ -662,6 +713,48 @@ fn build_table() -> Vec<Variable> {
             move |p| &mut p.rings[i].mass,
         );
         t.parameter(
+            format!("ring{n}.tangential_force"),
+            Newton,
+            None,
+            (0.0, 1000.0),
+            format!("Ring {n} tangential force; > 0 sets the elastic pressure 2 F_t / (D h_ax), 0 = from the free gap"),
+            move |p| &mut p.rings[i].tangential_force,
+        );
+        t.parameter(
+            format!("ring{n}.free_gap"),
+            Metre,
+            MM,
+            (0.0, 0.1),
+            format!("Ring {n} free gap minus closed gap, for the elastic pressure (Eqs. 29-30)"),
+            move |p| &mut p.rings[i].free_gap,
+        );
+        match i {
+            0 => t.parameter(
+                "ring1.crown_height".to_string(),
+                Metre,
+                UM,
+                (0.0, 1e-4),
+                "Ring 1 barrel face: crown height over the face width".to_string(),
+                |p| &mut p.rings[0].crown_height,
+            ),
+            1 => t.parameter(
+                "ring2.taper_angle".to_string(),
+                Radian,
+                DEG,
+                (0.0, 0.05),
+                "Ring 2 taper face angle, gap growing towards the upper edge".to_string(),
+                |p| &mut p.rings[1].taper_angle,
+            ),
+            _ => t.parameter(
+                "ring3.rail_width".to_string(),
+                Metre,
+                MM,
+                (1e-5, 5e-3),
+                "Ring 3 width of each of its two rails".to_string(),
+                |p| &mut p.rings[2].rail_width,
+            ),
+        }
+        t.parameter(
             format!("ring{n}.flank_oil_layer"),
             Metre,
             UM,
@@ -761,6 +854,17 @@ fn build_table() -> Vec<Variable> {
         "Flank hard-stop stiffness below zero gap, in Greenwood-Tripp slopes at contact",
         |p| &mut p.contact.penalty_factor,
     );
+    t.parameter(
+        "contact.tau0",
+        Pascal,
+        Some("MPa"),
+        (0.0, 1e9),
+        "Limiting shear stress of the boundary film (Eq. 20)",
+        |p| &mut p.contact.limiting_shear_stress,
+    );
+    t.parameter("contact.zeta", Dimensionless, None, (0.0, 1.0), "Asperity friction coefficient (Eq. 20)", |p| {
+        &mut p.contact.asperity_friction_coefficient
+    });
     t.parameter(
         "solver.relative_tolerance",
         Dimensionless,

@@ -55,8 +55,8 @@ fn nothing_flows_or_moves_without_pressure_difference_or_motion() {
     let start = simulation.state.integrator.core;
     let evaluation = simulation.evaluate();
     for ring in &evaluation.rings {
-        assert_eq!(ring.upper_flank_flow, 0.0);
-        assert_eq!(ring.lower_flank_flow, 0.0);
+        assert!(ring.upper_flank_flow.abs() < 1e-15, "{}", ring.upper_flank_flow);
+        assert!(ring.lower_flank_flow.abs() < 1e-15, "{}", ring.lower_flank_flow);
         assert_eq!(ring.end_gap_flow, 0.0);
         assert_eq!(ring.gas_force, 0.0);
         assert_eq!(ring.inertia_force, 0.0);
@@ -64,8 +64,14 @@ fn nothing_flows_or_moves_without_pressure_difference_or_motion() {
     for _ in 0..100 {
         simulation.do_step(simulation.time(), 1e-4).unwrap();
     }
-    assert_eq!(simulation.state.integrator.core, start, "a state in equilibrium must stay put");
-    assert_eq!(simulation.state.integrator.quadrature[BLOWBY_MASS], 0.0);
+    // The films start at their equilibrium from a bisection, to its last bit, and the
+    // gas masses from p V / (R T): what is left moves nothing measurably.
+    let end = simulation.state.integrator.core;
+    let scale = simulation.constants.core_scale;
+    for k in 0..CORE_STATES {
+        assert!((end[k] - start[k]).abs() <= 1e-7 * scale[k], "state {k}: {} -> {}", start[k], end[k]);
+    }
+    assert!(simulation.state.integrator.quadrature[BLOWBY_MASS].abs() < 1e-15);
 }
 
 #[test]
@@ -115,6 +121,7 @@ fn analytic_linearisation_matches_finite_differences_along_a_run() {
             kinematic_omega_rate: 0.0,
             start_sin_cos: s.state.theta.sin_cos(),
             oil_viscosity: 0.004,
+            oil_pressure_coefficient: 1e-8,
         };
         let system = PackSystem { constants: &s.constants, inputs: ramp };
         let core = s.state.integrator.core;
@@ -145,8 +152,12 @@ fn analytic_linearisation_matches_finite_differences_along_a_run() {
                 // Round-off floor: 1e-7 of the row's largest scaled entry.
                 let row_scale =
                     (0..CORE_STATES).map(|c| analytic.core_by_core[(row, c)].abs() * scale[c]).fold(0.0, f64::max);
+                // Film entries come from the tabulated film (piecewise linear in ln h, by
+                // one-sided differences): 1 %.
+                let film = FILM_GAP.contains(&row) || FILM_GAP.contains(&column);
+                let tolerance = if film { 1e-2 } else { 1e-3 };
                 assert!(
-                    matches(exact, f0[row], fp[row], fm[row], 1e-3, 1e-7 * row_scale / scale[column]),
+                    matches(exact, f0[row], fp[row], fm[row], tolerance, 1e-7 * row_scale / scale[column]),
                     "J[{row},{column}] analytic {exact:e} vs numeric {:e} / {:e} at theta {}",
                     (fp[row] - f0[row]) / h,
                     (f0[row] - fm[row]) / h,
@@ -155,9 +166,12 @@ fn analytic_linearisation_matches_finite_differences_along_a_run() {
             }
             for row in 0..QUADRATURES {
                 let exact = analytic.quadrature_by_core[(row, column)];
+                let tolerance = if row == FRICTION_WORK || FILM_GAP.contains(&column) { 1e-2 } else { 1e-3 };
                 assert!(
-                    matches(exact, q0[row], qp[row], qm[row], 1e-3, 1e-30),
-                    "Jq[{row},{column}]: {exact:e} at theta {}",
+                    matches(exact, q0[row], qp[row], qm[row], tolerance, 1e-30),
+                    "Jq[{row},{column}]: {exact:e} vs {:e} / {:e} at theta {}",
+                    (qp[row] - q0[row]) / h,
+                    (q0[row] - qm[row]) / h,
                     s.state.theta
                 );
             }
@@ -167,12 +181,15 @@ fn analytic_linearisation_matches_finite_differences_along_a_run() {
         use ringpack::solver::OdeSystem;
         let (fp, _) = system.rhs(evaluation_time + dt, &core);
         let (fm, _) = system.rhs(evaluation_time - dt, &core);
+        let (f0, _) = system.rhs(evaluation_time, &core);
         for row in 0..CORE_STATES {
             let numeric = (fp[row] - fm[row]) / (2.0 * dt);
             let exact = analytic.core_by_time[row];
             let size = numeric.abs().max(exact.abs());
+            // Round-off of the central difference: about 1e-16 |f| / dt.
+            let noise = 1e-6 * f0[row].abs() + 1e-12;
             if size > 0.0 {
-                assert!((numeric - exact).abs() < 1e-3 * size + 1e-12, "df/dt[{row}]: {exact:e} vs {numeric:e}");
+                assert!((numeric - exact).abs() < 1e-3 * size + noise, "df/dt[{row}]: {exact:e} vs {numeric:e}");
             }
         }
         checked += 1;
@@ -265,7 +282,7 @@ fn a_seated_ring_lifts_exactly_when_inertia_beats_the_gas_load() {
     assert!((ring.mass - 10.98e-3).abs() < 0.01e-3);
     assert!((threshold - 1.62e5).abs() < 0.01e5, "{threshold}");
     let acceleration_at = |delta_p: f64| {
-        let mut core = constants.initial_state(1.013e5);
+        let mut core = constants.initial_state(1.013e5, 0.0, 0.004);
         let below = 2.0e5;
         core[LAND2_MASS] = (below + delta_p) / constants.pressure_per_mass[LAND2_MASS];
         core[GROOVE2_MASS] = (below + delta_p) / constants.pressure_per_mass[GROOVE2_MASS];
@@ -282,9 +299,13 @@ fn a_seated_ring_lifts_exactly_when_inertia_beats_the_gas_load() {
             kinematic_omega_rate: 0.0,
             start_sin_cos: (0.0, 1.0),
             oil_viscosity: 0.004,
+            oil_pressure_coefficient: 1e-8,
         };
         let system = PackSystem { constants: &constants, inputs };
-        system.evaluate(0.0, &core).rings[1].acceleration
+        let ring = system.evaluate(0.0, &core).rings[1];
+        // At a dead centre only the gas-driven shear of the face film is left of friction
+        // (a few mN): take it out of the balance under test.
+        ring.acceleration - ring.friction_force / constants.rings[1].mass
     };
     assert!(acceleration_at(0.98 * threshold) > 0.0, "just below the threshold the ring lifts");
     assert!(acceleration_at(1.02 * threshold) < 0.0, "just above it the gas holds it down");

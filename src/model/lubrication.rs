@@ -79,6 +79,9 @@ pub enum FaceProfile {
     /// Inclined pad `slope (b - x)` is the taper; a linear pad growing downward:
     /// `slope x` (for tests of the diverging wedge).
     Ramp { slope: f64 },
+    /// Oil control ring: two flat rails of `rail_width` at the upper and lower edges, a
+    /// `recess` deep channel between them (deep enough that its pressure is uniform).
+    Rails { rail_width: f64, recess: f64 },
 }
 
 impl FaceProfile {
@@ -91,6 +94,13 @@ impl FaceProfile {
             FaceProfile::Taper { angle } => angle.tan() * (width - x),
             FaceProfile::Flat => 0.0,
             FaceProfile::Ramp { slope } => slope * x,
+            FaceProfile::Rails { rail_width, recess } => {
+                if x < rail_width || x > width - rail_width {
+                    0.0
+                } else {
+                    recess
+                }
+            }
         }
     }
 }

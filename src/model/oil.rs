@@ -23,6 +23,21 @@ pub fn roelands_viscosity(oil: &OilParameters, t: f64, p: f64) -> f64 {
     eta0 * (log_ratio * (temperature_term * pressure_term - 1.0)).exp()
 }
 
+/// `d ln(eta) / dp` of Roelands' law at temperature `t` and zero gauge pressure (1/Pa):
+/// `(ln eta0 + 9.67) ((T - 138)/(T0 - 138))^(-S0) Z / 1.96e8`. The film uses
+/// `eta(T, p) = eta(T, 0) exp(coefficient p)`: for film pressures up to 100 bar it is within
+/// 0.13 % of Roelands ((1 + p/1.96e8)^Z to first order), one exponential instead of two powers.
+pub fn roelands_pressure_coefficient(oil: &OilParameters, t: f64) -> f64 {
+    let eta0 = oil.reference_viscosity;
+    let log_ratio = eta0.ln() + ROELANDS_LOG_OFFSET;
+    let pressure_index = oil.pressure_viscosity_coefficient * ROELANDS_PRESSURE / log_ratio;
+    let temperature_index =
+        oil.temperature_viscosity_coefficient * (oil.reference_temperature - ROELANDS_TEMPERATURE) / log_ratio;
+    let temperature_term =
+        ((t - ROELANDS_TEMPERATURE) / (oil.reference_temperature - ROELANDS_TEMPERATURE)).powf(-temperature_index);
+    log_ratio * temperature_term * pressure_index / ROELANDS_PRESSURE
+}
+
 /// Dowson-Higginson density (kg/m3) at temperature `t` (K) and gauge pressure `p` (Pa), Eq. 1.
 pub fn dowson_higginson_density(oil: &OilParameters, t: f64, p: f64) -> f64 {
     oil.reference_density
@@ -40,6 +55,20 @@ mod tests {
         let oil = Parameters::default().oil;
         let eta = roelands_viscosity(&oil, oil.reference_temperature, 0.0);
         assert!((eta - oil.reference_viscosity).abs() < 1e-15);
+    }
+
+    #[test]
+    fn pressure_coefficient_matches_roelands_at_film_pressures() {
+        let oil = Parameters::default().oil;
+        let coefficient = roelands_pressure_coefficient(&oil, 430.0);
+        for p in [1e6, 5e6, 1e7] {
+            let exact = roelands_viscosity(&oil, 430.0, p);
+            let approximate = roelands_viscosity(&oil, 430.0, 0.0) * (coefficient * p).exp();
+            assert!((approximate / exact - 1.0).abs() < 1.5e-3, "{p}: {approximate} vs {exact}");
+        }
+        // At the reference temperature it is alpha0, by construction of Z.
+        let at_reference = roelands_pressure_coefficient(&oil, oil.reference_temperature);
+        assert!((at_reference - oil.pressure_viscosity_coefficient).abs() < 1e-12 * 1e8);
     }
 
     #[test]

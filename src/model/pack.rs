@@ -7,17 +7,27 @@
 //! paths, positive downward: upper flank `U -> G_i`, lower flank `G_i -> B`, end gap
 //! `U -> B`.
 //!
+//! Each ring's running-face film (MODEL.md 2.7) is a state too: its rate comes from the
+//! radial balance through the face tables of [`super::film`], and its friction enters the
+//! ring's axial balance. A thicker film moves the ring inward and takes gas volume from
+//! its groove.
+//!
 //! Choices where MODEL.md is silent: flank contact and squeeze use the ring/liner `E'`
 //! pair of the contact parameters; the flank gaps and contact use the sealing edges of the
 //! static twist, while the gas force keeps the flat-ring mean-pressure rule (twist
-//! dynamics come with MODEL.md 2.6); oil viscosity for the squeeze film is Roelands at
-//! the liner temperature and zero pressure, evaluated once per communication step.
+//! dynamics come with MODEL.md 2.6); oil viscosity for the flank squeeze films is Roelands
+//! at the liner temperature and zero pressure, for the running face at the face's mean
+//! pressure (the applied load over the face width), both at the liner temperature; the
+//! boundary friction's direction is smoothed over [`FRICTION_SMOOTHING_SPEED`] so that it
+//! does not jump at the dead centres.
 
 use nalgebra::{SMatrix, SVector};
 
 use super::contact::{equivalent_modulus, squeeze_force, squeeze_force_derivatives, AsperityContact};
+use super::film::{FaceInputs, FaceKey, FaceResponse, FaceTable};
 use super::gas::{flank_flow, flank_flow_with_derivatives, sutherland_viscosity, OrificeLaw};
 use super::kinematics::CrankGeometry;
+use super::lubrication::elastic_pressure_from_free_gap;
 use super::parameters::{Parameters, RING_COUNT};
 use crate::solver::{Linearisation, OdeSystem};
 
@@ -35,14 +45,24 @@ const _: () =
 pub const RING_LIFT: [usize; RING_COUNT] = [5, 7, 9];
 /// Ring lift rate (m/s).
 pub const RING_LIFT_RATE: [usize; RING_COUNT] = [6, 8, 10];
-pub const CORE_STATES: usize = 11;
+/// Minimum running-face film thickness `h_i` (m).
+pub const FILM_GAP: [usize; RING_COUNT] = [11, 12, 13];
+pub const CORE_STATES: usize = 14;
 
 /// Quadratures (running integrals, kg since the start).
 pub const CYLINDER_OUTFLOW: usize = 0;
 pub const BLOWBY_MASS: usize = 1;
 pub const BLOWBACK_MASS: usize = 2;
 pub const CREVICE_RETURN_MASS: usize = 3;
-pub const QUADRATURES: usize = 4;
+/// Work done against ring-liner friction (J since the start).
+pub const FRICTION_WORK: usize = 4;
+pub const QUADRATURES: usize = 5;
+
+/// Sliding speed (m/s) over which boundary friction turns round at a dead centre: the
+/// piston takes about 10 us (0.2 deg at 3600 rpm) to cross it.
+pub const FRICTION_SMOOTHING_SPEED: f64 = 0.05;
+/// Ambient pressure (Pa) that the film viscosity's gauge pressure is taken from.
+const AMBIENT_PRESSURE: f64 = 1.013e5;
 
 pub type CoreState = SVector<f64, CORE_STATES>;
 pub type CoreJacobian = SMatrix<f64, CORE_STATES, CORE_STATES>;
@@ -68,6 +88,16 @@ pub struct RingConstants {
     pub flank_oil_layer: f64,
     /// `(a/2) psi0`: inner edge sits this much above the ring's mean lift.
     pub twist_edge_offset: f64,
+    /// Running-face tables (shared between instances).
+    pub face: &'static FaceTable,
+    /// Elastic load on the liner per unit circumference (N/m), `P_k h_ax`.
+    pub elastic_load: f64,
+    /// Axial height: the face width, and the back face the groove pressure acts on (m).
+    pub axial_height: f64,
+    /// Ring back area `pi (D - 2a) h_ax` (m2): groove volume taken per m of film.
+    pub back_area: f64,
+    /// `tau0 pi^2 (sigma beta xi)^2` (Pa): boundary shear per unit contact integral.
+    pub boundary_shear: f64,
 }
 
 /// Everything the right-hand side needs that does not change during a step.
@@ -76,11 +106,15 @@ pub struct PackConstants {
     pub crank: CrankGeometry,
     pub circumference: f64,
     pub orifice: OrificeLaw,
-    /// `R T / V` of each gas-mass state (Pa/kg).
+    /// `R T / V` of each gas-mass state (Pa/kg), grooves at zero film.
     pub pressure_per_mass: [f64; 5],
+    /// `R T` of the land gas (J/kg).
+    pub gas_constant_temperature: f64,
     pub rings: [RingConstants; RING_COUNT],
     pub contact: AsperityContact,
     pub flank_leak_gap: f64,
+    /// Asperity friction coefficient `zeta` (Eq. 20).
+    pub asperity_friction_coefficient: f64,
     /// Typical state magnitudes for tolerances.
     pub core_scale: CoreState,
     pub quadrature_scale: QuadratureState,
@@ -106,8 +140,26 @@ impl PackConstants {
             engine.land3_volume,
             parameters.rings[2].groove_volume,
         ];
+        let modulus = equivalent_modulus(
+            contact.ring_modulus,
+            contact.ring_poisson,
+            contact.liner_modulus,
+            contact.liner_poisson,
+        );
+        let asperity_contact = AsperityContact::new(
+            contact.roughness,
+            contact.roughness_density,
+            contact.asperity_slope,
+            modulus,
+            contact.penalty_factor,
+        );
         let rings = std::array::from_fn(|i| {
             let ring = &parameters.rings[i];
+            let elastic_pressure = if ring.tangential_force > 0.0 {
+                2.0 * ring.tangential_force / (engine.bore * ring.axial_height)
+            } else {
+                elastic_pressure_from_free_gap(ring.free_gap, ring.radial_width, engine.bore, contact.ring_modulus)
+            };
             let geometric_mass = contact.ring_density
                 * std::f64::consts::PI
                 * (engine.bore - ring.radial_width)
@@ -122,14 +174,18 @@ impl PackConstants {
                 squeeze_coefficient: circumference * ring.radial_width.powi(3),
                 flank_oil_layer: ring.flank_oil_layer,
                 twist_edge_offset: 0.5 * ring.radial_width * ring.static_twist,
+                face: FaceTable::shared(FaceKey {
+                    width: ring.axial_height,
+                    profile: ring.face_profile(),
+                    contact: asperity_contact,
+                }),
+                elastic_load: elastic_pressure * ring.axial_height,
+                axial_height: ring.axial_height,
+                back_area: std::f64::consts::PI * (engine.bore - 2.0 * ring.radial_width) * ring.axial_height,
+                boundary_shear: contact.limiting_shear_stress
+                    * (std::f64::consts::PI * contact.roughness_density).powi(2),
             }
         });
-        let modulus = equivalent_modulus(
-            contact.ring_modulus,
-            contact.ring_poisson,
-            contact.liner_modulus,
-            contact.liner_poisson,
-        );
         let reference_pressure = 1.013e5;
         let mut core_scale = CoreState::zeros();
         for (k, &state) in GAS_MASSES.iter().enumerate() {
@@ -142,6 +198,7 @@ impl PackConstants {
             // c / (0.3 deg at 3600 rpm). Tighter (3 deg) triples the rejected steps and
             // changes blow-by by 0.1 %; looser (0.03 deg) lets it drift by 20 %.
             core_scale[RING_LIFT_RATE[i]] = parameters.rings[i].groove_clearance * nominal_speed / 0.3f64.to_radians();
+            core_scale[FILM_GAP[i]] = 10.0 * contact.roughness;
         }
         let land_mass = reference_pressure * engine.land2_volume / rt;
         Self {
@@ -153,29 +210,86 @@ impl PackConstants {
             circumference,
             orifice: OrificeLaw::new(gas.gas_constant, engine.land_temperature, gas.heat_capacity_ratio),
             pressure_per_mass: std::array::from_fn(|k| rt / volumes[k]),
+            gas_constant_temperature: rt,
             rings,
-            contact: AsperityContact::new(
-                contact.roughness,
-                contact.roughness_density,
-                contact.asperity_slope,
-                modulus,
-                contact.penalty_factor,
-            ),
+            contact: asperity_contact,
             flank_leak_gap: gas.flank_leak_gap,
+            asperity_friction_coefficient: contact.asperity_friction_coefficient,
             core_scale,
-            quadrature_scale: QuadratureState::repeat(land_mass),
+            // Friction work: about 5 J a cycle at the reference point.
+            quadrature_scale: QuadratureState::from_fn(|k, _| if k == FRICTION_WORK { 1e-3 } else { land_mass }),
         }
     }
 
-    /// Initial core state: every volume at crankcase pressure, each ring at rest on its
-    /// lower flank at the onset of contact (MODEL.md 2.5).
-    pub fn initial_state(&self, crankcase_pressure: f64) -> CoreState {
-        let mut core = CoreState::zeros();
-        for (k, &state) in GAS_MASSES.iter().enumerate() {
-            core[state] = crankcase_pressure / self.pressure_per_mass[k];
+    /// Gas pressure (Pa) of each gas-mass state: grooves lose `A_back h` of volume to the
+    /// film, and `d p / d m`, `d p / d h` of the grooves.
+    pub fn pressures(&self, core: &CoreState) -> [f64; 5] {
+        std::array::from_fn(|k| core[GAS_MASSES[k]].max(0.0) * self.pressure_per_mass_now(k, core))
+    }
+
+    /// `R T / V` of gas-mass state `k` at the current film thickness (Pa/kg).
+    pub fn pressure_per_mass_now(&self, k: usize, core: &CoreState) -> f64 {
+        if k.is_multiple_of(2) {
+            let ring = &self.rings[k / 2];
+            let reference_volume = self.gas_constant_temperature / self.pressure_per_mass[k];
+            self.gas_constant_temperature / (reference_volume - ring.back_area * core[FILM_GAP[k / 2]])
+        } else {
+            self.pressure_per_mass[k]
         }
+    }
+
+    /// Film response and the axial friction force on ring `i` (N, up positive): viscous
+    /// shear plus boundary friction `tau0 A_e + zeta W_a` against the sliding direction.
+    pub fn ring_film(
+        &self,
+        i: usize,
+        gap: f64,
+        piston_velocity: f64,
+        pressures: (f64, f64, f64),
+        (viscosity_at_zero_pressure, pressure_coefficient): (f64, f64),
+        extra_load: f64,
+    ) -> (FaceResponse, f64) {
+        let ring = &self.rings[i];
+        let (above, groove, below) = pressures;
+        let applied_load = ring.elastic_load + ring.axial_height * groove;
+        let mean_gauge = (applied_load / ring.axial_height - AMBIENT_PRESSURE).max(0.0);
+        let viscosity = viscosity_at_zero_pressure * (pressure_coefficient * mean_gauge).exp();
+        let applied_load = applied_load + extra_load;
+        // The liner moves past the ring at -v: along +x (downward) when the piston rises.
+        let response = ring.face.respond(&FaceInputs {
+            gap,
+            sliding_velocity: piston_velocity,
+            viscosity,
+            pressure_upper: above,
+            pressure_lower: below,
+            applied_load,
+        });
+        let boundary =
+            ring.boundary_shear * response.contact_area + self.asperity_friction_coefficient * response.asperity_load;
+        let direction = piston_velocity / piston_velocity.hypot(FRICTION_SMOOTHING_SPEED);
+        let axial = -self.circumference * (response.viscous_friction + boundary * direction);
+        (response, axial)
+    }
+
+    /// Initial core state: every volume at crankcase pressure, each ring at rest on its
+    /// lower flank at the onset of contact (MODEL.md 2.5), each film where it carries its
+    /// load without squeeze at the starting piston speed.
+    pub fn initial_state(&self, crankcase_pressure: f64, piston_velocity: f64, viscosity: f64) -> CoreState {
+        let mut core = CoreState::zeros();
         for i in 0..RING_COUNT {
             core[RING_LIFT[i]] = self.contact.onset_gap() - self.rings[i].twist_edge_offset.abs();
+            let ring = &self.rings[i];
+            core[FILM_GAP[i]] = ring.face.equilibrium_gap(&FaceInputs {
+                gap: 1e-6,
+                sliding_velocity: piston_velocity,
+                viscosity,
+                pressure_upper: crankcase_pressure,
+                pressure_lower: crankcase_pressure,
+                applied_load: ring.elastic_load + ring.axial_height * crankcase_pressure,
+            });
+        }
+        for (k, &state) in GAS_MASSES.iter().enumerate() {
+            core[state] = crankcase_pressure / self.pressure_per_mass_now(k, &core);
         }
         core
     }
@@ -201,8 +315,10 @@ pub struct InputRamp {
     /// `(sin, cos)` of `theta`: the crank angle at any time inside the step follows by the
     /// angle-addition identities, without a trigonometric call per right-hand side.
     pub start_sin_cos: (f64, f64),
-    /// Oil viscosity for the squeeze films (Pa s).
+    /// Oil viscosity at the liner temperature and zero gauge pressure (Pa s).
     pub oil_viscosity: f64,
+    /// `d ln(eta) / dp` at the liner temperature (1/Pa), for the running-face film.
+    pub oil_pressure_coefficient: f64,
 }
 
 impl InputRamp {
@@ -242,6 +358,9 @@ pub struct RingEvaluation {
     pub inertia_force: f64,
     pub contact_force: f64,
     pub squeeze_force: f64,
+    /// Ring-liner friction on the ring (N, up positive).
+    pub friction_force: f64,
+    pub film: FaceResponse,
     pub acceleration: f64,
 }
 
@@ -296,6 +415,14 @@ impl PackEvaluation {
     pub fn cylinder_outflow(&self) -> f64 {
         self.rings[0].end_gap_flow + self.rings[0].upper_flank_flow
     }
+    /// Ring-pack friction force on the piston's rings (N, up positive).
+    pub fn friction_force(&self) -> f64 {
+        self.rings.iter().map(|ring| ring.friction_force).sum()
+    }
+    /// Power the piston spends against ring friction (W).
+    pub fn friction_power(&self) -> f64 {
+        -self.friction_force() * self.piston_velocity
+    }
 }
 
 /// Axial flank gaps of a ring at lift `z` with its static twist: the smallest gap along
@@ -305,6 +432,10 @@ pub fn flank_gaps(lift: f64, ring: &RingConstants) -> (f64, f64) {
     let edge = ring.twist_edge_offset.abs();
     (lift - edge, ring.groove_clearance - (lift + edge))
 }
+
+/// A variable of the linearisation: its state column with `d variable / d state` (or
+/// `None` for an input, with its rate), and which partial derivative it takes.
+type ChainedVariable = (Option<(usize, f64)>, f64, usize);
 
 /// The ODE system for one communication step.
 pub struct PackSystem<'a> {
@@ -323,8 +454,7 @@ impl PackSystem<'_> {
         let motion = constants.crank.motion_from_sin_cos(sin, cos, omega, inputs.kinematic_omega_rate);
         let cylinder_pressure = (inputs.cylinder_pressure + inputs.cylinder_pressure_rate * tau).max(0.0);
         let crankcase_pressure = (inputs.crankcase_pressure + inputs.crankcase_pressure_rate * tau).max(0.0);
-        let pressures: [f64; 5] =
-            std::array::from_fn(|k| core[GAS_MASSES[k]].max(0.0) * constants.pressure_per_mass[k]);
+        let pressures = constants.pressures(core);
         let mut evaluation = PackEvaluation {
             theta,
             piston_position: motion.position,
@@ -362,7 +492,15 @@ impl PackSystem<'_> {
             let squeeze =
                 squeeze_force(lower_gap, lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer)
                     - squeeze_force(upper_gap, -lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer);
-            let total = gas_force + inertia_force + contact_force + squeeze;
+            let (film, friction_force) = constants.ring_film(
+                i,
+                core[FILM_GAP[i]],
+                motion.velocity,
+                (above, groove, below),
+                (viscosity, inputs.oil_pressure_coefficient),
+                0.0,
+            );
+            let total = gas_force + inertia_force + contact_force + squeeze + friction_force;
             evaluation.rings[i] = RingEvaluation {
                 upper_flank_flow,
                 lower_flank_flow,
@@ -371,6 +509,8 @@ impl PackSystem<'_> {
                 inertia_force,
                 contact_force,
                 squeeze_force: squeeze,
+                friction_force,
+                film,
                 acceleration: total / ring.mass,
             };
         }
@@ -391,7 +531,7 @@ impl PackSystem<'_> {
         let crankcase_pressure = (inputs.crankcase_pressure + inputs.crankcase_pressure_rate * tau).max(0.0);
         // Pressure of a gas-mass state and d p / d m (GAS_MASSES is the identity map 0..5).
         let pressure = |state: usize| {
-            let per_mass = constants.pressure_per_mass[state];
+            let per_mass = constants.pressure_per_mass_now(state, core);
             (core[state].max(0.0) * per_mass, if core[state] > 0.0 { per_mass } else { 0.0 })
         };
         let mut result = Linearisation {
@@ -404,8 +544,11 @@ impl PackSystem<'_> {
         let quadrature = &mut result.quadrature_by_core;
         let omega = inputs.omega + inputs.omega_rate * tau;
         let (sin, cos) = inputs.sin_cos_at(time);
+        let motion = constants.crank.motion_from_sin_cos(sin, cos, omega, inputs.kinematic_omega_rate);
         let jerk = constants.crank.jerk_from_sin_cos(sin, cos, omega, inputs.omega_rate);
+        let velocity = motion.velocity;
         let viscosity = inputs.oil_viscosity;
+        let mut total_friction = 0.0;
         for i in 0..RING_COUNT {
             let ring = &constants.rings[i];
             // Each of (p_above, p_groove, p_below): value, and its state column with
@@ -418,6 +561,9 @@ impl PackSystem<'_> {
                 None => (cylinder_pressure, None, inputs.cylinder_pressure_rate),
             };
             let (groove, groove_slope) = pressure(GROOVE[i]);
+            // The film takes groove volume: d p_g / d h = p_g A_back / V.
+            let groove_by_film = groove * ring.back_area * constants.pressure_per_mass_now(GROOVE[i], core)
+                / constants.gas_constant_temperature;
             let (below, below_column, below_rate) = match REGION_BELOW[i] {
                 Some(state) => {
                     let (p, slope) = pressure(state);
@@ -450,11 +596,53 @@ impl PackSystem<'_> {
                 orifice,
             );
             let gap = orifice.mass_flow_with_derivatives(above, below, ring.end_gap_area);
-            // Partials with respect to (p_above, p_groove, p_below, lift); the upper gap
-            // closes as the lift grows.
-            let upper_partials = [upper[1], upper[2], 0.0, -upper[3]];
-            let lower_partials = [0.0, lower[1], lower[2], lower[3]];
-            let gap_partials = [gap[1], 0.0, gap[2], 0.0];
+            // Film and friction: one-sided differences of the tabulated film (piecewise
+            // linear, so exact within a cell), in the gap, the sliding speed and the groove
+            // pressure (which sets the applied load); the edge pressures enter the balance
+            // through the gas load's weights.
+            let film_gap = core[FILM_GAP[i]];
+            let coefficient = inputs.oil_pressure_coefficient;
+            let film = |gap: f64, speed: f64, groove: f64, extra: f64| {
+                constants.ring_film(i, gap, speed, (above, groove, below), (viscosity, coefficient), extra)
+            };
+            let (base, friction) = film(film_gap, velocity, groove, 0.0);
+            total_friction += friction;
+            let gap_step = 1e-6 * film_gap;
+            let speed_step = 1e-6 * velocity.abs().max(1.0);
+            let pressure_step = 1e-6 * groove.max(1e3);
+            let load_step = pressure_step * ring.axial_height;
+            let (by_gap, friction_by_gap) = film(film_gap + gap_step, velocity, groove, 0.0);
+            let (by_speed, friction_by_speed) = film(film_gap, velocity + speed_step, groove, 0.0);
+            let (by_groove, friction_by_groove) = film(film_gap, velocity, groove + pressure_step, 0.0);
+            let (by_load, friction_by_load) = film(film_gap, velocity, groove, load_step);
+            let rate_by_gap = (by_gap.gap_rate - base.gap_rate) / gap_step;
+            let rate_by_speed = (by_speed.gap_rate - base.gap_rate) / speed_step;
+            let rate_by_groove = (by_groove.gap_rate - base.gap_rate) / pressure_step;
+            let friction_by_gap = (friction_by_gap - friction) / gap_step;
+            let friction_by_speed = (friction_by_speed - friction) / speed_step;
+            let friction_by_groove = (friction_by_groove - friction) / pressure_step;
+            // Per Pa of edge pressure acting like groove pressure, without the viscosity's
+            // dependence on the groove pressure.
+            let rate_by_edge = (by_load.gap_rate - base.gap_rate) / pressure_step;
+            let friction_by_edge = (friction_by_load - friction) / pressure_step;
+            // d W_gas / d p_U = b w acts like -b w / h_ax of groove pressure on the balance.
+            let upper_share = -base.gas_weight;
+            let lower_share = -(1.0 - base.gas_weight);
+            let shear = -circumference * base.gas_shear_coefficient;
+            let film_partials =
+                [upper_share * rate_by_edge, rate_by_groove, lower_share * rate_by_edge, 0.0, rate_by_gap];
+            let friction_partials = [
+                upper_share * friction_by_edge + shear,
+                friction_by_groove,
+                lower_share * friction_by_edge - shear,
+                0.0,
+                friction_by_gap,
+            ];
+            // Partials with respect to (p_above, p_groove, p_below, lift, film); the upper
+            // gap closes as the lift grows.
+            let upper_partials = [upper[1], upper[2], 0.0, -upper[3], 0.0];
+            let lower_partials = [0.0, lower[1], lower[2], lower[3], 0.0];
+            let gap_partials = [gap[1], 0.0, gap[2], 0.0, 0.0];
             let area = ring.flank_area;
             let contact_by_lift =
                 area * (constants.contact.pressure_slope(lower_gap) + constants.contact.pressure_slope(upper_gap));
@@ -472,20 +660,27 @@ impl PackSystem<'_> {
                 ring.squeeze_coefficient,
                 ring.flank_oil_layer,
             );
-            let force_partials = [-0.5 * area, 0.0, 0.5 * area, contact_by_lift + lower_by_gap + upper_by_gap];
+            let mechanical_partials =
+                [-0.5 * area, 0.0, 0.5 * area, contact_by_lift + lower_by_gap + upper_by_gap, 0.0];
             let rate_row = RING_LIFT_RATE[i];
+            let film_row = FILM_GAP[i];
             jacobian[(RING_LIFT[i], rate_row)] = 1.0;
             jacobian[(rate_row, rate_row)] = (lower_by_rate + upper_by_rate) / ring.mass;
-            result.core_by_time[rate_row] = -jerk;
-            // Each variable: where its derivative goes (a state column with its chain
-            // factor, or the time derivative with the input's rate).
-            let variables: [(Option<(usize, f64)>, f64); 4] = [
-                (above_column, above_rate),
-                (Some((GROOVE[i], groove_slope)), 0.0),
-                (below_column, below_rate),
-                (Some((RING_LIFT[i], 1.0)), 0.0),
+            result.core_by_time[rate_row] += -jerk + friction_by_speed * motion.acceleration / ring.mass;
+            result.core_by_time[film_row] += rate_by_speed * motion.acceleration;
+            result.quadrature_by_time[FRICTION_WORK] -= velocity * friction_by_speed * motion.acceleration;
+            // Each variable: its column with its chain factor (or the time derivative with
+            // the input's rate), and which partial it takes. The groove pressure enters twice:
+            // through the groove's mass and through the film's share of its volume.
+            let variables: [ChainedVariable; 6] = [
+                (above_column, above_rate, 0),
+                (Some((GROOVE[i], groove_slope)), 0.0, 1),
+                (Some((film_row, groove_by_film)), 0.0, 1),
+                (below_column, below_rate, 2),
+                (Some((RING_LIFT[i], 1.0)), 0.0, 3),
+                (Some((film_row, 1.0)), 0.0, 4),
             ];
-            for (v, &(column, time_rate)) in variables.iter().enumerate() {
+            for &(column, time_rate, v) in variables.iter() {
                 let factor = column.map_or(time_rate, |(_, slope)| slope);
                 if factor == 0.0 {
                     continue;
@@ -493,8 +688,9 @@ impl PackSystem<'_> {
                 let d_upper = upper_partials[v] * factor;
                 let d_lower = lower_partials[v] * factor;
                 let d_gap = gap_partials[v] * factor;
-                // Write straight into the column (or the time derivative): at most four
-                // core rows and three quadrature rows are touched.
+                let d_friction = friction_partials[v] * factor;
+                // Write straight into the column (or the time derivative): at most five
+                // core rows and four quadrature rows are touched.
                 let (core_target, quadrature_target): (&mut [f64], &mut [f64]) = match column {
                     Some((column, _)) => (
                         &mut jacobian.as_mut_slice()[column * CORE_STATES..(column + 1) * CORE_STATES],
@@ -509,7 +705,9 @@ impl PackSystem<'_> {
                 if let Some(row) = REGION_BELOW[i] {
                     core_target[row] += d_lower + d_gap;
                 }
-                core_target[rate_row] += force_partials[v] * factor / ring.mass;
+                core_target[rate_row] += (mechanical_partials[v] * factor + d_friction) / ring.mass;
+                core_target[film_row] += film_partials[v] * factor;
+                quadrature_target[FRICTION_WORK] -= velocity * d_friction;
                 if i == 0 {
                     quadrature_target[CYLINDER_OUTFLOW] += d_upper + d_gap;
                     if gap[0] < 0.0 {
@@ -527,6 +725,8 @@ impl PackSystem<'_> {
                 }
             }
         }
+        // Friction power -F v: the velocity's own rate.
+        result.quadrature_by_time[FRICTION_WORK] -= total_friction * motion.acceleration;
         result
     }
 }
@@ -551,12 +751,14 @@ impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
         for i in 0..RING_COUNT {
             rate[RING_LIFT[i]] = core[RING_LIFT_RATE[i]];
             rate[RING_LIFT_RATE[i]] = evaluation.rings[i].acceleration;
+            rate[FILM_GAP[i]] = evaluation.rings[i].film.gap_rate;
         }
         let mut quadrature = QuadratureState::zeros();
         quadrature[CYLINDER_OUTFLOW] = evaluation.cylinder_outflow();
         quadrature[BLOWBY_MASS] = evaluation.blowby_flow();
         quadrature[BLOWBACK_MASS] = evaluation.blowback_flow();
         quadrature[CREVICE_RETURN_MASS] = evaluation.crevice_return_flow();
+        quadrature[FRICTION_WORK] = evaluation.friction_power();
         (rate, quadrature)
     }
 
@@ -569,7 +771,7 @@ impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
     }
 
     fn admissible(&self, core: &CoreState) -> bool {
-        GAS_MASSES.iter().all(|&state| core[state] > 0.0)
+        GAS_MASSES.iter().all(|&state| core[state] > 0.0) && FILM_GAP.iter().all(|&state| core[state] > 0.0)
     }
 }
 
@@ -592,6 +794,7 @@ mod tests {
                 kinematic_omega_rate: rate,
                 start_sin_cos: f64::sin_cos(theta),
                 oil_viscosity: 0.004,
+                oil_pressure_coefficient: 1e-8,
             };
             for k in 0..50 {
                 let time = 1.0 + k as f64 * 5e-6;

@@ -2,6 +2,7 @@
 //! SOKAN SK-MDF300 (the paper's Table 2). The paper gives no ring data: every ring value
 //! below is typical for a 78 mm bore, with its source in the comment.
 
+use super::lubrication::FaceProfile;
 use crate::solver::SolverSettings;
 
 /// Index of a ring: 0 = top compression ring (barrel face), 1 = second compression ring
@@ -48,7 +49,8 @@ pub struct RingParameters {
     pub gap_depth: f64,
     /// Axial clearance between ring and groove, `c` (m).
     pub groove_clearance: f64,
-    /// Free gas volume of the groove behind the ring (m3).
+    /// Free gas volume of the groove behind the ring (m3), with the ring's face on the
+    /// liner: a film `h` moves the ring inward and takes `pi (D - 2a) h_ax h` of it.
     pub groove_volume: f64,
     /// Static twist `psi0` (rad), positive = inner diameter up.
     pub static_twist: f64,
@@ -56,6 +58,42 @@ pub struct RingParameters {
     pub mass: f64,
     /// Oil layer on each flank (m): the squeeze film acts only below this gap (MODEL.md 2.5).
     pub flank_oil_layer: f64,
+    /// Tangential force (N) of the ring closed in the bore; > 0 sets the elastic pressure
+    /// `P_k = 2 F_t / (D h_ax)` and overrides the free gap (MODEL.md 2.7).
+    pub tangential_force: f64,
+    /// Free end gap minus closed end gap (m), for the elastic pressure of Eqs. 28-30.
+    pub free_gap: f64,
+    /// Running-face shape: which of the three values below applies.
+    pub face_kind: FaceKind,
+    /// Barrel crown height over the face width (m).
+    pub crown_height: f64,
+    /// Taper angle (rad), gap growing towards the upper edge.
+    pub taper_angle: f64,
+    /// Width of each of the two rails of an oil control ring (m).
+    pub rail_width: f64,
+}
+
+/// Running-face shapes of MODEL.md 4.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FaceKind {
+    Barrel,
+    Taper,
+    Rails,
+}
+
+/// Depth of the channel between an oil ring's rails (m): far deeper than any film, so its
+/// pressure is uniform; its exact value does not matter.
+pub const RAIL_RECESS: f64 = 50e-6;
+
+impl RingParameters {
+    /// The running-face profile for the Reynolds equation.
+    pub fn face_profile(&self) -> FaceProfile {
+        match self.face_kind {
+            FaceKind::Barrel => FaceProfile::Barrel { crown_height: self.crown_height },
+            FaceKind::Taper => FaceProfile::Taper { angle: self.taper_angle },
+            FaceKind::Rails => FaceProfile::Rails { rail_width: self.rail_width, recess: RAIL_RECESS },
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -112,6 +150,10 @@ pub struct ContactParameters {
     /// Hard-stop stiffness below zero flank gap, as a multiple of the Greenwood-Tripp
     /// slope at `lambda = 0`.
     pub penalty_factor: f64,
+    /// Limiting shear stress of the boundary film `tau0` (Pa), Eq. 20.
+    pub limiting_shear_stress: f64,
+    /// Asperity friction coefficient `zeta`, Eq. 20.
+    pub asperity_friction_coefficient: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -129,19 +171,31 @@ pub struct Parameters {
 impl Default for Parameters {
     fn default() -> Self {
         const CM3: f64 = 1e-6;
-        let ring = |axial_height, radial_width, end_gap, groove_clearance, groove_volume| RingParameters {
-            axial_height,
-            radial_width,
-            end_gap,
-            // MODEL.md 4: gap depth 0.3 mm (the flow area's radial depth at the gap).
-            gap_depth: 0.3e-3,
-            groove_clearance,
-            groove_volume,
-            static_twist: 0.0,
-            mass: 0.0,
-            // MODEL.md 2.5: a 5 um oil layer on each flank.
-            flank_oil_layer: 5e-6,
-        };
+        let ring =
+            |axial_height, radial_width, end_gap, groove_clearance, groove_volume, face_kind, tangential_force| {
+                RingParameters {
+                    axial_height,
+                    radial_width,
+                    end_gap,
+                    // MODEL.md 4: gap depth 0.3 mm (the flow area's radial depth at the gap).
+                    gap_depth: 0.3e-3,
+                    groove_clearance,
+                    groove_volume,
+                    static_twist: 0.0,
+                    mass: 0.0,
+                    // MODEL.md 2.5: a 5 um oil layer on each flank.
+                    flank_oil_layer: 5e-6,
+                    tangential_force,
+                    // About 0.13 D, typical for compression rings of this bore; with Eq. 30 it
+                    // gives 0.051 MPa, a 4 N tangential force (a low-tension ring).
+                    free_gap: 10e-3,
+                    face_kind,
+                    // MODEL.md 4: barrel 5 um crown, taper 1 deg, two 0.3 mm rails.
+                    crown_height: 5e-6,
+                    taper_angle: 1f64.to_radians(),
+                    rail_width: 0.3e-3,
+                }
+            };
         Self {
             engine: EngineParameters {
                 // Paper Table 2 (SK-MDF300).
@@ -163,9 +217,15 @@ impl Default for Parameters {
             // MODEL.md 4 table: axial height, radial width, closed end gap, side clearance,
             // groove-back volume (typical values for a 78 mm bore light-duty diesel).
             rings: [
-                ring(2.0e-3, 3.2e-3, 0.25e-3, 0.07e-3, 0.28 * CM3),
-                ring(2.0e-3, 3.2e-3, 0.40e-3, 0.06e-3, 0.23 * CM3),
-                ring(3.0e-3, 2.5e-3, 0.35e-3, 0.04e-3, 0.25 * CM3),
+                // Tangential forces: compression rings at the specific contact pressures
+                // typical of light-duty diesels, 0.15 MPa (top) and 0.12 MPa (second),
+                // `F_t = P_k D h_ax / 2`; the oil ring's load comes from its expander, 20 N
+                // (0.85 MPa on its rails), typical of a three-piece ring in a 75-80 mm bore.
+                // Eq. 30 from a typical 10 mm free gap gives only 0.05 MPa (a 4 N ring), so
+                // the free gap is the alternative a user selects with a zero force.
+                ring(2.0e-3, 3.2e-3, 0.25e-3, 0.07e-3, 0.28 * CM3, FaceKind::Barrel, 11.7),
+                ring(2.0e-3, 3.2e-3, 0.40e-3, 0.06e-3, 0.23 * CM3, FaceKind::Taper, 9.4),
+                ring(3.0e-3, 2.5e-3, 0.35e-3, 0.04e-3, 0.25 * CM3, FaceKind::Rails, 20.0),
             ],
             gas: GasParameters {
                 gas_constant: 287.0,
@@ -196,6 +256,9 @@ impl Default for Parameters {
                 liner_poisson: 0.3,
                 ring_density: 7300.0,
                 penalty_factor: 10.0,
+                // MODEL.md 2.7 (the paper's values).
+                limiting_shear_stress: 2e6,
+                asperity_friction_coefficient: 0.17,
             },
             theta_start: 0.0,
             solver: SolverSettings::default(),
@@ -254,6 +317,27 @@ impl Parameters {
                         index + 1,
                         ring.radial_width,
                         engine.bore
+                    ),
+                });
+            }
+            let back_area = std::f64::consts::PI * (engine.bore - 2.0 * ring.radial_width) * ring.axial_height;
+            if ring.groove_volume <= 2.0 * back_area * super::film::FILM_STOP {
+                return Err(ParameterError::Inconsistent {
+                    message: format!(
+                        "ring{}.groove_volume = {} m3 is too small: the ring's radial travel takes up to {} m3 of it",
+                        index + 1,
+                        ring.groove_volume,
+                        2.0 * back_area * super::film::FILM_STOP
+                    ),
+                });
+            }
+            if ring.face_kind == FaceKind::Rails && 2.0 * ring.rail_width >= ring.axial_height {
+                return Err(ParameterError::Inconsistent {
+                    message: format!(
+                        "ring{} rails of {} m do not fit twice into its axial height {} m",
+                        index + 1,
+                        ring.rail_width,
+                        ring.axial_height
                     ),
                 });
             }

@@ -2,7 +2,7 @@
 //! bookkeeping, advanced one communication step at a time. Pure Rust; the FMI shell wraps
 //! it one-to-one.
 
-use super::oil::roelands_viscosity;
+use super::oil::{roelands_pressure_coefficient, roelands_viscosity};
 use super::pack::*;
 use super::parameters::{ParameterError, Parameters};
 use crate::solver::{JacobianCache, Rosenbrock, SolverError, SolverState, SolverStatistics};
@@ -104,6 +104,8 @@ pub struct CycleTotals {
     pub blowby: f64,
     pub blowback: f64,
     pub crevice_return: f64,
+    /// Work done against ring friction over the cycle (J).
+    pub friction_work: f64,
     /// Cycle duration (s).
     pub duration: f64,
 }
@@ -115,6 +117,7 @@ pub struct CycleMark {
     pub blowby: f64,
     pub blowback: f64,
     pub crevice_return: f64,
+    pub friction_work: f64,
 }
 
 /// Everything that evolves: plain data, so a copy is an FMU state.
@@ -152,7 +155,7 @@ pub struct Simulation {
     solver: Rosenbrock<CORE_STATES, QUADRATURES>,
     /// Roelands viscosity at the liner temperature it was computed for: two powers and an
     /// exponential saved per step while the temperature holds.
-    viscosity_cache: std::cell::Cell<(f64, f64)>,
+    viscosity_cache: std::cell::Cell<(f64, f64, f64)>,
 }
 
 impl Simulation {
@@ -160,7 +163,9 @@ impl Simulation {
     pub fn new(parameters: Parameters, inputs: Inputs, start_time: f64) -> Result<Self, ParameterError> {
         parameters.check_consistency()?;
         let constants = PackConstants::new(&parameters);
-        let core = constants.initial_state(inputs.crankcase_pressure);
+        let start_velocity = constants.crank.motion(parameters.theta_start, inputs.crank_speed, 0.0).velocity;
+        let start_viscosity = roelands_viscosity(&parameters.oil, inputs.liner_temperature, 0.0);
+        let core = constants.initial_state(inputs.crankcase_pressure, start_velocity, start_viscosity);
         let integrator = SolverState::new(start_time, core, QuadratureState::zeros());
         let theta = parameters.theta_start;
         let on_boundary = theta.rem_euclid(FOUR_PI) == 0.0;
@@ -186,7 +191,7 @@ impl Simulation {
                 next_inlet_valve_closing,
             },
             solver: Rosenbrock::new(parameters.solver),
-            viscosity_cache: std::cell::Cell::new((f64::NAN, 0.0)),
+            viscosity_cache: std::cell::Cell::new((f64::NAN, 0.0, 0.0)),
         })
     }
 
@@ -270,6 +275,7 @@ impl Simulation {
         } else {
             0.0
         };
+        let (viscosity, pressure_coefficient) = self.oil_properties(state.inputs.liner_temperature);
         InputRamp {
             start_time: state.integrator.time,
             cylinder_pressure: state.inputs.cylinder_pressure,
@@ -281,18 +287,22 @@ impl Simulation {
             omega_rate,
             kinematic_omega_rate,
             start_sin_cos: state.theta.sin_cos(),
-            oil_viscosity: self.oil_viscosity(state.inputs.liner_temperature),
+            oil_viscosity: viscosity,
+            oil_pressure_coefficient: pressure_coefficient,
         }
     }
 
-    fn oil_viscosity(&self, temperature: f64) -> f64 {
-        let (cached_temperature, viscosity) = self.viscosity_cache.get();
+    /// Roelands viscosity at zero gauge pressure and its pressure coefficient at the
+    /// liner temperature.
+    fn oil_properties(&self, temperature: f64) -> (f64, f64) {
+        let (cached_temperature, viscosity, coefficient) = self.viscosity_cache.get();
         if cached_temperature == temperature {
-            return viscosity;
+            return (viscosity, coefficient);
         }
         let viscosity = roelands_viscosity(&self.parameters.oil, temperature, 0.0);
-        self.viscosity_cache.set((temperature, viscosity));
-        viscosity
+        let coefficient = roelands_pressure_coefficient(&self.parameters.oil, temperature);
+        self.viscosity_cache.set((temperature, viscosity, coefficient));
+        (viscosity, coefficient)
     }
 
     /// Advance by one communication step. On failure the state is left at the start of
@@ -440,12 +450,14 @@ impl SimulationState {
             blowby: integrator.quadrature[BLOWBY_MASS],
             blowback: integrator.quadrature[BLOWBACK_MASS],
             crevice_return: integrator.quadrature[CREVICE_RETURN_MASS],
+            friction_work: integrator.quadrature[FRICTION_WORK],
         };
         if let Some(previous) = self.cycle_mark {
             self.last_cycle = Some(CycleTotals {
                 blowby: mark.blowby - previous.blowby,
                 blowback: mark.blowback - previous.blowback,
                 crevice_return: mark.crevice_return - previous.crevice_return,
+                friction_work: mark.friction_work - previous.friction_work,
                 duration: mark.time - previous.time,
             });
         }
@@ -507,12 +519,24 @@ impl SimulationState {
         v.real(&mut self.previous_crank_speed);
         v.real(&mut self.previous_step);
         visit_option(v, &mut self.cycle_mark, |v, mark| {
-            for value in [&mut mark.time, &mut mark.blowby, &mut mark.blowback, &mut mark.crevice_return] {
+            for value in [
+                &mut mark.time,
+                &mut mark.blowby,
+                &mut mark.blowback,
+                &mut mark.crevice_return,
+                &mut mark.friction_work,
+            ] {
                 v.real(value);
             }
         });
         visit_option(v, &mut self.last_cycle, |v, cycle| {
-            for value in [&mut cycle.blowby, &mut cycle.blowback, &mut cycle.crevice_return, &mut cycle.duration] {
+            for value in [
+                &mut cycle.blowby,
+                &mut cycle.blowback,
+                &mut cycle.crevice_return,
+                &mut cycle.friction_work,
+                &mut cycle.duration,
+            ] {
                 v.real(value);
             }
         });

@@ -1,0 +1,529 @@
+//! The ring-face film as the ODE sees it (MODEL.md 2.7): per ring, the minimum film
+//! thickness `h` is a state, and its rate follows from the radial balance
+//!
+//! `W_applied = W_gas(h) + W_hydro(h, U, dh/dt) + W_asperity(h)`,
+//!
+//! `W_applied` = elastic load plus groove-back gas pressure on the ring's back (N/m of
+//! circumference). A Reynolds solve costs about 3 us a ring, thirty times the whole
+//! right-hand side, so the ODE does not solve it: it reads tables built once per face from
+//! [`solve_film`] (on [`TABLE_NODES`] nodes), and inverts them for `dh/dt`.
+//!
+//! The tables rest on two exact properties of the averaged Reynolds equation at a fixed
+//! gap `h`: it is linear in its forcing, and its cavitation (an obstacle problem) is
+//! positively homogeneous. So the pressure is split into
+//! - the gas-driven part `p_gas(x)`: edge pressures `p_U`, `p_B`, no sliding or squeeze. It
+//!   needs no cavitation (it lies between the two edge pressures) and is linear in them:
+//!   `W_gas = b (w(h) p_U + (1 - w(h)) p_B)`, one table `w(h)`, and its shear likewise.
+//! - the hydrodynamic part from sliding `U` and squeeze `dh/dt`, zero at both edges,
+//!   cavitating where it would fall below zero, i.e. where the full pressure would fall
+//!   below the gas-driven field. The ruptured film is vented by the gas around the ring
+//!   (the rupture condition taken relative to the gas pressure, as Jeng 1992 and Tian 2002
+//!   take the downstream gas pressure as cavitation pressure), a modelling choice: a
+//!   cavitation pressure near zero absolute would let a film under 70 bar gas hold 70 bar
+//!   of suction. With it, the load is `eta rho (b/h)^2 G(h, vartheta)` with
+//!   `rho = sqrt(U^2 + (b/h dh/dt)^2)` and `vartheta = atan2((b/h) dh/dt, |U|)`: a 2-D table
+//!   per sliding direction, and the friction likewise.
+//! - the asperity load and contact area of Greenwood-Tripp across the face profile (Eqs.
+//!   22-27), 1-D tables in `h`.
+//!
+//! A separating film (`dh/dt > 0`) would cavitate entirely under that rule and offer no
+//! resistance at all, so a ring whose gas load pulls it off the liner (radial collapse of
+//! the second ring in expansion) would leave at once. A film pulled apart holds suction
+//! down to zero absolute pressure, though, and that margin is the gas load on the face,
+//! which bounds any collapsing load (`W_applied >= 0`): so separation keeps the full-film
+//! squeeze resistance, [`SEPARATION_SUCTION`] times it, linear in `dh/dt > 0` (homogeneity
+//! holds). A film thicker than [`FILM_STOP`] meets a stiff stop standing in for the groove
+//! back; the leak across a collapsed ring's face is not modelled.
+//!
+//! Gaps are tabulated on a logarithmic grid, [`GAP_KNOTS`] knots from
+//! `0.02 sigma` to 100 um; below it the hydrodynamic terms are held at the
+//! smallest knot and the asperity load continues as a power law (a barrier at zero gap).
+
+use std::sync::{Mutex, OnceLock};
+
+use super::contact::{f_two, AsperityContact};
+use super::lubrication::{asperity_load, solve_film, FaceProfile, FilmConditions};
+
+/// Nodes of the Reynolds solves the tables are built from. 81 rather than the 41 a solve
+/// in the hot path would afford: the tables are built once, and a cavitating barrel needs
+/// 81 for 1 % of its load (`examples/film_check.rs`).
+pub const TABLE_NODES: usize = 81;
+/// Knots of the gap axis (logarithmic).
+pub const GAP_KNOTS: usize = 96;
+/// Knots of the squeeze-to-sliding angle over `[-pi/2, pi/2]`.
+pub const ANGLE_KNOTS: usize = 49;
+/// Smallest and largest tabulated gap, as multiples of the roughness and in m.
+const SMALLEST_GAP_RATIO: f64 = 0.02;
+const LARGEST_GAP: f64 = 100e-6;
+/// Suction of a separating film as a fraction of the full-film squeeze load.
+pub const SEPARATION_SUCTION: f64 = 1.0;
+/// Film thickness (m) beyond which a stiff stop holds a collapsing ring.
+pub const FILM_STOP: f64 = 50e-6;
+/// Stop stiffness (N/m per m^2 of excess film): 10 um beyond the stop carries 1e5 N/m,
+/// 500 bar over a 2 mm face.
+const STOP_STIFFNESS: f64 = 1e15;
+/// Floor added before taking logarithms of loads that vanish out of contact (N/m, m).
+const LOG_FLOOR: f64 = 1e-9;
+
+/// What a face table depends on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FaceKey {
+    pub width: f64,
+    pub profile: FaceProfile,
+    pub contact: AsperityContact,
+}
+
+/// Tables of one ring face; see the module documentation.
+#[derive(Debug, PartialEq)]
+pub struct FaceTable {
+    pub key: FaceKey,
+    log_smallest: f64,
+    log_spacing: f64,
+    gaps: Vec<f64>,
+    /// `w(h)`: share of the upper edge pressure in the gas-driven load.
+    gas_weight: Vec<f64>,
+    /// Gas-driven shear on the face along `+x` per Pa of `p_U - p_B` (N/m/Pa).
+    gas_shear: Vec<f64>,
+    /// `ln(W_a + floor)` and `ln(int F_2 dx + floor)`.
+    log_asperity: Vec<f64>,
+    log_contact: Vec<f64>,
+    /// `[side][gap][angle]` flattened: `G` and the friction `G_f` (friction =
+    /// `eta rho (b/h) G_f`, along `+x`), side 0 for `U >= 0`.
+    load: Vec<f64>,
+    friction: Vec<f64>,
+    angle_cos: [f64; ANGLE_KNOTS],
+    angle_sin: [f64; ANGLE_KNOTS],
+}
+
+/// The film's state and surroundings at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FaceInputs {
+    /// Minimum film thickness (m).
+    pub gap: f64,
+    /// Liner velocity relative to the ring along `+x` (downward), m/s: the piston's velocity.
+    pub sliding_velocity: f64,
+    pub viscosity: f64,
+    pub pressure_upper: f64,
+    pub pressure_lower: f64,
+    /// Elastic plus back-pressure load pressing the ring on the liner (N/m).
+    pub applied_load: f64,
+}
+
+/// The film's response: its rate and what it carries (per unit circumference).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FaceResponse {
+    /// `dh/dt` (m/s).
+    pub gap_rate: f64,
+    pub gas_load: f64,
+    pub hydrodynamic_load: f64,
+    pub asperity_load: f64,
+    /// Viscous friction on the face along `+x` (N/m): shear of the sliding and squeeze
+    /// flows and of the gas-driven flow.
+    pub viscous_friction: f64,
+    /// `int F_2(h(x)/sigma) dx` (m): the contact area of Eq. 26 per unit circumference
+    /// without its factor `pi^2 (sigma beta xi)^2`.
+    pub contact_area: f64,
+    /// `d gas_load / d p_U / b` (the lower edge's share is one minus it).
+    pub gas_weight: f64,
+    /// `d viscous_friction / d (p_U - p_B)` (m).
+    pub gas_shear_coefficient: f64,
+}
+
+impl FaceTable {
+    /// The table for `key`, built on first use and shared by every instance in the
+    /// process (a few MB at most: one per distinct face).
+    pub fn shared(key: FaceKey) -> &'static FaceTable {
+        static CACHE: OnceLock<Mutex<Vec<&'static FaceTable>>> = OnceLock::new();
+        let cache = CACHE.get_or_init(|| Mutex::new(Vec::new()));
+        let mut tables = cache.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+        if let Some(table) = tables.iter().find(|table| table.key == key) {
+            return table;
+        }
+        let table: &'static FaceTable = Box::leak(Box::new(FaceTable::build(key)));
+        tables.push(table);
+        table
+    }
+
+    pub fn build(key: FaceKey) -> FaceTable {
+        let sigma = key.contact.roughness;
+        let width = key.width;
+        let log_smallest = (SMALLEST_GAP_RATIO * sigma).ln();
+        let log_spacing = (LARGEST_GAP.ln() - log_smallest) / (GAP_KNOTS - 1) as f64;
+        let gaps: Vec<f64> = (0..GAP_KNOTS).map(|i| (log_smallest + i as f64 * log_spacing).exp()).collect();
+        let base = |gap: f64| FilmConditions {
+            width,
+            minimum_gap: gap,
+            profile: key.profile,
+            sliding_velocity: 0.0,
+            squeeze_rate: 0.0,
+            viscosity: 1.0,
+            pressure_upper: 0.0,
+            pressure_lower: 0.0,
+            cavitation_pressure: 0.0,
+            roughness: sigma,
+        };
+        let angles: [f64; ANGLE_KNOTS] = std::array::from_fn(|j| {
+            -std::f64::consts::FRAC_PI_2 + j as f64 * std::f64::consts::PI / (ANGLE_KNOTS - 1) as f64
+        });
+        let angle_cos = angles.map(|a| if j_is_end(a) { 0.0 } else { a.cos() });
+        let angle_sin = angles.map(f64::sin);
+        let mut gas_weight = Vec::with_capacity(GAP_KNOTS);
+        let mut gas_shear = Vec::with_capacity(GAP_KNOTS);
+        let mut log_asperity = Vec::with_capacity(GAP_KNOTS);
+        let mut log_contact = Vec::with_capacity(GAP_KNOTS);
+        let mut load = vec![0.0; 2 * GAP_KNOTS * ANGLE_KNOTS];
+        let mut friction = vec![0.0; 2 * GAP_KNOTS * ANGLE_KNOTS];
+        for (i, &gap) in gaps.iter().enumerate() {
+            // Unit pressure difference, no cavitation: the gas-driven field.
+            let gas = solve_film::<TABLE_NODES>(&FilmConditions {
+                pressure_upper: 1.0,
+                cavitation_pressure: f64::NEG_INFINITY,
+                ..base(gap)
+            });
+            gas_weight.push(gas.load / width);
+            gas_shear.push(gas.viscous_friction);
+            log_asperity.push((asperity_load::<TABLE_NODES>(&base(gap), &key.contact) + LOG_FLOOR).ln());
+            log_contact.push((contact_integral(&base(gap), &key.contact) + LOG_FLOOR).ln());
+            let scale = width / gap;
+            for side in 0..2 {
+                let direction = if side == 0 { 1.0 } else { -1.0 };
+                let mut full_film_squeeze = 0.0;
+                for j in 0..ANGLE_KNOTS {
+                    let solution = solve_film::<TABLE_NODES>(&FilmConditions {
+                        sliding_velocity: direction * angle_cos[j],
+                        squeeze_rate: angle_sin[j] / scale,
+                        ..base(gap)
+                    });
+                    let mut g = solution.load / (scale * scale);
+                    if j == 0 {
+                        full_film_squeeze = g;
+                    }
+                    g -= SEPARATION_SUCTION * angle_sin[j].max(0.0) * full_film_squeeze;
+                    let k = (side * GAP_KNOTS + i) * ANGLE_KNOTS + j;
+                    load[k] = g;
+                    friction[k] = solution.viscous_friction / scale;
+                }
+            }
+        }
+        FaceTable {
+            key,
+            log_smallest,
+            log_spacing,
+            gaps,
+            gas_weight,
+            gas_shear,
+            log_asperity,
+            log_contact,
+            load,
+            friction,
+            angle_cos,
+            angle_sin,
+        }
+    }
+
+    /// Knot index and weight of gap `h` (clamped to the table).
+    fn locate(&self, gap: f64) -> (usize, f64) {
+        let position = (gap.max(1e-300).ln() - self.log_smallest) / self.log_spacing;
+        if position <= 0.0 {
+            return (0, 0.0);
+        }
+        let index = (position as usize).min(GAP_KNOTS - 2);
+        (index, (position - index as f64).min(1.0))
+    }
+
+    fn lerp(values: &[f64], index: usize, weight: f64) -> f64 {
+        values[index] + weight * (values[index + 1] - values[index])
+    }
+
+    /// Asperity load (N/m) and contact integral at gap `h`. Below the table both continue
+    /// as the power law of the first cell, the load at least as `1/h`: a barrier, so that
+    /// no load pushes the film to zero (a taper's edge saturates Greenwood-Tripp before it
+    /// carries its ring: in the ring the hard stop would take over).
+    fn contact_terms(&self, gap: f64, index: usize, weight: f64) -> (f64, f64) {
+        let value = |table: &[f64], index: usize, weight: f64| Self::lerp(table, index, weight).exp() - LOG_FLOOR;
+        let smallest = self.gaps[0];
+        if gap >= smallest {
+            return (value(&self.log_asperity, index, weight), value(&self.log_contact, index, weight));
+        }
+        let depth = smallest.ln() - gap.max(1e-300).ln();
+        let extend = |table: &[f64], least_exponent: f64| {
+            let exponent = ((table[0] - table[1]) / self.log_spacing).max(least_exponent);
+            (table[0] + exponent * depth).exp() - LOG_FLOOR
+        };
+        (extend(&self.log_asperity, 1.0), extend(&self.log_contact, 0.0))
+    }
+
+    /// The film's rate and loads for `inputs`: the radial balance solved for `dh/dt`.
+    pub fn respond(&self, inputs: &FaceInputs) -> FaceResponse {
+        let gap = inputs.gap;
+        let width = self.key.width;
+        let (index, weight) = self.locate(gap);
+        let share = Self::lerp(&self.gas_weight, index, weight);
+        let gas_load = width * (share * inputs.pressure_upper + (1.0 - share) * inputs.pressure_lower);
+        let gas_shear_coefficient = Self::lerp(&self.gas_shear, index, weight);
+        let gas_friction = gas_shear_coefficient * (inputs.pressure_upper - inputs.pressure_lower);
+        let (asperity, contact_area) = self.contact_terms(gap, index, weight);
+        let stop = if gap > FILM_STOP { STOP_STIFFNESS * (gap - FILM_STOP).powi(2) } else { 0.0 };
+        let required = inputs.applied_load + stop - gas_load - asperity;
+        // Hydrodynamic part at the (clamped) tabulated gap.
+        let table_gap = gap.max(self.gaps[0]);
+        let scale = width / table_gap;
+        let eta = inputs.viscosity;
+        let target = required / (eta * scale * scale);
+        let speed = inputs.sliding_velocity.abs();
+        let side = usize::from(inputs.sliding_velocity < 0.0);
+        let row0 = (side * GAP_KNOTS + index) * ANGLE_KNOTS;
+        let row1 = row0 + ANGLE_KNOTS;
+        let g = |j: usize| self.load[row0 + j] + weight * (self.load[row1 + j] - self.load[row0 + j]);
+        // F(j) = target cos - speed G rises with the angle: find its sign change.
+        let residual = |j: usize| target * self.angle_cos[j] - speed * g(j);
+        let (mut low, mut high) = (0, ANGLE_KNOTS - 1);
+        while high - low > 1 {
+            let middle = (low + high) / 2;
+            if residual(middle) <= 0.0 {
+                low = middle;
+            } else {
+                high = middle;
+            }
+        }
+        let (r0, r1) = (residual(low), residual(high));
+        let t = if r1 > r0 { (-r0 / (r1 - r0)).clamp(0.0, 1.0) } else { 0.0 };
+        let mix = |a: f64, b: f64| a + t * (b - a);
+        let load_factor = mix(g(low), g(high));
+        let f = |j: usize| self.friction[row0 + j] + weight * (self.friction[row1 + j] - self.friction[row0 + j]);
+        let friction_factor = mix(f(low), f(high));
+        let cos = mix(self.angle_cos[low], self.angle_cos[high]);
+        let sin = mix(self.angle_sin[low], self.angle_sin[high]);
+        // Least squares of rho cos = |U| and rho G = target: exact at the ends of the table.
+        let rho = (speed * cos + target * load_factor) / (cos * cos + load_factor * load_factor);
+        FaceResponse {
+            gap_rate: rho * sin / scale,
+            gas_load,
+            hydrodynamic_load: eta * rho * scale * scale * load_factor,
+            asperity_load: asperity,
+            viscous_friction: eta * rho * scale * friction_factor + gas_friction,
+            contact_area,
+            gas_weight: share,
+            gas_shear_coefficient,
+        }
+    }
+
+    /// Gap (m) at which the film carries `inputs.applied_load` without squeeze: bisection
+    /// on the sign of the rate (the film opens below it and closes above it).
+    pub fn equilibrium_gap(&self, inputs: &FaceInputs) -> f64 {
+        let rate = |gap: f64| self.respond(&FaceInputs { gap, ..*inputs }).gap_rate;
+        let (mut low, mut high) = (self.gaps[0].ln() - 3.0, FILM_STOP.ln());
+        for _ in 0..80 {
+            let middle = 0.5 * (low + high);
+            if rate(middle.exp()) > 0.0 {
+                low = middle;
+            } else {
+                high = middle;
+            }
+        }
+        (0.5 * (low + high)).exp()
+    }
+}
+
+fn j_is_end(angle: f64) -> bool {
+    (angle.abs() - std::f64::consts::FRAC_PI_2).abs() < 1e-12
+}
+
+/// `int F_2(h(x)/sigma) dx` across the face (m per unit circumference): the contact area
+/// of Eq. 26 without its `pi^2 (sigma beta xi)^2` factor.
+fn contact_integral(conditions: &FilmConditions, contact: &AsperityContact) -> f64 {
+    let spacing = conditions.width / (TABLE_NODES - 1) as f64;
+    let f2 = |i: usize| {
+        let gap = conditions.minimum_gap + conditions.profile.at(i as f64 * spacing, conditions.width);
+        f_two(gap / contact.roughness)
+    };
+    (0..TABLE_NODES - 1).map(|i| 0.5 * (f2(i) + f2(i + 1)) * spacing).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::contact::equivalent_modulus;
+
+    fn contact() -> AsperityContact {
+        AsperityContact::new(0.5e-6, 0.04, 0.001, equivalent_modulus(110e9, 0.3, 110e9, 0.3), 10.0)
+    }
+
+    fn barrel() -> &'static FaceTable {
+        FaceTable::shared(FaceKey {
+            width: 2e-3,
+            profile: FaceProfile::Barrel { crown_height: 5e-6 },
+            contact: contact(),
+        })
+    }
+
+    fn rails() -> &'static FaceTable {
+        FaceTable::shared(FaceKey {
+            width: 3e-3,
+            profile: FaceProfile::Rails { rail_width: 0.3e-3, recess: 50e-6 },
+            contact: contact(),
+        })
+    }
+
+    fn taper() -> &'static FaceTable {
+        FaceTable::shared(FaceKey {
+            width: 2e-3,
+            profile: FaceProfile::Taper { angle: 1f64.to_radians() },
+            contact: contact(),
+        })
+    }
+
+    /// The direct solve of the same problem: hydrodynamic load (zero edges, cavitation at
+    /// zero) plus gas load (no cavitation) plus asperity load.
+    fn direct_load(table: &FaceTable, gap: f64, velocity: f64, rate: f64, inputs: &FaceInputs) -> f64 {
+        let base = FilmConditions {
+            width: table.key.width,
+            minimum_gap: gap,
+            profile: table.key.profile,
+            sliding_velocity: velocity,
+            squeeze_rate: rate,
+            viscosity: inputs.viscosity,
+            pressure_upper: 0.0,
+            pressure_lower: 0.0,
+            cavitation_pressure: 0.0,
+            roughness: table.key.contact.roughness,
+        };
+        let hydro = solve_film::<TABLE_NODES>(&base).load;
+        let gas = solve_film::<TABLE_NODES>(&FilmConditions {
+            sliding_velocity: 0.0,
+            squeeze_rate: 0.0,
+            pressure_upper: inputs.pressure_upper,
+            pressure_lower: inputs.pressure_lower,
+            cavitation_pressure: f64::NEG_INFINITY,
+            ..base
+        })
+        .load;
+        hydro + gas + asperity_load::<TABLE_NODES>(&base, &table.key.contact)
+    }
+
+    #[test]
+    fn inverted_table_recovers_the_squeeze_rate_of_a_direct_solve() {
+        // Pick (h, U, dh/dt), compute the load the direct solves carry, hand it to the
+        // table as the applied load: it must return the same dh/dt.
+        for table in [barrel(), taper(), rails()] {
+            for &(gap, velocity, rate) in &[
+                (1.3e-6, 8.0, -2e-4),
+                (2.7e-6, -12.0, 1e-4),
+                (0.9e-6, 3.0, -5e-5),
+                (4.0e-6, 0.0, -1e-3),
+                (1.7e-6, 15.0, 0.0),
+                (3.3e-6, -0.5, -3e-4),
+            ] {
+                let mut inputs = FaceInputs {
+                    gap,
+                    sliding_velocity: velocity,
+                    viscosity: 0.008,
+                    pressure_upper: 30e5,
+                    pressure_lower: 4e5,
+                    applied_load: 0.0,
+                };
+                inputs.applied_load = direct_load(table, gap, velocity, rate, &inputs);
+                let response = table.respond(&inputs);
+                // Compare as loads: the rate's error scaled by the load's sensitivity to it.
+                let carried = direct_load(table, gap, velocity, response.gap_rate, &inputs);
+                let hydro_scale = (inputs.applied_load - response.gas_load).abs().max(1.0);
+                assert!(
+                    (carried - inputs.applied_load).abs() < 0.02 * hydro_scale,
+                    "{:?} h {gap} U {velocity} rate {rate}: table rate {} carries {carried} for {}",
+                    table.key.profile,
+                    response.gap_rate,
+                    inputs.applied_load
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn gas_load_is_the_pressure_integral_and_splits_evenly_on_a_symmetric_face() {
+        let table = barrel();
+        let inputs = FaceInputs {
+            gap: 2e-6,
+            sliding_velocity: 0.0,
+            viscosity: 0.01,
+            pressure_upper: 50e5,
+            pressure_lower: 2e5,
+            applied_load: 0.0,
+        };
+        let response = table.respond(&inputs);
+        // Symmetric barrel: the gas-driven field is antisymmetric about the mean.
+        let mean = 0.5 * (inputs.pressure_upper + inputs.pressure_lower) * 2e-3;
+        assert!((response.gas_load - mean).abs() < 1e-6 * mean, "{} vs {mean}", response.gas_load);
+        // On a taper the thin lower edge throttles the flow: more of the face sees p_U.
+        let taper_response = taper().respond(&inputs);
+        assert!(taper_response.gas_load > 1.2 * mean, "{}", taper_response.gas_load);
+    }
+
+    #[test]
+    fn equilibrium_film_matches_the_quasi_static_reynolds_balance() {
+        // Sliding at constant speed, no squeeze: the table's equilibrium gap agrees with
+        // bisection on direct solves (lubrication::equilibrium_gap with the gas part added).
+        let table = barrel();
+        let inputs = FaceInputs {
+            gap: 1e-6,
+            sliding_velocity: 10.0,
+            viscosity: 0.008,
+            pressure_upper: 1e5,
+            pressure_lower: 1e5,
+            applied_load: 200.0 + 1e5 * 2e-3,
+        };
+        let gap = table.equilibrium_gap(&inputs);
+        let carried = direct_load(table, gap, 10.0, 0.0, &inputs);
+        assert!((carried - inputs.applied_load).abs() < 0.02 * 200.0, "h {gap}: {carried}");
+        assert!(gap > 1e-6 && gap < 20e-6, "{gap}");
+    }
+
+    #[test]
+    fn collapsing_ring_opens_the_film_and_meets_the_stop() {
+        let table = barrel();
+        let inputs = FaceInputs {
+            gap: 3e-6,
+            sliding_velocity: 5.0,
+            viscosity: 0.008,
+            pressure_upper: 60e5,
+            pressure_lower: 60e5,
+            applied_load: 5e5 * 2e-3,
+        };
+        let response = table.respond(&inputs);
+        assert!(response.gap_rate > 0.0 && response.gap_rate.is_finite());
+        let at_stop = table.respond(&FaceInputs { gap: FILM_STOP + 20e-6, ..inputs });
+        assert!(at_stop.gap_rate < 0.0, "{}", at_stop.gap_rate);
+    }
+
+    #[test]
+    fn asperity_load_continues_below_the_table() {
+        let table = barrel();
+        let inputs = |gap| FaceInputs {
+            gap,
+            sliding_velocity: 0.0,
+            viscosity: 0.01,
+            pressure_upper: 1e5,
+            pressure_lower: 1e5,
+            applied_load: 0.0,
+        };
+        let at = |gap| table.respond(&inputs(gap)).asperity_load;
+        let smallest = table.gaps[0];
+        assert!(at(0.5 * smallest) > at(smallest) && at(smallest) > at(2.0 * smallest));
+        // Hand check inside the table: at h = sigma the face's middle is at lambda = 1.
+        let direct = asperity_load::<TABLE_NODES>(
+            &FilmConditions {
+                width: 2e-3,
+                minimum_gap: 0.5e-6,
+                profile: FaceProfile::Barrel { crown_height: 5e-6 },
+                sliding_velocity: 0.0,
+                squeeze_rate: 0.0,
+                viscosity: 0.01,
+                pressure_upper: 0.0,
+                pressure_lower: 0.0,
+                cavitation_pressure: 0.0,
+                roughness: 0.5e-6,
+            },
+            &table.key.contact,
+        );
+        assert!((at(0.5e-6) - direct).abs() < 0.01 * direct, "{} vs {direct}", at(0.5e-6));
+    }
+}

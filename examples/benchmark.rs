@@ -188,13 +188,15 @@ fn main() {
         return;
     }
     // Accuracy of the first cycle against a tight-tolerance run (fresh Jacobian each step).
+    // 1e-7, not 1e-8: at 1e-8 the tabulated film (continuous, with kinks at its knots)
+    // stalls the step size where ring 2's film runs into its asperity barrier.
     let mut tight = Parameters::default();
-    tight.solver.relative_tolerance = 1e-8;
-    tight.solver.absolute_tolerance_factor = 1e-8;
+    tight.solver.relative_tolerance = 1e-7;
+    tight.solver.absolute_tolerance_factor = 1e-7;
     tight.solver.jacobian_max_age = 1;
     let reference = run(tight, &trace, 1);
     println!(
-        "first-cycle accuracy against rtol 1e-8: land 2 {:.2e}, land 3 {:.2e} of the peak; blow-by {:+.2e} relative",
+        "first-cycle accuracy against rtol 1e-7: land 2 {:.2e}, land 3 {:.2e} of the peak; blow-by {:+.2e} relative",
         max_deviation(&result.first_cycle_land2, &reference.first_cycle_land2),
         max_deviation(&result.first_cycle_land3, &reference.first_cycle_land3),
         result.blowby[0] / reference.blowby[0] - 1.0

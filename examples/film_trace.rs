@@ -1,5 +1,6 @@
-//! Film thickness, friction and loads of each ring over one reference cycle, every 5
-//! degrees (debugging aid and a quick look at the film).
+//! Film thickness, friction and loads of each ring over the last of CYCLES reference
+//! cycles, every 5 degrees, with the solver steps each degree took (a quick look at the film
+//! and where it costs). `FROM=a FINE=b` prints every degree in `[a, b)`.
 //! Run: `cargo run --release --example film_trace [-- CYCLES]`.
 
 use ringpack::model::pack::FILM_GAP;

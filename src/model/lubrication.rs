@@ -2,8 +2,8 @@
 //! equation across the ring face with Patir-Cheng flow factors and Reynolds (Swift-Stieber)
 //! cavitation, the hydrodynamic and asperity loads, and the friction they produce.
 //!
-//! Building blocks for the film-thickness state of issue 3; the ring-pack ODE does not use
-//! them yet. Coordinates: `x` runs axially across the face from its upper edge (0) to its
+//! The ring-pack ODE does not call the solver in its right-hand side: `film.rs` builds
+//! its tables from it once per face. Coordinates: `x` runs axially across the face from its upper edge (0) to its
 //! lower edge (`width`); `h(x) = h_min + profile(x)`. Velocities are those of the two
 //! surfaces in the ring's frame: the ring face is at rest and the liner slides with
 //! `sliding_velocity` (positive towards the lower edge, i.e. the piston moving up).

@@ -198,7 +198,9 @@ impl PackConstants {
             // c / (0.3 deg at 3600 rpm). Tighter (3 deg) triples the rejected steps and
             // changes blow-by by 0.1 %; looser (0.03 deg) lets it drift by 20 %.
             core_scale[RING_LIFT_RATE[i]] = parameters.rings[i].groove_clearance * nominal_speed / 0.3f64.to_radians();
-            core_scale[FILM_GAP[i]] = 10.0 * contact.roughness;
+            // Film error tolerance 1e-4 x 15 um = 1.5 nm: loads and friction hardly depend
+            // on the film to that precision. 0.5 um (1e-4 sigma) took 40 % more steps.
+            core_scale[FILM_GAP[i]] = 30.0 * contact.roughness;
         }
         let land_mass = reference_pressure * engine.land2_volume / rt;
         Self {

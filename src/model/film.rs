@@ -243,6 +243,11 @@ impl FaceTable {
         let value = |table: &[f64], index: usize, weight: f64| Self::lerp(table, index, weight).exp() - LOG_FLOOR;
         let smallest = self.gaps[0];
         if gap >= smallest {
+            // Out of contact both knots hold the floor: skip the exponentials.
+            let floor = LOG_FLOOR.ln();
+            if self.log_contact[index] <= floor && self.log_contact[index + 1] <= floor {
+                return (0.0, 0.0);
+            }
             return (value(&self.log_asperity, index, weight), value(&self.log_contact, index, weight));
         }
         let depth = smallest.ln() - gap.max(1e-300).ln();

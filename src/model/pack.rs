@@ -268,7 +268,8 @@ impl PackConstants {
         });
         let boundary =
             ring.boundary_shear * response.contact_area + self.asperity_friction_coefficient * response.asperity_load;
-        let direction = piston_velocity / piston_velocity.hypot(FRICTION_SMOOTHING_SPEED);
+        let direction = piston_velocity
+            / (piston_velocity * piston_velocity + FRICTION_SMOOTHING_SPEED * FRICTION_SMOOTHING_SPEED).sqrt();
         let axial = -self.circumference * (response.viscous_friction + boundary * direction);
         (response, axial)
     }

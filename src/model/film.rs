@@ -42,6 +42,7 @@
 use std::sync::{Mutex, OnceLock};
 
 use super::contact::{f_two, AsperityContact};
+use super::dual::{Dual, Scalar};
 use super::lubrication::{asperity_load, solve_film, FaceProfile, FilmConditions};
 
 /// Nodes of the Reynolds solves the tables are built from. 81 rather than the 41 a solve
@@ -107,6 +108,19 @@ pub struct FaceInputs {
     pub pressure_lower: f64,
     /// Elastic plus back-pressure load pressing the ring on the liner (N/m).
     pub applied_load: f64,
+}
+
+/// The film's response with values of type `S` where derivatives may be wanted.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FilmValues<S> {
+    pub gap_rate: S,
+    pub gas_load: f64,
+    pub hydrodynamic_load: f64,
+    pub asperity_load: S,
+    pub viscous_friction: S,
+    pub contact_area: S,
+    pub gas_weight: f64,
+    pub gas_shear_coefficient: f64,
 }
 
 /// The film's response: its rate and what it carries (per unit circumference).
@@ -221,67 +235,114 @@ impl FaceTable {
         }
     }
 
-    /// Knot index and weight of gap `h` (clamped to the table).
-    fn locate(&self, gap: f64) -> (usize, f64) {
-        let position = (gap.max(1e-300).ln() - self.log_smallest) / self.log_spacing;
-        if position <= 0.0 {
-            return (0, 0.0);
+    /// Knot index and weight of gap `h` (clamped to the table), and whether `h` lies
+    /// inside it.
+    fn locate<S: Scalar>(&self, gap: S) -> (usize, S, bool) {
+        let position = (gap.ln() - self.log_smallest) / self.log_spacing;
+        if position.value() <= 0.0 {
+            return (0, S::constant(0.0), false);
         }
-        let index = (position as usize).min(GAP_KNOTS - 2);
-        (index, (position - index as f64).min(1.0))
+        let index = (position.value() as usize).min(GAP_KNOTS - 2);
+        let weight = position - index as f64;
+        if weight.value() >= 1.0 {
+            return (index, S::constant(1.0), true);
+        }
+        (index, weight, true)
     }
 
-    fn lerp(values: &[f64], index: usize, weight: f64) -> f64 {
-        values[index] + weight * (values[index + 1] - values[index])
+    fn lerp<S: Scalar>(values: &[f64], index: usize, weight: S) -> S {
+        weight * (values[index + 1] - values[index]) + values[index]
     }
 
     /// Asperity load (N/m) and contact integral at gap `h`. Below the table both continue
     /// as the power law of the first cell, the load at least as `1/h`: a barrier, so that
     /// no load pushes the film to zero (a taper's edge saturates Greenwood-Tripp before it
     /// carries its ring: in the ring the hard stop would take over).
-    fn contact_terms(&self, gap: f64, index: usize, weight: f64) -> (f64, f64) {
-        let value = |table: &[f64], index: usize, weight: f64| Self::lerp(table, index, weight).exp() - LOG_FLOOR;
-        let smallest = self.gaps[0];
-        if gap >= smallest {
+    fn contact_terms<S: Scalar>(&self, gap: S, index: usize, weight: S, in_table: bool) -> (S, S) {
+        if in_table {
             // Out of contact both knots hold the floor: skip the exponentials.
             let floor = LOG_FLOOR.ln();
             if self.log_contact[index] <= floor && self.log_contact[index + 1] <= floor {
-                return (0.0, 0.0);
+                return (S::constant(0.0), S::constant(0.0));
             }
-            return (value(&self.log_asperity, index, weight), value(&self.log_contact, index, weight));
+            let value = |table: &[f64]| Self::lerp(table, index, weight).exp() - LOG_FLOOR;
+            return (value(&self.log_asperity), value(&self.log_contact));
         }
-        let depth = smallest.ln() - gap.max(1e-300).ln();
+        let depth = -(gap.ln() - self.gaps[0].ln());
         let extend = |table: &[f64], least_exponent: f64| {
             let exponent = ((table[0] - table[1]) / self.log_spacing).max(least_exponent);
-            (table[0] + exponent * depth).exp() - LOG_FLOOR
+            (depth * exponent + table[0]).exp() - LOG_FLOOR
         };
         (extend(&self.log_asperity, 1.0), extend(&self.log_contact, 0.0))
     }
 
     /// The film's rate and loads for `inputs`: the radial balance solved for `dh/dt`.
     pub fn respond(&self, inputs: &FaceInputs) -> FaceResponse {
-        let gap = inputs.gap;
+        let values = self.evaluate(
+            inputs.gap,
+            inputs.sliding_velocity,
+            inputs.applied_load,
+            inputs.viscosity,
+            inputs.pressure_upper,
+            inputs.pressure_lower,
+        );
+        FaceResponse {
+            gap_rate: values.gap_rate,
+            gas_load: values.gas_load,
+            hydrodynamic_load: values.hydrodynamic_load,
+            asperity_load: values.asperity_load,
+            viscous_friction: values.viscous_friction,
+            contact_area: values.contact_area,
+            gas_weight: values.gas_weight,
+            gas_shear_coefficient: values.gas_shear_coefficient,
+        }
+    }
+
+    /// [`Self::respond`] with the partial derivatives of every value with respect to
+    /// `(gap, sliding velocity, applied load, viscosity)` (exact for the interpolated
+    /// tables, away from their knots).
+    pub fn respond_with_derivatives(&self, inputs: &FaceInputs) -> FilmValues<Dual> {
+        self.evaluate(
+            Dual::variable(inputs.gap, 0),
+            Dual::variable(inputs.sliding_velocity, 1),
+            Dual::variable(inputs.applied_load, 2),
+            Dual::variable(inputs.viscosity, 3),
+            inputs.pressure_upper,
+            inputs.pressure_lower,
+        )
+    }
+
+    fn evaluate<S: Scalar>(
+        &self,
+        gap: S,
+        sliding_velocity: S,
+        applied_load: S,
+        eta: S,
+        pressure_upper: f64,
+        pressure_lower: f64,
+    ) -> FilmValues<S> {
         let width = self.key.width;
-        let (index, weight) = self.locate(gap);
+        let (index, weight, in_table) = self.locate(gap);
         let share = Self::lerp(&self.gas_weight, index, weight);
-        let gas_load = width * (share * inputs.pressure_upper + (1.0 - share) * inputs.pressure_lower);
+        let gas_load = (share * (pressure_upper - pressure_lower) + pressure_lower) * width;
         let gas_shear_coefficient = Self::lerp(&self.gas_shear, index, weight);
-        let gas_friction = gas_shear_coefficient * (inputs.pressure_upper - inputs.pressure_lower);
-        let (asperity, contact_area) = self.contact_terms(gap, index, weight);
-        let stop = if gap > FILM_STOP { STOP_STIFFNESS * (gap - FILM_STOP).powi(2) } else { 0.0 };
-        let required = inputs.applied_load + stop - gas_load - asperity;
+        let gas_friction = gas_shear_coefficient * (pressure_upper - pressure_lower);
+        let (asperity, contact_area) = self.contact_terms(gap, index, weight, in_table);
+        let excess = gap - FILM_STOP;
+        let stop = if excess.value() > 0.0 { excess * excess * STOP_STIFFNESS } else { S::constant(0.0) };
+        let required = applied_load + stop - gas_load - asperity;
         // Hydrodynamic part at the (clamped) tabulated gap.
-        let table_gap = gap.max(self.gaps[0]);
-        let scale = width / table_gap;
-        let eta = inputs.viscosity;
-        let target = required / (eta * scale * scale);
-        let speed = inputs.sliding_velocity.abs();
-        let side = usize::from(inputs.sliding_velocity < 0.0);
+        let inverse_scale = if in_table { gap / width } else { S::constant(self.gaps[0] / width) };
+        let target = required * inverse_scale * inverse_scale / eta;
+        let speed = if sliding_velocity.value() < 0.0 { -sliding_velocity } else { sliding_velocity };
+        let side = usize::from(sliding_velocity.value() < 0.0);
         let row0 = (side * GAP_KNOTS + index) * ANGLE_KNOTS;
         let row1 = row0 + ANGLE_KNOTS;
-        let g = |j: usize| self.load[row0 + j] + weight * (self.load[row1 + j] - self.load[row0 + j]);
+        let weight_value = weight.value();
+        let g = |j: usize| self.load[row0 + j] + weight_value * (self.load[row1 + j] - self.load[row0 + j]);
         // F(j) = target cos - speed G rises with the angle: find its sign change.
-        let residual = |j: usize| target * self.angle_cos[j] - speed * g(j);
+        let (target_value, speed_value) = (target.value(), speed.value());
+        let residual = |j: usize| target_value * self.angle_cos[j] - speed_value * g(j);
         let (mut low, mut high) = (0, ANGLE_KNOTS - 1);
         while high - low > 1 {
             let middle = (low + high) / 2;
@@ -291,25 +352,39 @@ impl FaceTable {
                 high = middle;
             }
         }
-        let (r0, r1) = (residual(low), residual(high));
-        let t = if r1 > r0 { (-r0 / (r1 - r0)).clamp(0.0, 1.0) } else { 0.0 };
-        let mix = |a: f64, b: f64| a + t * (b - a);
-        let load_factor = mix(g(low), g(high));
-        let f = |j: usize| self.friction[row0 + j] + weight * (self.friction[row1 + j] - self.friction[row0 + j]);
-        let friction_factor = mix(f(low), f(high));
-        let cos = mix(self.angle_cos[low], self.angle_cos[high]);
-        let sin = mix(self.angle_sin[low], self.angle_sin[high]);
+        let at = |table: &[f64], j: usize| weight * (table[row1 + j] - table[row0 + j]) + table[row0 + j];
+        let (load_low, load_high) = (at(&self.load, low), at(&self.load, high));
+        let r0 = target * self.angle_cos[low] - speed * load_low;
+        let r1 = target * self.angle_cos[high] - speed * load_high;
+        let t = if r1.value() > r0.value() {
+            let t = -r0 / (r1 - r0);
+            if t.value() < 0.0 {
+                S::constant(0.0)
+            } else if t.value() > 1.0 {
+                S::constant(1.0)
+            } else {
+                t
+            }
+        } else {
+            S::constant(0.0)
+        };
+        let mix = |a: S, b: S| t * (b - a) + a;
+        let mix_constant = |a: f64, b: f64| t * (b - a) + a;
+        let load_factor = mix(load_low, load_high);
+        let friction_factor = mix(at(&self.friction, low), at(&self.friction, high));
+        let cos = mix_constant(self.angle_cos[low], self.angle_cos[high]);
+        let sin = mix_constant(self.angle_sin[low], self.angle_sin[high]);
         // Least squares of rho cos = |U| and rho G = target: exact at the ends of the table.
         let rho = (speed * cos + target * load_factor) / (cos * cos + load_factor * load_factor);
-        FaceResponse {
-            gap_rate: rho * sin / scale,
-            gas_load,
-            hydrodynamic_load: eta * rho * scale * scale * load_factor,
+        FilmValues {
+            gap_rate: rho * sin * inverse_scale,
+            gas_load: gas_load.value(),
+            hydrodynamic_load: (eta * rho * load_factor / (inverse_scale * inverse_scale)).value(),
             asperity_load: asperity,
-            viscous_friction: eta * rho * scale * friction_factor + gas_friction,
+            viscous_friction: eta * rho * friction_factor / inverse_scale + gas_friction,
             contact_area,
-            gas_weight: share,
-            gas_shear_coefficient,
+            gas_weight: share.value(),
+            gas_shear_coefficient: gas_shear_coefficient.value(),
         }
     }
 
@@ -439,6 +514,52 @@ mod tests {
                     response.gap_rate,
                     inputs.applied_load
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn derivatives_agree_with_differences_of_the_response() {
+        for table in [barrel(), taper(), rails()] {
+            for &(gap, velocity, load) in
+                &[(1.3e-6, 8.0, 9000.0), (2.7e-6, -12.0, 3000.0), (0.4e-6, 0.5, 20000.0), (0.005e-6, -3.0, 5000.0)]
+            {
+                let inputs = FaceInputs {
+                    gap,
+                    sliding_velocity: velocity,
+                    viscosity: 0.008,
+                    pressure_upper: 30e5,
+                    pressure_lower: 4e5,
+                    applied_load: load,
+                };
+                let dual = table.respond_with_derivatives(&inputs);
+                let base = table.respond(&inputs);
+                assert_eq!(dual.gap_rate.value, base.gap_rate, "the value path and the dual path agree");
+                let steps = [1e-7 * gap, 1e-7 * velocity.abs(), 1e-7 * load, 1e-7 * 0.008];
+                for (k, &step) in steps.iter().enumerate() {
+                    let mut moved = inputs;
+                    match k {
+                        0 => moved.gap += step,
+                        1 => moved.sliding_velocity += step,
+                        2 => moved.applied_load += step,
+                        _ => moved.viscosity += step,
+                    }
+                    let ahead = table.respond(&moved);
+                    for (name, exact, value, moved_value) in [
+                        ("rate", dual.gap_rate.gradient[k], base.gap_rate, ahead.gap_rate),
+                        ("friction", dual.viscous_friction.gradient[k], base.viscous_friction, ahead.viscous_friction),
+                        ("asperity", dual.asperity_load.gradient[k], base.asperity_load, ahead.asperity_load),
+                    ] {
+                        let numeric = (moved_value - value) / step;
+                        // Round-off of the difference: about 1e-16 |value| / step.
+                        let noise = 1e-9 * value.abs() / step;
+                        assert!(
+                            (exact - numeric).abs() <= 1e-4 * exact.abs().max(numeric.abs()) + noise,
+                            "{:?} h {gap} U {velocity}: d {name} / d input {k}: {exact:e} vs {numeric:e}",
+                            table.key.profile
+                        );
+                    }
+                }
             }
         }
     }

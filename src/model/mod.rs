@@ -2,6 +2,7 @@
 //! One file per sub-model, each with its equations, units and hand-calculation tests.
 
 pub mod contact;
+pub mod dual;
 pub mod film;
 pub mod gas;
 pub mod kinematics;

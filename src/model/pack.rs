@@ -24,6 +24,7 @@
 use nalgebra::{SMatrix, SVector};
 
 use super::contact::{equivalent_modulus, squeeze_force, squeeze_force_derivatives, AsperityContact};
+use super::dual::Dual;
 use super::film::{FaceInputs, FaceKey, FaceResponse, FaceTable};
 use super::gas::{flank_flow, flank_flow_with_derivatives, sutherland_viscosity, OrificeLaw};
 use super::kinematics::CrankGeometry;
@@ -98,6 +99,16 @@ pub struct RingConstants {
     pub back_area: f64,
     /// `tau0 pi^2 (sigma beta xi)^2` (Pa): boundary shear per unit contact integral.
     pub boundary_shear: f64,
+}
+
+/// A ring's film rate (m/s) and axial friction (N) with their partial derivatives by
+/// `(gap, piston velocity, p_above, p_groove, p_below)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FilmPartials {
+    pub rate: f64,
+    pub friction: f64,
+    pub rate_by: [f64; 5],
+    pub friction_by: [f64; 5],
 }
 
 /// Everything the right-hand side needs that does not change during a step.
@@ -272,6 +283,70 @@ impl PackConstants {
             / (piston_velocity * piston_velocity + FRICTION_SMOOTHING_SPEED * FRICTION_SMOOTHING_SPEED).sqrt();
         let axial = -self.circumference * (response.viscous_friction + boundary * direction);
         (response, axial)
+    }
+
+    /// [`Self::ring_film`]'s rate and axial friction with their partial derivatives by
+    /// `(gap, piston velocity, p_above, p_groove, p_below)`, from the film's dual numbers.
+    pub fn ring_film_partials(
+        &self,
+        i: usize,
+        gap: f64,
+        piston_velocity: f64,
+        pressures: (f64, f64, f64),
+        (viscosity_at_zero_pressure, pressure_coefficient): (f64, f64),
+    ) -> FilmPartials {
+        let ring = &self.rings[i];
+        let (above, groove, below) = pressures;
+        let height = ring.axial_height;
+        let applied_load = ring.elastic_load + height * groove;
+        let mean_gauge = applied_load / height - AMBIENT_PRESSURE;
+        let viscosity = viscosity_at_zero_pressure * (pressure_coefficient * mean_gauge.max(0.0)).exp();
+        let viscosity_by_groove = if mean_gauge > 0.0 { viscosity * pressure_coefficient } else { 0.0 };
+        let values = ring.face.respond_with_derivatives(&FaceInputs {
+            gap,
+            sliding_velocity: piston_velocity,
+            viscosity,
+            pressure_upper: above,
+            pressure_lower: below,
+            applied_load,
+        });
+        // Each value's partials: gap, velocity, p_above, p_groove, p_below. The gas load
+        // b (w p_U + (1 - w) p_B) enters the balance as a negative applied load.
+        let by = |dual: Dual, shear: f64| {
+            let [gap, velocity, load, eta] = dual.gradient;
+            let width = height;
+            [
+                gap,
+                velocity,
+                -load * width * values.gas_weight + shear,
+                load * height + eta * viscosity_by_groove,
+                -load * width * (1.0 - values.gas_weight) - shear,
+            ]
+        };
+        let viscous = by(values.viscous_friction, values.gas_shear_coefficient);
+        let rate_by = by(values.gap_rate, 0.0);
+        let smoothing = FRICTION_SMOOTHING_SPEED * FRICTION_SMOOTHING_SPEED;
+        let speed_squared = piston_velocity * piston_velocity + smoothing;
+        let direction = piston_velocity / speed_squared.sqrt();
+        let direction_by_velocity = smoothing / (speed_squared * speed_squared.sqrt());
+        let boundary_shear = ring.boundary_shear;
+        let zeta = self.asperity_friction_coefficient;
+        let boundary = boundary_shear * values.contact_area.value + zeta * values.asperity_load.value;
+        let boundary_by_gap =
+            boundary_shear * values.contact_area.gradient[0] + zeta * values.asperity_load.gradient[0];
+        let c = -self.circumference;
+        FilmPartials {
+            rate: values.gap_rate.value,
+            friction: c * (values.viscous_friction.value + boundary * direction),
+            rate_by,
+            friction_by: [
+                c * (viscous[0] + boundary_by_gap * direction),
+                c * (viscous[1] + boundary * direction_by_velocity),
+                c * viscous[2],
+                c * viscous[3],
+                c * viscous[4],
+            ],
+        }
     }
 
     /// Initial core state: every volume at crankcase pressure, each ring at rest on its
@@ -604,43 +679,19 @@ impl PackSystem<'_> {
             // pressure (which sets the applied load); the edge pressures enter the balance
             // through the gas load's weights.
             let film_gap = core[FILM_GAP[i]];
-            let coefficient = inputs.oil_pressure_coefficient;
-            let film = |gap: f64, speed: f64, groove: f64, extra: f64| {
-                constants.ring_film(i, gap, speed, (above, groove, below), (viscosity, coefficient), extra)
-            };
-            let (base, friction) = film(film_gap, velocity, groove, 0.0);
-            total_friction += friction;
-            let gap_step = 1e-6 * film_gap;
-            let speed_step = 1e-6 * velocity.abs().max(1.0);
-            let pressure_step = 1e-6 * groove.max(1e3);
-            let load_step = pressure_step * ring.axial_height;
-            let (by_gap, friction_by_gap) = film(film_gap + gap_step, velocity, groove, 0.0);
-            let (by_speed, friction_by_speed) = film(film_gap, velocity + speed_step, groove, 0.0);
-            let (by_groove, friction_by_groove) = film(film_gap, velocity, groove + pressure_step, 0.0);
-            let (by_load, friction_by_load) = film(film_gap, velocity, groove, load_step);
-            let rate_by_gap = (by_gap.gap_rate - base.gap_rate) / gap_step;
-            let rate_by_speed = (by_speed.gap_rate - base.gap_rate) / speed_step;
-            let rate_by_groove = (by_groove.gap_rate - base.gap_rate) / pressure_step;
-            let friction_by_gap = (friction_by_gap - friction) / gap_step;
-            let friction_by_speed = (friction_by_speed - friction) / speed_step;
-            let friction_by_groove = (friction_by_groove - friction) / pressure_step;
-            // Per Pa of edge pressure acting like groove pressure, without the viscosity's
-            // dependence on the groove pressure.
-            let rate_by_edge = (by_load.gap_rate - base.gap_rate) / pressure_step;
-            let friction_by_edge = (friction_by_load - friction) / pressure_step;
-            // d W_gas / d p_U = b w acts like -b w / h_ax of groove pressure on the balance.
-            let upper_share = -base.gas_weight;
-            let lower_share = -(1.0 - base.gas_weight);
-            let shear = -circumference * base.gas_shear_coefficient;
-            let film_partials =
-                [upper_share * rate_by_edge, rate_by_groove, lower_share * rate_by_edge, 0.0, rate_by_gap];
-            let friction_partials = [
-                upper_share * friction_by_edge + shear,
-                friction_by_groove,
-                lower_share * friction_by_edge - shear,
-                0.0,
-                friction_by_gap,
-            ];
+            let film = constants.ring_film_partials(
+                i,
+                film_gap,
+                velocity,
+                (above, groove, below),
+                (viscosity, inputs.oil_pressure_coefficient),
+            );
+            total_friction += film.friction;
+            let [rate_by_gap, rate_by_speed, rate_by_above, rate_by_groove, rate_by_below] = film.rate_by;
+            let [friction_by_gap, friction_by_speed, friction_by_above, friction_by_groove, friction_by_below] =
+                film.friction_by;
+            let film_partials = [rate_by_above, rate_by_groove, rate_by_below, 0.0, rate_by_gap];
+            let friction_partials = [friction_by_above, friction_by_groove, friction_by_below, 0.0, friction_by_gap];
             // Partials with respect to (p_above, p_groove, p_below, lift, film); the upper
             // gap closes as the lift grows.
             let upper_partials = [upper[1], upper[2], 0.0, -upper[3], 0.0];

@@ -1,0 +1,72 @@
+//! Cost of one right-hand side, one linearisation and one film look-up at a mid-stroke
+//! state of the reference case (medians of 7 batches). A benchmark, not a test.
+//! Run: `cargo run --release --example rhs_cost`.
+
+use ringpack::model::pack::{InputRamp, PackSystem, FILM_GAP};
+use ringpack::model::{Input, Inputs, Parameters, Simulation};
+use ringpack::reference::PressureTrace;
+use ringpack::solver::OdeSystem;
+use std::hint::black_box;
+use std::time::Instant;
+
+fn median_ns(mut batch: impl FnMut() -> f64, repeats: usize) -> f64 {
+    let mut samples: Vec<f64> = (0..7)
+        .map(|_| {
+            let start = Instant::now();
+            let mut sink = 0.0;
+            for _ in 0..repeats {
+                sink += batch();
+            }
+            black_box(sink);
+            start.elapsed().as_secs_f64() * 1e9 / repeats as f64
+        })
+        .collect();
+    samples.sort_by(f64::total_cmp);
+    samples[3]
+}
+
+fn main() {
+    let trace = PressureTrace::reference().expect("reference trace");
+    let omega = 3600.0 * std::f64::consts::PI / 30.0;
+    let step = 1f64.to_radians() / omega;
+    let mut simulation =
+        Simulation::new(Parameters::default(), Inputs { crank_speed: omega, ..Inputs::default() }, 0.0).unwrap();
+    for degree in [30usize, 90, 370, 450] {
+        while simulation.state.theta < (720.0 * 2.0 + degree as f64).to_radians() {
+            let theta = simulation.state.theta;
+            simulation.set_input(Input::CylinderPressure, trace.pressure(theta)).unwrap();
+            simulation.do_step(simulation.time(), step).unwrap();
+        }
+        let core = simulation.state.integrator.core;
+        let theta = simulation.state.theta;
+        let ramp = InputRamp {
+            start_time: simulation.time(),
+            cylinder_pressure: trace.pressure(theta),
+            cylinder_pressure_rate: 0.0,
+            crankcase_pressure: 1.013e5,
+            crankcase_pressure_rate: 0.0,
+            theta,
+            omega,
+            omega_rate: 0.0,
+            kinematic_omega_rate: 0.0,
+            start_sin_cos: theta.sin_cos(),
+            oil_viscosity: 0.0045,
+            oil_pressure_coefficient: 1e-8,
+        };
+        let system = PackSystem { constants: &simulation.constants, inputs: ramp };
+        let time = simulation.time();
+        let rhs = median_ns(|| system.rhs(black_box(time), black_box(&core)).0[0], 20_000);
+        let linearisation =
+            median_ns(|| system.linearisation(black_box(time), black_box(&core)).core_by_core[(0, 0)], 5_000);
+        let film = median_ns(
+            || {
+                simulation
+                    .constants
+                    .ring_film(0, black_box(core[FILM_GAP[0]]), -10.0, (3e5, 3e5, 2e5), (0.0045, 1e-8), 0.0)
+                    .1
+            },
+            50_000,
+        );
+        println!("{degree:4} deg: rhs {rhs:6.0} ns, linearisation {linearisation:6.0} ns, one ring film {film:5.0} ns");
+    }
+}

@@ -3,6 +3,9 @@
 //! plain `f64` (the right-hand side) or on [`Dual`] (its partial derivatives, exact for
 //! the interpolated tables, without the five extra evaluations of one-sided differences).
 
+// The product and quotient rules look like the wrong operator to clippy.
+#![allow(clippy::suspicious_arithmetic_impl)]
+
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
 /// Arithmetic the film evaluation needs.

@@ -5,12 +5,14 @@ It drives target/fmu/RingPack.fmu with fmpy for a number of 720-degree cycles,
 with the cylinder pressure of examples/reference_engine.py as input, then
 
 * prints a per-cycle summary (peak second- and third-land pressures, blow-by in
-  g, mg, L/min and % of the trapped charge, blow-back and crevice return), the
-  mean over the periodic cycles 4..N, and the values of Hernandez-Comas et al.,
-  Lubricants 2021, 9, 25, for comparison;
+  g, mg, L/min and % of the trapped charge, blow-back and crevice return,
+  ring-pack friction mean effective pressure and peak top-ring friction force),
+  the mean over the periodic cycles 4..N, and the values of Hernandez-Comas et
+  al., Lubricants 2021, 9, 25, for comparison;
 * writes, over the last simulated cycle, the counterparts of the paper's
   Fig. 10 (pressures.png), Fig. 11 (ring_lifts.png) and Fig. 12 (flows.png),
-  plus the blow-by of every cycle (blowby_per_cycle.png).
+  plus the blow-by of every cycle (blowby_per_cycle.png) and the ring-liner
+  oil films, friction forces and ring edge lifts (film_friction.png).
 
 Conventions: crank angle 0 = firing TDC, one cycle is 0..720 deg (expansion,
 exhaust, intake, compression). Time and crank angle agree because the crank
@@ -71,16 +73,19 @@ PAPER = {
 RINGS = (1, 2, 3)
 OUTPUTS = (
     ["theta", "p_cyl", "p_crankcase", "land2.p", "land3.p",
-     "groove1.p", "groove2.p", "groove3.p"]
-    + [f"ring{ring}.lift" for ring in RINGS]
+     "groove1.p", "groove2.p", "groove3.p", "piston.v"]
+    + [f"ring{ring}.{name}" for ring in RINGS for name in ("lift", "lift_ID", "lift_OD", "twist")]
     + [f"ring{ring}.{flow}" for ring in RINGS for flow in ("mdot_gap", "mdot_flank", "mdot_upper_flank")]
+    + [f"ring{ring}.{name}" for ring in RINGS for name in ("h_film", "F_friction", "W_asperity")]
     + ["blowby.mdot", "blowby.mass", "blowby.per_cycle", "blowby.Vdot", "blowby.fraction",
        "blowback.mdot", "blowback.per_cycle", "crevice.mdot_return", "crevice.per_cycle",
-       "engine.trapped_mass"]
+       "engine.trapped_mass", "friction.F", "friction.power", "friction.fmep", "oil.eta"]
 )
 
 STROKES = ("expansion", "exhaust", "intake", "compression")
-PLOT_NAMES = ("pressures.png", "ring_lifts.png", "flows.png", "blowby_per_cycle.png")
+PLOT_NAMES = ("pressures.png", "ring_lifts.png", "flows.png", "blowby_per_cycle.png",
+              "film_friction.png")
+MICROMETRE = 1.0e-6    # m
 
 
 class ReferenceRunError(Exception):
@@ -101,6 +106,8 @@ class CycleSummary:
     trapped_mass: float                # engine.trapped_mass
     blowback_mass: float
     crevice_return_mass: float
+    friction_fmep: float               # friction.fmep (Pa), ring-pack friction over the cycle
+    peak_top_ring_friction: float      # max |ring1.F_friction| over the cycle (N)
     readout_sample: int                # sample index the per-cycle outputs were read at
 
 
@@ -275,6 +282,8 @@ def summarise_cycles(result, per_cycle):
             trapped_mass=float(row["engine.trapped_mass"]),
             blowback_mass=float(row["blowback.per_cycle"]),
             crevice_return_mass=float(row["crevice.per_cycle"]),
+            friction_fmep=float(row["friction.fmep"]),
+            peak_top_ring_friction=float(np.abs(window["ring1.F_friction"]).max()),
             readout_sample=readout,
         ))
     return summary
@@ -287,32 +296,38 @@ def matches(value, reference, relative=1e-9):
 def print_summary(run):
     summary = run.summary
     header = (f"{'cycle':>5} {'land2 max':>9} {'land3 max':>9} {'blow-by':>9} {'blow-by':>8} "
-              f"{'blow-by':>8} {'blow-by':>9} {'blow-back':>9} {'crevice':>9}")
+              f"{'blow-by':>8} {'blow-by':>9} {'blow-back':>9} {'crevice':>9} {'FMEP':>7} "
+              f"{'F1 max':>7}")
     units = (f"{'':>5} {'[bar]':>9} {'[bar]':>9} {'[g/cyc]':>9} {'[mg/cyc]':>8} "
-             f"{'[L/min]':>8} {'[% trap]':>9} {'[mg/cyc]':>9} {'[mg/cyc]':>9}")
+             f"{'[L/min]':>8} {'[% trap]':>9} {'[mg/cyc]':>9} {'[mg/cyc]':>9} {'[bar]':>7} "
+             f"{'[N]':>7}")
 
-    def line(label, land2, land3, blowby, volume_flow, fraction, blowback, crevice):
+    def line(label, land2, land3, blowby, volume_flow, fraction, blowback, crevice, fmep,
+             friction):
         return (f"{label:>5} {land2 / BAR:9.3f} {land3 / BAR:9.3f} {blowby / GRAM:9.6f} "
                 f"{blowby / MILLIGRAM:8.4f} {volume_flow / LITRE_PER_MINUTE:8.3f} "
-                f"{fraction * 100.0:9.3f} {blowback / MILLIGRAM:9.4f} {crevice / MILLIGRAM:9.4f}")
+                f"{fraction * 100.0:9.3f} {blowback / MILLIGRAM:9.4f} {crevice / MILLIGRAM:9.4f} "
+                f"{fmep / BAR:7.4f} {friction:7.2f}")
 
     print(f"RingPack reference run: SK-MDF300, {ENGINE_SPEED_RPM:.0f} rpm, full load, "
           f"{len(summary)} cycles, step {run.step_degrees:g} deg")
     print("(per-cycle outputs read at the end of each cycle; blow-by [mg] = blowby.per_cycle, "
-          "crevice = return to the cylinder over ring 1's upper flank)")
+          "crevice = return to the cylinder over ring 1's upper flank, FMEP = friction.fmep of "
+          "the ring pack, F1 max = peak |ring1.F_friction|)")
     print(header)
     print(units)
     for row in summary:
         print(line(row.cycle, row.peak_land2_pressure, row.peak_land3_pressure, row.blowby_mass,
                    row.blowby_volume_flow, row.blowby_fraction, row.blowback_mass,
-                   row.crevice_return_mass))
+                   row.crevice_return_mass, row.friction_fmep, row.peak_top_ring_friction))
     periodic = periodic_cycles(summary)
     label = f"{periodic[0].cycle}..{periodic[-1].cycle}"
     mean = run.mean
     print("-" * len(header))
     print(line("mean", mean("peak_land2_pressure"), mean("peak_land3_pressure"), mean("blowby_mass"),
                mean("blowby_volume_flow"), mean("blowby_fraction"), mean("blowback_mass"),
-               mean("crevice_return_mass")) + f"   (cycles {label})")
+               mean("crevice_return_mass"), mean("friction_fmep"), mean("peak_top_ring_friction"))
+          + f"   (cycles {label})")
     blowby = np.array([row.blowby_mass for row in periodic])
     print(f"cycle-to-cycle blow-by over cycles {label}: {blowby.min() / MILLIGRAM:.4f} .. "
           f"{blowby.max() / MILLIGRAM:.4f} mg, standard deviation "
@@ -322,6 +337,12 @@ def print_summary(run):
           f"{mean('peak_land2_pressure') / peak_cylinder:.4f}, peak land 3 / peak p_cyl = "
           f"{mean('peak_land3_pressure') / peak_cylinder:.4f}; trapped mass "
           f"{mean('trapped_mass') / GRAM:.4f} g")
+    last = summary[-1]
+    period = CYCLE_DEGREES / np.degrees(CRANK_SPEED)
+    print(f"ring-pack friction, cycle {last.cycle}: FMEP {last.friction_fmep / BAR:.4f} bar "
+          f"(mean power {last.friction_fmep * reference_engine.DISPLACED_VOLUME / period:.0f} W), peak top-ring "
+          f"friction {last.peak_top_ring_friction:.1f} N; oil viscosity at the liner "
+          f"({LINER_TEMPERATURE:.0f} K) {run.result['oil.eta'][-1] * 1e3:.2f} mPa s")
     deviation = max(abs(row.blowby_mass - row.blowby_mass_cumulative)
                     / max(abs(row.blowby_mass_cumulative), 1e-30) for row in summary)
     late = [row.cycle for row in summary if row.readout_sample != run.boundary_index(row.cycle)]
@@ -498,6 +519,77 @@ def plot_blowby_per_cycle(run, path, pyplot):
     pyplot.close(figure)
 
 
+def plot_film_friction(run, path, pyplot):
+    angle, rows = last_cycle(run)
+    figure, axes = pyplot.subplots(4, 1, figsize=(10, 10.5), sharex=True, layout="constrained",
+                                   gridspec_kw={"height_ratios": [3.0, 3.0, 2.2, 1.1]})
+    names = {1: "ring 1 (top, barrel face)", 2: "ring 2 (second, taper face)",
+             3: "ring 3 (oil control ring)"}
+    colors = {1: "tab:red", 2: "tab:blue", 3: "tab:purple"}
+    film_axis, friction_axis, lift_axis, twist_axis = axes
+    for ring in RINGS:
+        film_axis.plot(angle, rows[f"ring{ring}.h_film"] / MICROMETRE, color=colors[ring],
+                       linewidth=1.5, label=names[ring])
+        friction_axis.plot(angle, rows[f"ring{ring}.F_friction"], color=colors[ring],
+                           linewidth=1.3, label=names[ring])
+        lift_axis.plot(angle, rows[f"ring{ring}.lift_ID"], color=colors[ring], linewidth=1.5,
+                       label=f"ring {ring} inner edge (ID)")
+        lift_axis.plot(angle, rows[f"ring{ring}.lift_OD"], color=colors[ring], linewidth=1.0,
+                       linestyle="--", label=f"ring {ring} outer edge (OD)")
+        twist_axis.plot(angle, np.degrees(rows[f"ring{ring}.twist"]), color=colors[ring],
+                        linewidth=1.4, label=f"ring {ring}")
+    film_axis.set_yscale("log")
+    film_axis.set_ylabel("minimum film [um]")
+    film_axis.legend(loc="lower right", fontsize=8, framealpha=0.9)
+    film_axis.set_title("ring-liner oil film thickness (ring{i}.h_film)", fontsize=10, loc="left",
+                        pad=14)
+    friction_axis.plot(angle, rows["friction.F"], color="black", linewidth=1.6,
+                       label="ring pack (friction.F)")
+    friction_axis.axhline(0.0, color="0.3", linewidth=0.7)
+    friction_axis.set_ylabel("friction force [N]")
+    velocity_axis = friction_axis.twinx()
+    velocity_axis.plot(angle, rows["piston.v"], color="0.55", linestyle=":", linewidth=1.2,
+                       label="piston velocity (right axis)")
+    velocity_axis.set_ylabel("piston velocity [m/s]", color="0.4")
+    velocity_axis.tick_params(axis="y", colors="0.4")
+    # Both axes symmetric about zero, with headroom for the legend above the curves.
+    force_limit = 1.25 * np.abs(rows["friction.F"]).max()
+    friction_axis.set_ylim(-force_limit, force_limit)
+    velocity_limit = 1.8 * np.abs(rows["piston.v"]).max()
+    velocity_axis.set_ylim(-velocity_limit, velocity_limit)
+    # Keep the friction curves above the secondary axis' line.
+    friction_axis.set_zorder(velocity_axis.get_zorder() + 1)
+    friction_axis.patch.set_visible(False)
+    handles = friction_axis.get_legend_handles_labels()
+    extra = velocity_axis.get_legend_handles_labels()
+    friction_axis.legend(handles[0] + extra[0], handles[1] + extra[1], loc="upper right",
+                         fontsize=8, ncol=2, framealpha=0.9)
+    fmep = run.summary[-1].friction_fmep
+    friction_axis.set_title(f"friction force on the rings, up positive (ring{{i}}.F_friction); "
+                            f"ring-pack FMEP {fmep / BAR:.3f} bar", fontsize=10, loc="left")
+    lift_axis.set_ylim(-0.08, 1.5)    # headroom for the legend
+    lift_axis.set_yticks([0.0, 0.5, 1.0])
+    lift_axis.set_ylabel("edge lift z/c [-]")
+    lift_axis.legend(loc="upper right", fontsize=7.5, ncol=3, framealpha=0.9)
+    lift_axis.set_title("axial lift of the inner and outer ring edges in the groove "
+                        "(ring{i}.lift_ID, lift_OD)", fontsize=10, loc="left")
+    twist_axis.set_ylabel("twist [deg]")
+    twist_axis.legend(loc="upper right", fontsize=7.5, ncol=3, framealpha=0.9)
+    twist_axis.set_title("ring twist (ring{i}.twist; static twist, the twist model is to come)",
+                         fontsize=10, loc="left")
+    span = max(float(np.abs(np.degrees(rows[f"ring{ring}.twist"])).max()) for ring in RINGS)
+    if span == 0.0:
+        twist_axis.set_ylim(-0.5, 0.5)
+    for index, axis in enumerate(axes):
+        decorate_crank_axis(axis, stroke_labels=(index == 0))
+    crank_axis_label(axes[-1])
+    figure.suptitle(f"Ring-liner lubrication and friction, cycle {len(run.summary)} "
+                    f"(SK-MDF300, {ENGINE_SPEED_RPM:.0f} rpm, full load, liner "
+                    f"{LINER_TEMPERATURE:.0f} K)")
+    figure.savefig(path, dpi=130)
+    pyplot.close(figure)
+
+
 def write_plots(run, out_dir):
     import matplotlib
     matplotlib.use("Agg")
@@ -505,7 +597,8 @@ def write_plots(run, out_dir):
 
     out_dir = pathlib.Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    writers = (plot_pressures, plot_ring_lifts, plot_flows, plot_blowby_per_cycle)
+    writers = (plot_pressures, plot_ring_lifts, plot_flows, plot_blowby_per_cycle,
+               plot_film_friction)
     paths = []
     for name, writer in zip(PLOT_NAMES, writers):
         path = out_dir / name

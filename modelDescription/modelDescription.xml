@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{014e6a82-5bb7-92b6-0b20-bf6a08103617}" description="Piston ring pack of a diesel engine: axial dynamics of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{dc059c83-a9c1-9ba4-097b-6502ec29f6b3}" description="Piston ring pack of a diesel engine: axial dynamics of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RingPack" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -637,8 +637,8 @@
       <Real unit="s" start="0.001" min="1e-9" max="1.0"/>
     </ScalarVariable>
     <!-- index 137 -->
-    <ScalarVariable name="solver.jacobian_reuse_error" valueReference="136" description="Keep the Jacobian for the next step only while the error norm is below this" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="0.3" min="0.0" max="1000.0"/>
+    <ScalarVariable name="solver.jacobian_reuse_error" valueReference="136" description="Keep the Jacobian for the next step only while the error norm is below this (0 = a fresh one every step)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.0" min="0.0" max="1000.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -657,7 +657,7 @@
       <Unknown index="16" dependencies="" dependenciesKind=""/>
       <Unknown index="17" dependencies="" dependenciesKind=""/>
       <Unknown index="18" dependencies="" dependenciesKind=""/>
-      <Unknown index="19" dependencies="2" dependenciesKind="dependent"/>
+      <Unknown index="19" dependencies="1 2 4" dependenciesKind="dependent dependent dependent"/>
       <Unknown index="20" dependencies="" dependenciesKind=""/>
       <Unknown index="21" dependencies="" dependenciesKind=""/>
       <Unknown index="22" dependencies="1" dependenciesKind="dependent"/>
@@ -668,7 +668,7 @@
       <Unknown index="27" dependencies="" dependenciesKind=""/>
       <Unknown index="28" dependencies="" dependenciesKind=""/>
       <Unknown index="29" dependencies="" dependenciesKind=""/>
-      <Unknown index="30" dependencies="2" dependenciesKind="dependent"/>
+      <Unknown index="30" dependencies="2 4" dependenciesKind="dependent dependent"/>
       <Unknown index="31" dependencies="" dependenciesKind=""/>
       <Unknown index="32" dependencies="" dependenciesKind=""/>
       <Unknown index="33" dependencies="" dependenciesKind=""/>
@@ -679,7 +679,7 @@
       <Unknown index="38" dependencies="" dependenciesKind=""/>
       <Unknown index="39" dependencies="" dependenciesKind=""/>
       <Unknown index="40" dependencies="" dependenciesKind=""/>
-      <Unknown index="41" dependencies="2" dependenciesKind="dependent"/>
+      <Unknown index="41" dependencies="2 3 4" dependenciesKind="dependent dependent dependent"/>
       <Unknown index="42" dependencies="" dependenciesKind=""/>
       <Unknown index="43" dependencies="" dependenciesKind=""/>
       <Unknown index="44" dependencies="3" dependenciesKind="dependent"/>
@@ -697,8 +697,8 @@
       <Unknown index="56" dependencies="" dependenciesKind=""/>
       <Unknown index="57" dependencies="" dependenciesKind=""/>
       <Unknown index="58" dependencies="" dependenciesKind=""/>
-      <Unknown index="59" dependencies="2" dependenciesKind="dependent"/>
-      <Unknown index="60" dependencies="2" dependenciesKind="dependent"/>
+      <Unknown index="59" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="60" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="61" dependencies="" dependenciesKind=""/>
       <Unknown index="62" dependencies="4" dependenciesKind="dependent"/>
     </Outputs>

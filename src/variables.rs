@@ -400,7 +400,12 @@ fn build_table() -> Vec<Variable> {
             Newton,
             None,
             format!("Ring-liner friction force on ring {n}, up positive (against the piston's motion)"),
-            &[CrankSpeed],
+            // The piston speed, the oil viscosity and the gas pressures at the face's edges.
+            match i {
+                0 => &[CylinderPressure, CrankSpeed, LinerTemperature],
+                2 => &[CrankSpeed, CrankcasePressure, LinerTemperature],
+                _ => &[CrankSpeed, LinerTemperature],
+            },
             move |c| c.evaluation.rings[i].friction_force,
         );
         t.output(
@@ -555,7 +560,8 @@ fn build_table() -> Vec<Variable> {
         &[],
         |c| c.simulation.state.trapped_mass,
     );
-    t.output("friction.F", Newton, None, "Ring-pack friction force on the rings, up positive", &[CrankSpeed], |c| {
+    let every_input: &'static [Input] = &[CylinderPressure, CrankSpeed, CrankcasePressure, LinerTemperature];
+    t.output("friction.F", Newton, None, "Ring-pack friction force on the rings, up positive", every_input, |c| {
         c.evaluation.friction_force()
     });
     t.output(
@@ -563,7 +569,7 @@ fn build_table() -> Vec<Variable> {
         Watt,
         None,
         "Power the piston spends against ring-pack friction, -F v",
-        &[CrankSpeed],
+        every_input,
         |c| c.evaluation.friction_power(),
     );
     t.output(
@@ -887,7 +893,7 @@ fn build_table() -> Vec<Variable> {
         Dimensionless,
         None,
         (0.0, 1e3),
-        "Keep the Jacobian for the next step only while the error norm is below this",
+        "Keep the Jacobian for the next step only while the error norm is below this (0 = a fresh one every step)",
         |p| &mut p.solver.jacobian_reuse_error,
     );
     t.variables

@@ -97,19 +97,27 @@ def test_variables_names_references_units():
         "theta": (4, "output", "rad", None),
         "land2.p": (8, "output", "Pa", None),
         "land3.p": (9, "output", "Pa", None),
-        "blowby.mass": (41, "output", "kg", None),
-        "blowby.per_cycle": (42, "output", "kg/cycle", None),
-        "blowby.Vdot": (43, "output", "m3/s", None),
-        "cylinder.outflow_mass": (49, "output", "kg", None),
-        "pack.stored_mass": (50, "output", "kg", None),
-        "theta_start": (54, "parameter", "rad", 0.0),
+        # Renumbered by the film outputs of issue 3 (ring{i}.h_film and .W_asperity after
+        # each ring's F_friction; friction.fmep and oil.eta before the parameters): were
+        # 41, 42, 43, 49, 50 and 54.
+        "blowby.mass": (47, "output", "kg", None),
+        "blowby.per_cycle": (48, "output", "kg/cycle", None),
+        "blowby.Vdot": (49, "output", "m3/s", None),
+        "cylinder.outflow_mass": (55, "output", "kg", None),
+        "pack.stored_mass": (56, "output", "kg", None),
+        "friction.F": (58, "output", "N", None),
+        "friction.power": (59, "output", "W", None),
+        "friction.fmep": (60, "output", "Pa", None),
+        "oil.eta": (61, "output", "Pa.s", None),
+        "theta_start": (62, "parameter", "rad", 0.0),
     }
     for name, (vr, causality, unit, start) in expected.items():
         variable = VARIABLES[name]
         assert (variable.vr, variable.causality, variable.unit, variable.start) == (vr, causality, unit, start), name
     for i in (1, 2, 3):
         for suffix, unit in [("lift", "1"), ("z", "m"), ("mdot_gap", "kg/s"), ("mdot_flank", "kg/s"),
-                             ("mdot_upper_flank", "kg/s")]:
+                             ("mdot_upper_flank", "kg/s"), ("h_film", "m"), ("F_friction", "N"),
+                             ("W_asperity", "N")]:
             assert VARIABLES[f"ring{i}.{suffix}"].unit == unit
             assert VARIABLES[f"ring{i}.{suffix}"].causality == "output"
         assert VARIABLES[f"groove{i}.p"].unit == "Pa"

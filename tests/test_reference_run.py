@@ -56,6 +56,32 @@ def test_peak_land2_pressure_relative_to_cylinder(run):
     assert 0.05 <= fourth.peak_land2_pressure / fourth.peak_cylinder_pressure <= 0.40
 
 
+def test_friction_summary(run):
+    """Ring-pack FMEP (friction.fmep, read with the other per-cycle outputs) and the peak
+    top-ring friction force of every cycle: some tenths of a bar and tens of newtons
+    (see tests/test_fmu_physics.py for the sources)."""
+    for row in run.summary:
+        assert row.friction_fmep == run.result["friction.fmep"][row.readout_sample]
+        assert 0.1 * reference_run.BAR <= row.friction_fmep <= 0.8 * reference_run.BAR, row
+        start, end = run.boundary_index(row.cycle - 1), run.boundary_index(row.cycle)
+        peak = np.abs(run.result["ring1.F_friction"][start:end + 1]).max()
+        assert row.peak_top_ring_friction == peak
+        assert 5.0 <= row.peak_top_ring_friction <= 60.0, row
+
+
+def test_summary_prints_friction(run, capsys):
+    reference_run.print_summary(run)
+    lines = capsys.readouterr().out.splitlines()
+    header = next(line for line in lines if line.startswith("cycle"))
+    assert header.split()[-3:] == ["FMEP", "F1", "max"]
+    rows = [line.split() for line in lines if line.split() and line.split()[0] in {"1", "2", "3", "4"}]
+    assert len(rows) == CYCLES
+    for row, summary in zip(rows, run.summary):
+        assert float(row[-2]) == pytest.approx(summary.friction_fmep / reference_run.BAR, abs=1e-4)
+        assert float(row[-1]) == pytest.approx(summary.peak_top_ring_friction, abs=0.01)
+    assert any(line.startswith("ring-pack friction, cycle 4: FMEP") for line in lines)
+
+
 def test_missing_fmu_exits_non_zero(tmp_path, capsys):
     assert reference_run.main(["--fmu", str(tmp_path / "missing.fmu"), "--out", str(tmp_path)]) != 0
     assert "FMU not found" in capsys.readouterr().err

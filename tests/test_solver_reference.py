@@ -22,6 +22,14 @@ OMEGA = 3600.0 * np.pi / 30.0
 CYCLE = 4.0 * np.pi / OMEGA
 GAS_CONSTANT, LAND_TEMPERATURE = 287.0, 470.0
 LAND2_VOLUME, LAND3_VOLUME = 0.40e-6, 0.40e-6
+# State layout of the exported right-hand side (src/model/pack.rs): core = 5 gas masses,
+# (lift, lift rate) of rings 1-3, film thickness of rings 1-3; quadratures = cylinder
+# outflow, blow-by, blow-back, crevice return (kg) and friction work (J).
+CORE_STATES, QUADRATURES = 14, 5
+BLOWBY_MASS = 1
+# Radau counts as stalled when STALL_WINDOW right-hand-side evaluations advance it by less
+# than STALL_DEGREES (healthy: about 460 evaluations a degree in the first 20 degrees).
+STALL_WINDOW, STALL_DEGREES = 20000, 0.5
 
 
 def pressure_table():
@@ -48,8 +56,20 @@ def radau_solution(fmu_path, tmp_path_factory):
     angles, pressures = pressure_table()
     core_rate = np.zeros(core_count)
     quadrature_rate = np.zeros(quadrature_count)
+    progress = {"calls": 0, "furthest": 0.0, "checked_at": 0.0}
 
     def rhs(time, state):
+        # Fail instead of hanging when Radau stalls (its Newton iteration cannot converge
+        # on a right-hand side that jumps across zero): a healthy run advances about 40
+        # crank degrees per STALL_WINDOW evaluations.
+        progress["calls"] += 1
+        progress["furthest"] = max(progress["furthest"], time)
+        if progress["calls"] % STALL_WINDOW == 0:
+            advanced = np.degrees(OMEGA * (progress["furthest"] - progress["checked_at"]))
+            if advanced < STALL_DEGREES:
+                pytest.fail(f"scipy Radau stalled at {np.degrees(OMEGA * progress['furthest']):.4f} deg: "
+                            f"{advanced:.2e} deg in the last {STALL_WINDOW} right-hand sides", pytrace=False)
+            progress["checked_at"] = progress["furthest"]
         theta = OMEGA * time
         p_cyl = np.interp(np.degrees(theta) % 720.0, angles, pressures)
         core = np.ascontiguousarray(state[:core_count])
@@ -60,8 +80,11 @@ def radau_solution(fmu_path, tmp_path_factory):
         return np.concatenate([core_rate, quadrature_rate])
 
     # Absolute tolerances from each state's size: gas masses ~1e-7 kg, lifts ~1e-5 m,
-    # lift rates ~1 m/s, integrated masses ~1e-7 kg.
-    scale = np.array([1e-7] * 5 + [1e-5, 1.0] * 3 + [1e-7] * quadrature_count)
+    # lift rates ~1 m/s, film thicknesses ~1e-6 m (states 11-13, after the 11 gas and lift
+    # states), integrated masses ~1e-7 kg and the integrated friction work ~1 J (the
+    # quadrature FRICTION_WORK, after the four masses).
+    assert (core_count, quadrature_count) == (CORE_STATES, QUADRATURES), (core_count, quadrature_count)
+    scale = np.array([1e-7] * 5 + [1e-5, 1.0] * 3 + [1e-6] * 3 + [1e-7] * 4 + [1.0])
     start = np.concatenate([initial, np.zeros(quadrature_count)])
     times = np.linspace(0.0, CYCLE, 721)
     solution = solve_ivp(rhs, (0.0, CYCLE), start, method="Radau", rtol=1e-6, atol=scale * 1e-8, t_eval=times)
@@ -103,7 +126,7 @@ def run_fmu(fmu_path, tmp_path, relative_tolerance=None):
 def radau_land_pressures(solution):
     land2 = solution.y[1] * GAS_CONSTANT * LAND_TEMPERATURE / LAND2_VOLUME
     land3 = solution.y[3] * GAS_CONSTANT * LAND_TEMPERATURE / LAND3_VOLUME
-    blowby = solution.y[11 + 1]
+    blowby = solution.y[CORE_STATES + BLOWBY_MASS]
     return land2, land3, blowby
 
 

@@ -33,7 +33,9 @@
 //! which bounds any collapsing load (`W_applied >= 0`): so separation keeps the full-film
 //! squeeze resistance, [`SEPARATION_SUCTION`] times it, linear in `dh/dt > 0` (homogeneity
 //! holds). A film thicker than [`FILM_STOP`] meets a stiff stop standing in for the groove
-//! back; the leak across a collapsed ring's face is not modelled.
+//! back; the leak across a collapsed ring's face is not modelled. On the approach side,
+//! [`APPROACH_SQUEEZE_SHARE`] of the full-film squeeze is blended in, so that the load
+//! rises strictly with the approach rate (a vented diverging wedge alone has a plateau).
 //!
 //! Gaps are tabulated on a logarithmic grid, [`GAP_KNOTS`] knots from
 //! `0.02 sigma` to 100 um; below it the hydrodynamic terms are held at the
@@ -58,6 +60,12 @@ const SMALLEST_GAP_RATIO: f64 = 0.02;
 const LARGEST_GAP: f64 = 100e-6;
 /// Suction of a separating film as a fraction of the full-film squeeze load.
 pub const SEPARATION_SUCTION: f64 = 1.0;
+/// Share of full-film squeeze resistance blended into every approaching film (the rest is
+/// the cavitated solution): without it a diverging wedge (a taper on its down-stroke)
+/// offers no resistance to a range of approach rates, and the film rate jumps where the
+/// required load crosses zero (scipy's Radau cannot pass such a jump). Moves a sliding
+/// film's load by 2 %.
+pub const APPROACH_SQUEEZE_SHARE: f64 = 0.02;
 /// Film thickness (m) beyond which a stiff stop holds a collapsing ring.
 pub const FILM_STOP: f64 = 50e-6;
 /// Stop stiffness (N/m per m^2 of excess film): 10 um beyond the stop carries 1e5 N/m,
@@ -212,6 +220,11 @@ impl FaceTable {
                     if j == 0 {
                         full_film_squeeze = g;
                     }
+                    // A share of full-film squeeze on the approach side keeps the load
+                    // strictly monotone: a diverging wedge vents a slow approach entirely,
+                    // and that plateau made the rate jump. Exact at pure squeeze.
+                    let approach = (-angle_sin[j]).max(0.0);
+                    g = (1.0 - APPROACH_SQUEEZE_SHARE) * g + APPROACH_SQUEEZE_SHARE * approach * full_film_squeeze;
                     g -= SEPARATION_SUCTION * angle_sin[j].max(0.0) * full_film_squeeze;
                     let k = (side * GAP_KNOTS + i) * ANGLE_KNOTS + j;
                     load[k] = g;
@@ -468,7 +481,15 @@ mod tests {
             cavitation_pressure: 0.0,
             roughness: table.key.contact.roughness,
         };
-        let hydro = solve_film::<TABLE_NODES>(&base).load;
+        // The model's hydrodynamic load: the cavitated solution blended with full-film
+        // squeeze on approach, and the suction of a separating film.
+        let cavitated = solve_film::<TABLE_NODES>(&base).load;
+        let full_film_squeeze = |rate: f64| {
+            solve_film::<TABLE_NODES>(&FilmConditions { sliding_velocity: 0.0, squeeze_rate: -rate, ..base }).load
+        };
+        let hydro = (1.0 - APPROACH_SQUEEZE_SHARE) * cavitated
+            + APPROACH_SQUEEZE_SHARE * full_film_squeeze((-rate).max(0.0))
+            - SEPARATION_SUCTION * full_film_squeeze(rate.max(0.0));
         let gas = solve_film::<TABLE_NODES>(&FilmConditions {
             sliding_velocity: 0.0,
             squeeze_rate: 0.0,
@@ -506,9 +527,11 @@ mod tests {
                 let response = table.respond(&inputs);
                 // Compare as loads: the rate's error scaled by the load's sensitivity to it.
                 let carried = direct_load(table, gap, velocity, response.gap_rate, &inputs);
+                // 2 % of the hydrodynamic part, or 1e-4 of the whole load where that part is
+                // small (a separating diverging wedge carries almost nothing).
                 let hydro_scale = (inputs.applied_load - response.gas_load).abs().max(1.0);
                 assert!(
-                    (carried - inputs.applied_load).abs() < 0.02 * hydro_scale,
+                    (carried - inputs.applied_load).abs() < 0.02 * hydro_scale + 1e-4 * inputs.applied_load,
                     "{:?} h {gap} U {velocity} rate {rate}: table rate {} carries {carried} for {}",
                     table.key.profile,
                     response.gap_rate,

@@ -558,6 +558,7 @@ pub fn visit_jacobian(jacobian: &mut PackJacobian, v: &mut impl FieldVisitor) {
     let mut age = jacobian.jacobian_age as u64;
     v.count(&mut age);
     jacobian.jacobian_age = age.min(u32::MAX as u64) as u32;
+    v.real(&mut jacobian.lu_step);
 }
 
 fn visit_option<T: Default, V: FieldVisitor>(v: &mut V, value: &mut Option<T>, fields: impl FnOnce(&mut V, &mut T)) {

@@ -9,10 +9,12 @@
 //! boundary flows) hold to round-off, not just to tolerance.
 //!
 //! Why a W-method: its order conditions hold for any approximation of the Jacobian, so the
-//! solver may keep a Jacobian (and its LU) for several steps. Consequence: a Jacobian is
-//! re-evaluated only after a rejected step, when it is `jacobian_max_age` steps old, or on
-//! request ([`Rosenbrock::invalidate_jacobian`], e.g. after the inputs jump); the LU is
-//! refactored only when the step size moves by more than `lu_reuse_ratio`.
+//! solver may keep a Jacobian (and its LU) for several steps. Consequence: when kept
+//! (`jacobian_reuse_error > 0`), a Jacobian is re-evaluated only after a rejected step or a
+//! step with a larger error, when it is `jacobian_max_age` steps old, or on request
+//! ([`Rosenbrock::invalidate_jacobian`], e.g. after the inputs jump); the LU is refactored
+//! only when the step size moves by more than `lu_reuse_ratio`. The default re-evaluates it
+//! every step (see [`SolverSettings::jacobian_reuse_error`] for why).
 //!
 //! The complete integrator state is [`SolverState`]: plain `Copy` data, so an FMU state
 //! copy is a copy and a restored run repeats bit for bit.
@@ -90,11 +92,12 @@ pub struct SolverSettings {
     /// Accepted steps a Jacobian may serve before it is re-evaluated. 1 = every step.
     pub jacobian_max_age: u32,
     /// A Jacobian is kept for the next step only while the last accepted step's error norm
-    /// stays below this: quiet phases (rings at rest, 1-degree steps) reuse it, active ones
-    /// (rings crossing, squeeze films) refresh it every step. Measured on the reference
-    /// case: 0.3 with age 16 costs 0.6 % in mean blow-by against a fresh Jacobian every step
-    /// and is 1.3x faster; reusing it regardless of the error (the plain W-method) lets
-    /// blow-by wander by 5 % from cycle to cycle.
+    /// stays below this (and `jacobian_max_age` allows it). The default is a fresh Jacobian
+    /// every step: with the ring-face films, keeping it through quiet phases (0.3 with age
+    /// 16, the earlier default, 1.17x faster) settles the reference case on a periodic
+    /// orbit with 29 % more blow-by than every tolerance from 1e-4 to 1e-7 with a fresh
+    /// Jacobian, which agree within 0.1 % (`examples/orbit_check.rs`): the W-method's error
+    /// estimate does not see what the stale Jacobian does to the films' coupling.
     pub jacobian_reuse_error: f64,
     /// The LU is kept while the step stays within this ratio of the step it was built for.
     /// Reuse across different steps is valid for a W-method but measured worse here: the
@@ -112,7 +115,7 @@ impl Default for SolverSettings {
             min_step: 1e-14,
             max_step: 1e-3,
             jacobian_max_age: 16,
-            jacobian_reuse_error: 0.3,
+            jacobian_reuse_error: 0.0,
             lu_reuse_ratio: 1.0 + 1e-7,
             max_steps_per_call: 200_000,
         }
@@ -191,6 +194,11 @@ pub struct JacobianCache<const NC: usize, const NQ: usize> {
     pub time_derivative_quadrature: SVector<f64, NQ>,
     /// Accepted steps since the Jacobian was evaluated; `u32::MAX` = no valid Jacobian.
     pub jacobian_age: u32,
+    /// Step the kept LU was built for (0 = none). The LU itself is not kept (it is
+    /// rebuilt after a restore), but its step is: a rebuilt LU must be the same matrix,
+    /// or a restored run would part from the original in the last bits where a step
+    /// within `lu_reuse_ratio` of it reused it.
+    pub lu_step: f64,
 }
 
 impl<const NC: usize, const NQ: usize> Default for JacobianCache<NC, NQ> {
@@ -201,6 +209,7 @@ impl<const NC: usize, const NQ: usize> Default for JacobianCache<NC, NQ> {
             time_derivative_core: SVector::zeros(),
             time_derivative_quadrature: SVector::zeros(),
             jacobian_age: u32::MAX,
+            lu_step: 0.0,
         }
     }
 }
@@ -300,11 +309,12 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
     /// state was replaced from outside without its cache (a rolled-back step).
     pub fn invalidate_jacobian(&mut self) {
         self.cache.jacobian_age = u32::MAX;
+        self.cache.lu_step = 0.0;
         self.lu = None;
     }
 
-    /// Take a saved Jacobian back (FMU state restore); the LU is rebuilt from it, so the
-    /// continuation repeats bit for bit.
+    /// Take a saved Jacobian back (FMU state restore); the LU is rebuilt from it for the
+    /// step it was built for, so the continuation repeats bit for bit.
     pub fn restore_cache(&mut self, cache: JacobianCache<NC, NQ>) {
         self.cache = cache;
         self.lu = None;
@@ -407,6 +417,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         }
         state.statistics.jacobian_evaluations += 1;
         self.cache.jacobian_age = 0;
+        self.cache.lu_step = 0.0;
         self.lu = None;
     }
 
@@ -439,12 +450,15 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         step: f64,
         pairs: &[(usize, usize)],
     ) -> Result<(), SolverError> {
-        let reusable = match &self.lu {
-            Some((_, built_for)) => {
-                let ratio = step / built_for;
-                ratio <= self.settings.lu_reuse_ratio && ratio >= 1.0 / self.settings.lu_reuse_ratio
-            }
-            None => false,
+        let within = |built_for: f64| {
+            let ratio = step / built_for;
+            ratio <= self.settings.lu_reuse_ratio && ratio >= 1.0 / self.settings.lu_reuse_ratio
+        };
+        let (reusable, step) = match &self.lu {
+            Some((_, built_for)) => (within(*built_for), step),
+            // After a restore: rebuild for the step the original run's LU was built for.
+            None if self.cache.lu_step > 0.0 && within(self.cache.lu_step) => (false, self.cache.lu_step),
+            None => (false, step),
         };
         if !reusable {
             let diagonal = 1.0 / (step * self.tableau.gamma);
@@ -463,6 +477,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
             let lu = DenseLu::factorise(matrix, pairs.iter().map(|pair| pair.0))
                 .ok_or(SolverError::SingularMatrix { time: state.time })?;
             self.lu = Some((lu, step));
+            self.cache.lu_step = step;
             state.statistics.lu_factorisations += 1;
         }
         Ok(())

@@ -674,10 +674,9 @@ impl PackSystem<'_> {
                 orifice,
             );
             let gap = orifice.mass_flow_with_derivatives(above, below, ring.end_gap_area);
-            // Film and friction: one-sided differences of the tabulated film (piecewise
-            // linear, so exact within a cell), in the gap, the sliding speed and the groove
-            // pressure (which sets the applied load); the edge pressures enter the balance
-            // through the gas load's weights.
+            // Film and friction: dual numbers through the tabulated film, by the gap, the
+            // sliding speed and the groove pressure (which sets the applied load); the edge
+            // pressures enter the balance through the gas load's weights.
             let film_gap = core[FILM_GAP[i]];
             let film = constants.ring_film_partials(
                 i,

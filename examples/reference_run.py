@@ -575,7 +575,7 @@ def plot_film_friction(run, path, pyplot):
                         "(ring{i}.lift_ID, lift_OD)", fontsize=10, loc="left")
     twist_axis.set_ylabel("twist [deg]")
     twist_axis.legend(loc="upper right", fontsize=7.5, ncol=3, framealpha=0.9)
-    twist_axis.set_title("ring twist (ring{i}.twist; static twist, the twist model is to come)",
+    twist_axis.set_title("ring twist (ring{i}.twist, quasi-static moment balance; positive = inner edge up)",
                          fontsize=10, loc="left")
     span = max(float(np.abs(np.degrees(rows[f"ring{ring}.twist"])).max()) for ring in RINGS)
     if span == 0.0:

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{dc059c83-a9c1-9ba4-097b-6502ec29f6b3}" description="Piston ring pack of a diesel engine: axial dynamics of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{e4b782dd-856c-1a5a-0cd1-6361d78a8537}" description="Piston ring pack of a diesel engine: axial dynamics of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RingPack" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -153,15 +153,15 @@
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
     <!-- index 16 -->
-    <ScalarVariable name="ring1.lift_ID" valueReference="15" description="Ring 1 inner-edge lift over c (static twist)" causality="output" variability="continuous">
+    <ScalarVariable name="ring1.lift_ID" valueReference="15" description="Ring 1 inner-edge lift over c, z + (a/2) psi" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="ring1.lift_OD" valueReference="16" description="Ring 1 outer-edge lift over c (static twist)" causality="output" variability="continuous">
+    <ScalarVariable name="ring1.lift_OD" valueReference="16" description="Ring 1 outer-edge lift over c, z - (a/2) psi" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 18 -->
-    <ScalarVariable name="ring1.twist" valueReference="17" description="Ring 1 twist (static twist until the twist model lands)" causality="output" variability="continuous">
+    <ScalarVariable name="ring1.twist" valueReference="17" description="Ring 1 twist, positive = inner diameter up (quasi-static moment balance)" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 19 -->
@@ -197,15 +197,15 @@
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
     <!-- index 27 -->
-    <ScalarVariable name="ring2.lift_ID" valueReference="26" description="Ring 2 inner-edge lift over c (static twist)" causality="output" variability="continuous">
+    <ScalarVariable name="ring2.lift_ID" valueReference="26" description="Ring 2 inner-edge lift over c, z + (a/2) psi" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 28 -->
-    <ScalarVariable name="ring2.lift_OD" valueReference="27" description="Ring 2 outer-edge lift over c (static twist)" causality="output" variability="continuous">
+    <ScalarVariable name="ring2.lift_OD" valueReference="27" description="Ring 2 outer-edge lift over c, z - (a/2) psi" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 29 -->
-    <ScalarVariable name="ring2.twist" valueReference="28" description="Ring 2 twist (static twist until the twist model lands)" causality="output" variability="continuous">
+    <ScalarVariable name="ring2.twist" valueReference="28" description="Ring 2 twist, positive = inner diameter up (quasi-static moment balance)" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 30 -->
@@ -241,15 +241,15 @@
       <Real unit="m" displayUnit="um"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="ring3.lift_ID" valueReference="37" description="Ring 3 inner-edge lift over c (static twist)" causality="output" variability="continuous">
+    <ScalarVariable name="ring3.lift_ID" valueReference="37" description="Ring 3 inner-edge lift over c, z + (a/2) psi" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="ring3.lift_OD" valueReference="38" description="Ring 3 outer-edge lift over c (static twist)" causality="output" variability="continuous">
+    <ScalarVariable name="ring3.lift_OD" valueReference="38" description="Ring 3 outer-edge lift over c, z - (a/2) psi" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 40 -->
-    <ScalarVariable name="ring3.twist" valueReference="39" description="Ring 3 twist (static twist until the twist model lands)" causality="output" variability="continuous">
+    <ScalarVariable name="ring3.twist" valueReference="39" description="Ring 3 twist, positive = inner diameter up (quasi-static moment balance)" causality="output" variability="continuous">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <!-- index 41 -->
@@ -654,45 +654,45 @@
       <Unknown index="13" dependencies="" dependenciesKind=""/>
       <Unknown index="14" dependencies="" dependenciesKind=""/>
       <Unknown index="15" dependencies="" dependenciesKind=""/>
-      <Unknown index="16" dependencies="" dependenciesKind=""/>
-      <Unknown index="17" dependencies="" dependenciesKind=""/>
-      <Unknown index="18" dependencies="" dependenciesKind=""/>
+      <Unknown index="16" dependencies="1 2 4" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="17" dependencies="1 2 4" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="18" dependencies="1 2 4" dependenciesKind="dependent dependent dependent"/>
       <Unknown index="19" dependencies="1 2 4" dependenciesKind="dependent dependent dependent"/>
       <Unknown index="20" dependencies="" dependenciesKind=""/>
       <Unknown index="21" dependencies="" dependenciesKind=""/>
       <Unknown index="22" dependencies="1" dependenciesKind="dependent"/>
-      <Unknown index="23" dependencies="" dependenciesKind=""/>
-      <Unknown index="24" dependencies="1" dependenciesKind="dependent"/>
+      <Unknown index="23" dependencies="1 2 4" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="24" dependencies="1 2 4" dependenciesKind="dependent dependent dependent"/>
       <Unknown index="25" dependencies="" dependenciesKind=""/>
       <Unknown index="26" dependencies="" dependenciesKind=""/>
-      <Unknown index="27" dependencies="" dependenciesKind=""/>
-      <Unknown index="28" dependencies="" dependenciesKind=""/>
-      <Unknown index="29" dependencies="" dependenciesKind=""/>
+      <Unknown index="27" dependencies="2 4" dependenciesKind="dependent dependent"/>
+      <Unknown index="28" dependencies="2 4" dependenciesKind="dependent dependent"/>
+      <Unknown index="29" dependencies="2 4" dependenciesKind="dependent dependent"/>
       <Unknown index="30" dependencies="2 4" dependenciesKind="dependent dependent"/>
       <Unknown index="31" dependencies="" dependenciesKind=""/>
       <Unknown index="32" dependencies="" dependenciesKind=""/>
       <Unknown index="33" dependencies="" dependenciesKind=""/>
-      <Unknown index="34" dependencies="" dependenciesKind=""/>
-      <Unknown index="35" dependencies="" dependenciesKind=""/>
+      <Unknown index="34" dependencies="2 4" dependenciesKind="dependent dependent"/>
+      <Unknown index="35" dependencies="2 4" dependenciesKind="dependent dependent"/>
       <Unknown index="36" dependencies="" dependenciesKind=""/>
       <Unknown index="37" dependencies="" dependenciesKind=""/>
-      <Unknown index="38" dependencies="" dependenciesKind=""/>
-      <Unknown index="39" dependencies="" dependenciesKind=""/>
-      <Unknown index="40" dependencies="" dependenciesKind=""/>
+      <Unknown index="38" dependencies="2 3 4" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="39" dependencies="2 3 4" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="40" dependencies="2 3 4" dependenciesKind="dependent dependent dependent"/>
       <Unknown index="41" dependencies="2 3 4" dependenciesKind="dependent dependent dependent"/>
       <Unknown index="42" dependencies="" dependenciesKind=""/>
       <Unknown index="43" dependencies="" dependenciesKind=""/>
       <Unknown index="44" dependencies="3" dependenciesKind="dependent"/>
-      <Unknown index="45" dependencies="3" dependenciesKind="dependent"/>
-      <Unknown index="46" dependencies="" dependenciesKind=""/>
-      <Unknown index="47" dependencies="3" dependenciesKind="dependent"/>
+      <Unknown index="45" dependencies="2 3 4" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="46" dependencies="2 3 4" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="47" dependencies="2 3 4" dependenciesKind="dependent dependent dependent"/>
       <Unknown index="48" dependencies="" dependenciesKind=""/>
       <Unknown index="49" dependencies="" dependenciesKind=""/>
       <Unknown index="50" dependencies="3" dependenciesKind="dependent"/>
       <Unknown index="51" dependencies="" dependenciesKind=""/>
-      <Unknown index="52" dependencies="1" dependenciesKind="dependent"/>
+      <Unknown index="52" dependencies="1 2 4" dependenciesKind="dependent dependent dependent"/>
       <Unknown index="53" dependencies="" dependenciesKind=""/>
-      <Unknown index="54" dependencies="1" dependenciesKind="dependent"/>
+      <Unknown index="54" dependencies="1 2 4" dependenciesKind="dependent dependent dependent"/>
       <Unknown index="55" dependencies="" dependenciesKind=""/>
       <Unknown index="56" dependencies="" dependenciesKind=""/>
       <Unknown index="57" dependencies="" dependenciesKind=""/>

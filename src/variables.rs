@@ -355,6 +355,13 @@ fn build_table() -> Vec<Variable> {
     // Rings.
     for i in 0..RING_COUNT {
         let n = i + 1;
+        // A ring's twist follows its gas moment (the pressures at its edges) and its friction
+        // (piston speed, oil viscosity) at once, and its sealing-edge gaps with it.
+        let twist_inputs: &'static [Input] = match i {
+            0 => &[CylinderPressure, CrankSpeed, LinerTemperature],
+            2 => &[CrankSpeed, CrankcasePressure, LinerTemperature],
+            _ => &[CrankSpeed, LinerTemperature],
+        };
         t.output(
             format!("ring{n}.lift"),
             Dimensionless,
@@ -375,25 +382,29 @@ fn build_table() -> Vec<Variable> {
             format!("ring{n}.lift_ID"),
             Dimensionless,
             None,
-            format!("Ring {n} inner-edge lift over c (static twist)"),
-            &[],
-            move |c| c.simulation.ring_edge_lifts(i).0 / c.simulation.parameters.rings[i].groove_clearance,
+            format!("Ring {n} inner-edge lift over c, z + (a/2) psi"),
+            twist_inputs,
+            move |c| {
+                c.simulation.ring_edge_lifts(i, c.evaluation).0 / c.simulation.parameters.rings[i].groove_clearance
+            },
         );
         t.output(
             format!("ring{n}.lift_OD"),
             Dimensionless,
             None,
-            format!("Ring {n} outer-edge lift over c (static twist)"),
-            &[],
-            move |c| c.simulation.ring_edge_lifts(i).1 / c.simulation.parameters.rings[i].groove_clearance,
+            format!("Ring {n} outer-edge lift over c, z - (a/2) psi"),
+            twist_inputs,
+            move |c| {
+                c.simulation.ring_edge_lifts(i, c.evaluation).1 / c.simulation.parameters.rings[i].groove_clearance
+            },
         );
         t.output(
             format!("ring{n}.twist"),
             Radian,
             DEG,
-            format!("Ring {n} twist (static twist until the twist model lands)"),
-            &[],
-            move |c| c.simulation.parameters.rings[i].static_twist,
+            format!("Ring {n} twist, positive = inner diameter up (quasi-static moment balance)"),
+            twist_inputs,
+            move |c| c.evaluation.rings[i].twist,
         );
         t.output(
             format!("ring{n}.F_friction"),
@@ -424,8 +435,6 @@ fn build_table() -> Vec<Variable> {
             &[],
             move |c| c.evaluation.rings[i].film.asperity_load * c.simulation.constants.circumference,
         );
-        let above: &'static [Input] = if i == 0 { &[CylinderPressure] } else { &[] };
-        let below: &'static [Input] = if i + 1 == RING_COUNT { &[CrankcasePressure] } else { &[] };
         let both: &'static [Input] = match i {
             0 => &[CylinderPressure],
             2 => &[CrankcasePressure],
@@ -444,7 +453,7 @@ fn build_table() -> Vec<Variable> {
             KilogramPerSecond,
             Some("g/s"),
             format!("Mass flow from groove {n} over ring {n}'s lower flank, positive downward"),
-            below,
+            twist_inputs,
             move |c| c.evaluation.rings[i].lower_flank_flow,
         );
         t.output(
@@ -452,7 +461,7 @@ fn build_table() -> Vec<Variable> {
             KilogramPerSecond,
             Some("g/s"),
             format!("Mass flow over ring {n}'s upper flank into groove {n}, positive downward"),
-            above,
+            twist_inputs,
             move |c| c.evaluation.rings[i].upper_flank_flow,
         );
     }
@@ -462,7 +471,7 @@ fn build_table() -> Vec<Variable> {
         KilogramPerSecond,
         Some("g/s"),
         "Blow-by mass flow into the crankcase (ring 3 end gap and lower flank)",
-        &[CrankcasePressure],
+        &[CrankSpeed, CrankcasePressure, LinerTemperature],
         |c| c.evaluation.blowby_flow(),
     );
     t.output("blowby.mass", Kilogram, Some("mg"), "Blow-by mass since the start", &[], |c| {
@@ -514,7 +523,7 @@ fn build_table() -> Vec<Variable> {
         KilogramPerSecond,
         Some("g/s"),
         "Reverse blow-by: gas leaving land 2 upward through ring 1's end gap and lower flank",
-        &[CylinderPressure],
+        &[CylinderPressure, CrankSpeed, LinerTemperature],
         |c| c.evaluation.blowback_flow(),
     );
     t.output(
@@ -530,7 +539,7 @@ fn build_table() -> Vec<Variable> {
         KilogramPerSecond,
         Some("g/s"),
         "Groove-1 gas returning to the cylinder over ring 1's upper flank",
-        &[CylinderPressure],
+        &[CylinderPressure, CrankSpeed, LinerTemperature],
         |c| c.evaluation.crevice_return_flow(),
     );
     t.output(

@@ -166,7 +166,9 @@ fn analytic_linearisation_matches_finite_differences_along_a_run() {
             }
             for row in 0..QUADRATURES {
                 let exact = analytic.quadrature_by_core[(row, column)];
-                let tolerance = if row == FRICTION_WORK || FILM_GAP.contains(&column) { 1e-2 } else { 1e-3 };
+                // Flows feel the pressures through the twist too: curvature makes the two
+                // one-sided differences part by 2 % where the central one agrees to 0.2 %.
+                let tolerance = if row == FRICTION_WORK || FILM_GAP.contains(&column) { 1e-2 } else { 3e-3 };
                 assert!(
                     matches(exact, q0[row], qp[row], qm[row], tolerance, 1e-30),
                     "Jq[{row},{column}]: {exact:e} vs {:e} / {:e} at theta {}",
@@ -283,6 +285,9 @@ fn a_seated_ring_lifts_exactly_when_inertia_beats_the_gas_load() {
     assert!((threshold - 1.62e5).abs() < 0.01e5, "{threshold}");
     let acceleration_at = |delta_p: f64| {
         let mut core = constants.initial_state(1.013e5, 0.0, 0.004);
+        // Just off its lower flank, clear of contact even with the twist the gas moment
+        // gives it (0.8 um at the edge): only gas, inertia and friction act.
+        core[RING_LIFT[1]] = 5e-6;
         let below = 2.0e5;
         core[LAND2_MASS] = (below + delta_p) / constants.pressure_per_mass[LAND2_MASS];
         core[GROOVE2_MASS] = (below + delta_p) / constants.pressure_per_mass[GROOVE2_MASS];
@@ -311,4 +316,41 @@ fn a_seated_ring_lifts_exactly_when_inertia_beats_the_gas_load() {
     assert!(acceleration_at(1.02 * threshold) < 0.0, "just above it the gas holds it down");
     // At the threshold the net force vanishes: inertia equals the gas load.
     assert!((acceleration_at(threshold) * ring.mass).abs() < 1e-6 * inertia);
+}
+
+#[test]
+fn twist_is_the_free_twist_in_flight_and_follows_the_static_twist() {
+    // Ring 1 in mid-groove: no contact, psi = psi0 + M / T_t, M = (p_U - p_B)(a^2 - b^2)/12
+    // - (a/2) F_friction / (pi D). By hand: 5 bar across 3.2 x 2 mm, T_t = 167.8 N/rad:
+    // 5e5 * 6.24e-6 / 12 / 167.8 = 1.549e-3 rad.
+    for static_twist in [0.0, 0.004, -0.004] {
+        let mut parameters = Parameters::default();
+        parameters.rings[0].static_twist = static_twist;
+        let constants = PackConstants::new(&parameters);
+        let twist = constants.ring_twist(0, 35e-6, 6e5, 1e5, 0.0);
+        let expected = static_twist + 5e5 * (3.2e-3f64.powi(2) - 2e-3f64.powi(2)) / 12.0 / 167.8;
+        assert!((twist.twist - expected).abs() < 1e-3 * expected.abs().max(1e-4), "{} vs {expected}", twist.twist);
+        // With no moment the twist is the static twist: its sign follows the parameter.
+        let at_rest = constants.ring_twist(0, 35e-6, 1e5, 1e5, 0.0);
+        assert_eq!(at_rest.twist, static_twist);
+    }
+}
+
+#[test]
+fn a_seated_ring_twists_little_and_its_moment_balance_holds() {
+    // Ring 1 pressed on its lower flank by 65 bar: the free twist would be 0.02 rad (33 um
+    // at the edges, half the clearance); the flank contact takes the moment instead.
+    let constants = PackConstants::new(&Parameters::default());
+    let ring = &constants.rings[0];
+    let (above, below) = (66e5, 1e5);
+    let free = ring.static_twist + constants.twist_moment(0, above, below, 0.0) / ring.twist_stiffness;
+    assert!((free - 0.0201).abs() < 0.0005, "{free}");
+    let lift = 0.3e-6;
+    let twist = constants.ring_twist(0, lift, above, below, 0.0);
+    assert!(twist.twist > 0.0 && twist.twist < 0.1 * free, "{}", twist.twist);
+    // The balance: T_t (psi - psi0) = M_gas + contact moment (upper flank out of contact).
+    let residual = constants.twist_residual(0, lift, twist.twist, constants.twist_moment(0, above, below, 0.0));
+    assert!(residual.twist.abs() < 1e-9 * ring.twist_stiffness * twist.twist, "{}", residual.twist);
+    assert_eq!(twist.upper.force, 0.0);
+    assert!(twist.lower.force > 0.0);
 }

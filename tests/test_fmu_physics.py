@@ -36,14 +36,16 @@ def test_blowby_per_cycle(reference_run):
     report(blowby_mg_per_cycle=np.round(per_cycle / MG, 4).tolist())
     settled = per_cycle[SETTLED]
     mean = settled.mean()
-    # 1.50 mg measured with the ring-face film and friction (issue 3): friction holds the
-    # rings to their flanks a little longer. MODEL.md 5's independent implementation without
-    # friction gave about 2.1 mg; this model without the film gave 1.96 mg.
-    assert 1.3 * MG <= mean <= 2.1 * MG, f"mean blow-by over cycles 4-10 = {mean / MG:.4f} mg"
+    # 1.20 mg measured with the ring-face film, friction and twist (issue 3); 1.50 mg with
+    # film and friction but static twist, 1.96 mg without the film; MODEL.md 5's independent
+    # implementation without friction gave about 2.1 mg.
+    assert 1.0 * MG <= mean <= 2.1 * MG, f"mean blow-by over cycles 4-10 = {mean / MG:.4f} mg"
     # Cycle-to-cycle variability of a few per cent, not more.
     assert np.all(np.abs(settled / mean - 1.0) < 0.15), settled / MG
     # Warm-up: the pack fills from crankcase pressure, so the first cycles blow by less.
-    assert per_cycle[0] < per_cycle[1] < per_cycle[2] <= 1.05 * mean
+    # With twist the third cycle overshoots (1.36 against a mean of 1.20 mg over cycles
+    # 4-10) and the pack settles over about ten cycles.
+    assert per_cycle[0] < per_cycle[1] < per_cycle[2] <= 1.2 * mean
 
 
 def test_blowby_fraction_of_trapped_mass(reference_run):
@@ -105,10 +107,17 @@ def test_ring_lifts_and_axial_positions(reference_run):
         np.testing.assert_allclose(z, lift * clearance, rtol=1e-12, atol=1e-18)
         # The rings really move through their grooves during a cycle.
         assert lift.max() - lift.min() > 0.5, (ring, lift.min(), lift.max())
-        # Without static twist both edges lift with the ring.
-        np.testing.assert_allclose(reference_run[f"ring{ring}.lift_ID"], lift, rtol=1e-12, atol=1e-15)
-        np.testing.assert_allclose(reference_run[f"ring{ring}.lift_OD"], lift, rtol=1e-12, atol=1e-15)
-        assert np.all(reference_run[f"ring{ring}.twist"] == 0.0)
+        # The edges sit at z +- (a/2) psi, clamped to the groove; without static twist the
+        # twist is the gas and friction moments' (MODEL.md 2.6), small: a seated ring's
+        # flank contact takes the moment (measured below 1e-3 rad).
+        twist = reference_run[f"ring{ring}.twist"]
+        half_width = 0.5 * VARIABLES[f"ring{ring}.radial_width"].start
+        np.testing.assert_allclose(reference_run[f"ring{ring}.lift_ID"],
+                                   np.clip((z + half_width * twist) / clearance, 0.0, 1.0), rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(reference_run[f"ring{ring}.lift_OD"],
+                                   np.clip((z - half_width * twist) / clearance, 0.0, 1.0), rtol=1e-9, atol=1e-12)
+        assert np.abs(twist).max() < 5e-3, (ring, np.abs(twist).max())
+        assert np.abs(twist).max() > 1e-5, ring
 
 
 def test_axial_lift_is_clamped_to_the_groove_clearance_parameter(fmu):
@@ -138,8 +147,8 @@ def test_volumetric_blowby(reference_run):
     vdot = reference_run.per_cycle("blowby.Vdot")
     litres_per_minute = vdot * 60000.0
     report(blowby_L_per_min=np.round(litres_per_minute, 3).tolist())
-    # 2.87 L/min measured (1.50 mg/cycle at 373 K and 1.013 bar); 3.7 before the film.
-    assert np.all((2.5 <= litres_per_minute[SETTLED]) & (litres_per_minute[SETTLED] <= 4.0)), litres_per_minute
+    # 2.2-2.6 L/min measured (1.2 mg/cycle at 373 K and 1.013 bar); 3.7 before the film.
+    assert np.all((2.0 <= litres_per_minute[SETTLED]) & (litres_per_minute[SETTLED] <= 4.0)), litres_per_minute
     # At crankcase conditions (p_crankcase, engine.T_crankcase, gas.R) over one cycle period.
     density = VARIABLES["p_crankcase"].start / (VARIABLES["gas.R"].start * VARIABLES["engine.T_crankcase"].start)
     period = FOUR_PI / OMEGA
@@ -568,3 +577,27 @@ def test_theta_integrates_omega(fmu):
         assert velocity == 0.0
     finally:
         h.dispose(slave)
+
+
+def test_twist_sign_follows_the_static_twist(fmu):
+    """Issue 3: with a static twist of either sign (the paper's modifications 5 and 6), the
+    twist the moment balance gives keeps that sign over most of the cycle and on average,
+    and the inner edge sits above the outer one exactly when the twist is positive."""
+    for static_twist in (+0.005, -0.005):
+        run = h.simulate(fmu, h.Schedule.fixed(1.0), parameters={"ring1.static_twist": static_twist,
+                                                                 "ring2.static_twist": static_twist})
+        for ring in (1, 2):
+            twist = run[f"ring{ring}.twist"]
+            report(ring=ring, static_twist=static_twist, twist_range=(float(twist.min()), float(twist.max())))
+            share = float(np.mean(np.sign(twist) == np.sign(static_twist)))
+            report(ring=ring, static_twist=static_twist, share_of_sign=share, mean=float(twist.mean()))
+            # The cycle's mean twist keeps the static sign, and so does most of the cycle;
+            # near firing TDC the gas moment on ring 1 (3.4 N m/m, pushing the outer edge
+            # down) can turn a negative static twist positive.
+            assert np.sign(twist.mean()) == np.sign(static_twist), (ring, twist.mean())
+            assert share > 0.8, (ring, share)
+            edge_difference = run[f"ring{ring}.lift_ID"] - run[f"ring{ring}.lift_OD"]
+            inside = (run[f"ring{ring}.lift_ID"] > 0.0) & (run[f"ring{ring}.lift_ID"] < 1.0) & \
+                     (run[f"ring{ring}.lift_OD"] > 0.0) & (run[f"ring{ring}.lift_OD"] < 1.0)
+            agree = np.sign(edge_difference[inside]) == np.sign(twist[inside])
+            assert np.all(agree | (twist[inside] == 0.0)), ring

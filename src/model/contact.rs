@@ -24,6 +24,36 @@ pub fn f_two(lambda: f64) -> f64 {
     ((((-0.0018 * lambda + 0.0281) * lambda - 0.1728) * lambda + 0.5258) * lambda - 0.8043) * lambda + 0.5003
 }
 
+/// Width (in `lambda`) of the tail before the cutoff where the contact law blends into zero.
+const TAIL_WIDTH: f64 = 0.3;
+
+/// `d F_5/2 / d lambda` of the fit.
+fn f_five_halves_slope(lambda: f64) -> f64 {
+    (((-0.023 * lambda + 0.2296) * lambda - 0.8874) * lambda + 1.5688) * lambda - 1.0776
+}
+
+/// The dimensionless contact law `G(lambda) = P / pressure_scale` for `lambda >= 0`, and its
+/// slope: `F_5/2` less its residual at the cutoff (0.0011), and over the last
+/// [`TAIL_WIDTH`] before the cutoff a cubic Hermite blend that reaches zero with zero slope,
+/// so the law is C1 where contact begins (the shifted fit alone ends with a slope of
+/// -0.0146, a kink that makes Newton's method cycle on the twist balance). The blend moves
+/// the law by at most 0.002 of its value at contact.
+fn contact_shape(lambda: f64) -> (f64, f64) {
+    let residual = f_five_halves(F52_CUTOFF);
+    let start = F52_CUTOFF - TAIL_WIDTH;
+    if lambda >= F52_CUTOFF {
+        (0.0, 0.0)
+    } else if lambda <= start {
+        (f_five_halves(lambda) - residual, f_five_halves_slope(lambda))
+    } else {
+        let (p0, m0) = (f_five_halves(start) - residual, f_five_halves_slope(start));
+        let t = (lambda - start) / TAIL_WIDTH;
+        let value = p0 * (2.0 * t * t * t - 3.0 * t * t + 1.0) + TAIL_WIDTH * m0 * (t * t * t - 2.0 * t * t + t);
+        let slope = (p0 * (6.0 * t * t - 6.0 * t) + TAIL_WIDTH * m0 * (3.0 * t * t - 4.0 * t + 1.0)) / TAIL_WIDTH;
+        (value, slope)
+    }
+}
+
 /// Equivalent modulus `E'` (Eq. 24): `1/E' = (1 - nu1^2)/E1 + (1 - nu2^2)/E2`.
 pub fn equivalent_modulus(e1: f64, nu1: f64, e2: f64, nu2: f64) -> f64 {
     1.0 / ((1.0 - nu1 * nu1) / e1 + (1.0 - nu2 * nu2) / e2)
@@ -55,15 +85,16 @@ impl AsperityContact {
     }
 
     /// Asperity pressure (Pa) at gap `h` (m). Eq. 22 with `F_5/2` shifted by its tiny
-    /// residual at the cutoff (0.0011, 0.2 % of its value at contact) so the pressure is
-    /// continuous where contact begins: a jump there stalls an adaptive solver. Below
-    /// `h = 0`, where Greenwood-Tripp saturates, a linear hard stop keeps it growing.
+    /// residual at the cutoff (0.0011, 0.2 % of its value at contact) and blended into zero
+    /// over its last 0.3 (`contact_shape`), so the pressure is C1 where contact begins: a
+    /// jump there stalls an adaptive solver, a kink makes Newton cycle. Below `h = 0`,
+    /// where Greenwood-Tripp saturates, a linear hard stop keeps it growing.
     pub fn pressure(&self, gap: f64) -> f64 {
         let lambda = gap / self.roughness;
         if lambda >= F52_CUTOFF {
             0.0
         } else if lambda >= 0.0 {
-            self.pressure_scale * (f_five_halves(lambda) - f_five_halves(F52_CUTOFF)).max(0.0)
+            self.pressure_scale * contact_shape(lambda).0
         } else {
             self.pressure_scale * (f_five_halves(0.0) - f_five_halves(F52_CUTOFF) - self.penalty_slope * lambda)
         }
@@ -75,11 +106,7 @@ impl AsperityContact {
         if lambda >= F52_CUTOFF {
             0.0
         } else if lambda >= 0.0 {
-            if f_five_halves(lambda) <= f_five_halves(F52_CUTOFF) {
-                return 0.0;
-            }
-            let slope = (((-0.023 * lambda + 0.2296) * lambda - 0.8874) * lambda + 1.5688) * lambda - 1.0776;
-            self.pressure_scale * slope / self.roughness
+            self.pressure_scale * contact_shape(lambda).1 / self.roughness
         } else {
             -self.pressure_scale * self.penalty_slope / self.roughness
         }
@@ -104,8 +131,8 @@ impl AsperityContact {
                 0.5 * contact_value * lambda * lambda - k * lambda.powi(3) / 3.0,
             )
         } else {
-            let l = lambda.min(F52_CUTOFF);
-            let value = if lambda >= F52_CUTOFF { 0.0 } else { f_five_halves(l) - residual };
+            let start = F52_CUTOFF - TAIL_WIDTH;
+            let l = lambda.min(start);
             // Coefficients of F_5/2 from lambda^0 to lambda^5 (Eq. 23).
             const C: [f64; 6] = [0.6167, -1.0776, 0.7844, -0.2958, 0.0574, -0.0046];
             let (mut first, mut second, mut power) = (0.0, 0.0, l);
@@ -114,7 +141,19 @@ impl AsperityContact {
                 second += c * power * l / (n + 2) as f64;
                 power *= l;
             }
-            (value, first - residual * l, second - 0.5 * residual * l * l)
+            let (mut first, mut second) = (first - residual * l, second - 0.5 * residual * l * l);
+            if lambda > start {
+                // The Hermite tail, integrated in t = (lambda - start) / width.
+                let (p0, m0) = (f_five_halves(start) - residual, f_five_halves_slope(start));
+                let d = TAIL_WIDTH;
+                let t = ((lambda.min(F52_CUTOFF) - start) / d).min(1.0);
+                let (t2, t3, t4, t5) = (t * t, t * t * t, t * t * t * t, t * t * t * t * t);
+                let integral = p0 * (0.5 * t4 - t3 + t) + d * m0 * (0.25 * t4 - 2.0 * t3 / 3.0 + 0.5 * t2);
+                let moment = p0 * (0.4 * t5 - 0.75 * t4 + 0.5 * t2) + d * m0 * (0.2 * t5 - 0.5 * t4 + t3 / 3.0);
+                first += d * integral;
+                second += d * (start * integral + d * moment);
+            }
+            (contact_shape(lambda).0, first, second)
         }
     }
 
@@ -217,6 +256,24 @@ mod tests {
         assert!((f_five_halves(2.0) - 0.0039).abs() < 1e-12);
         assert_eq!(f_five_halves(2.3), 0.0);
         assert!((f_two(1.0) - (-0.0018 + 0.0281 - 0.1728 + 0.5258 - 0.8043 + 0.5003)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn contact_law_is_c1_through_its_tail_and_at_the_cutoff() {
+        let start = F52_CUTOFF - TAIL_WIDTH;
+        let (below, at) = (contact_shape(start - 1e-9), contact_shape(start + 1e-9));
+        assert!((below.0 - at.0).abs() < 1e-9 && (below.1 - at.1).abs() < 1e-7, "{below:?} {at:?}");
+        let end = contact_shape(F52_CUTOFF - 1e-9);
+        assert!(end.0.abs() < 1e-12 && end.1.abs() < 1e-7, "{end:?}");
+        // Monotone through the tail, and within 0.002 of the value at contact of the fit.
+        let mut previous = contact_shape(start).0;
+        for k in 1..=100 {
+            let lambda = start + TAIL_WIDTH * k as f64 / 100.0;
+            let (value, slope) = contact_shape(lambda);
+            assert!(value <= previous && slope <= 0.0);
+            assert!((value - (f_five_halves(lambda) - f_five_halves(F52_CUTOFF))).abs() < 0.002 * 0.6156);
+            previous = value;
+        }
     }
 
     #[test]

@@ -12,10 +12,15 @@
 //! ring's axial balance. A thicker film moves the ring inward and takes gas volume from
 //! its groove.
 //!
+//! Each ring's twist (MODEL.md 2.6) is quasi-static: Newton's method on the moment balance
+//! in every right-hand side, with the Greenwood-Tripp contact integrated over the tilted
+//! flanks; the flank flows use the sealing edge (the smallest gap along each flank).
+//!
 //! Choices where MODEL.md is silent: flank contact and squeeze use the ring/liner `E'`
-//! pair of the contact parameters; the flank gaps and contact use the sealing edges of the
-//! static twist, while the gas force keeps the flat-ring mean-pressure rule (twist
-//! dynamics come with MODEL.md 2.6); oil viscosity for the flank squeeze films is Roelands
+//! pair of the contact parameters; the gas force keeps the flat-ring mean-pressure rule
+//! and the gas moment the flat ring's linear flank pressures; the flank squeeze films are
+//! taken at mid-flank (at the sealing edge they would make a tilted flank as thin as its
+//! edge); the film's hydrodynamic pressure adds no twisting moment; oil viscosity for the flank squeeze films is Roelands
 //! at the liner temperature and zero pressure, for the running face at the face's mean
 //! pressure (the applied load over the face width), both at the liner temperature; the
 //! boundary friction's direction is smoothed over [`FRICTION_SMOOTHING_SPEED`] so that it
@@ -23,6 +28,7 @@
 
 use nalgebra::{SMatrix, SVector};
 
+use super::contact::FlankIntegrals;
 use super::contact::{equivalent_modulus, squeeze_force, squeeze_force_derivatives, AsperityContact};
 use super::dual::Dual;
 use super::film::{FaceInputs, FaceKey, FaceResponse, FaceTable};
@@ -30,6 +36,7 @@ use super::gas::{flank_flow, flank_flow_with_derivatives, sutherland_viscosity, 
 use super::kinematics::CrankGeometry;
 use super::lubrication::elastic_pressure_from_free_gap;
 use super::parameters::{Parameters, RING_COUNT};
+use super::twist::{flat_ring_gas_moment, twist_stiffness};
 use crate::solver::{Linearisation, OdeSystem};
 
 /// Core (stiff, feeding back) states.
@@ -89,6 +96,11 @@ pub struct RingConstants {
     pub flank_oil_layer: f64,
     /// `(a/2) psi0`: inner edge sits this much above the ring's mean lift.
     pub twist_edge_offset: f64,
+    /// Static twist `psi0` (rad) and radial width `a` (m).
+    pub static_twist: f64,
+    pub radial_width: f64,
+    /// Torsional stiffness per unit circumference (N/rad, Eq. 32).
+    pub twist_stiffness: f64,
     /// Running-face tables (shared between instances).
     pub face: &'static FaceTable,
     /// Elastic load on the liner per unit circumference (N/m), `P_k h_ax`.
@@ -100,6 +112,22 @@ pub struct RingConstants {
     /// `tau0 pi^2 (sigma beta xi)^2` (Pa): boundary shear per unit contact integral.
     pub boundary_shear: f64,
 }
+
+/// Quasi-static twist of a ring and the contact over its two tilted flanks.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RingTwist {
+    /// Twist `psi` (rad), positive = inner diameter up.
+    pub twist: f64,
+    /// Greenwood-Tripp contact over the lower and upper flank (per unit circumference).
+    pub lower: FlankIntegrals,
+    pub upper: FlankIntegrals,
+    /// `d residual / d psi` of the moment balance (N/rad per unit circumference).
+    pub balance_slope: f64,
+    pub iterations: u32,
+}
+
+/// Twist below which the sealing edge is taken as smoothly in the middle (rad).
+pub const TWIST_SMOOTHING: f64 = 1e-5;
 
 /// A ring's film rate (m/s) and axial friction (N) with their partial derivatives by
 /// `(gap, piston velocity, p_above, p_groove, p_below)`.
@@ -185,6 +213,14 @@ impl PackConstants {
                 squeeze_coefficient: circumference * ring.radial_width.powi(3),
                 flank_oil_layer: ring.flank_oil_layer,
                 twist_edge_offset: 0.5 * ring.radial_width * ring.static_twist,
+                static_twist: ring.static_twist,
+                radial_width: ring.radial_width,
+                twist_stiffness: twist_stiffness(
+                    ring.axial_height,
+                    engine.bore,
+                    engine.bore - 2.0 * ring.radial_width,
+                    contact.ring_modulus,
+                ),
                 face: FaceTable::shared(FaceKey {
                     width: ring.axial_height,
                     profile: ring.face_profile(),
@@ -283,6 +319,52 @@ impl PackConstants {
             / (piston_velocity * piston_velocity + FRICTION_SMOOTHING_SPEED * FRICTION_SMOOTHING_SPEED).sqrt();
         let axial = -self.circumference * (response.viscous_friction + boundary * direction);
         (response, axial)
+    }
+
+    /// Moment-balance residual of ring `i` at twist `psi`, with the flank contact.
+    pub fn twist_residual(&self, i: usize, lift: f64, twist: f64, external: f64) -> RingTwist {
+        let ring = &self.rings[i];
+        let width = ring.radial_width;
+        let lower = self.contact.flank_integrals(lift, -twist, width);
+        let upper = self.contact.flank_integrals(ring.groove_clearance - lift, twist, width);
+        let residual = ring.twist_stiffness * (twist - ring.static_twist) - external - (upper.moment - lower.moment);
+        let slope = ring.twist_stiffness - lower.moment_by_slope - upper.moment_by_slope;
+        RingTwist { twist: residual, lower, upper, balance_slope: slope, iterations: 0 }
+    }
+
+    /// External twisting moment on ring `i` (N m/m): gas and friction.
+    pub fn twist_moment(&self, i: usize, above: f64, below: f64, friction_force: f64) -> f64 {
+        let ring = &self.rings[i];
+        flat_ring_gas_moment(above, below, ring.radial_width, ring.axial_height)
+            - 0.5 * ring.radial_width * friction_force / self.circumference
+    }
+
+    /// Quasi-static twist of ring `i` at `lift` (MODEL.md 2.6, Eqs. 31-32).
+    pub fn ring_twist(&self, i: usize, lift: f64, above: f64, below: f64, friction_force: f64) -> RingTwist {
+        let ring = &self.rings[i];
+        let external = self.twist_moment(i, above, below, friction_force);
+        // A ring clear of both flanks at its free twist needs no contact at all.
+        let free = ring.static_twist + external / ring.twist_stiffness;
+        let free_edge = 0.5 * ring.radial_width * free.abs();
+        let onset = self.contact.onset_gap();
+        if lift - free_edge > onset && ring.groove_clearance - lift - free_edge > onset {
+            return RingTwist { twist: free, balance_slope: ring.twist_stiffness, ..RingTwist::default() };
+        }
+        // From the static twist: a seated ring ends near it (the contact takes the moment).
+        let mut twist = ring.static_twist;
+        let mut result = RingTwist::default();
+        for iteration in 0..60 {
+            let evaluation = self.twist_residual(i, lift, twist, external);
+            let (residual, slope) = (evaluation.twist, evaluation.balance_slope);
+            result = RingTwist { twist, iterations: iteration + 1, ..evaluation };
+            let step = residual / slope;
+            // Round-off leaves the residual at about 1e-12 of the moments: stop at 1e-10.
+            if step.abs() <= 1e-10 * twist.abs() + 1e-15 {
+                break;
+            }
+            twist -= step;
+        }
+        result
     }
 
     /// [`Self::ring_film`]'s rate and axial friction with their partial derivatives by
@@ -439,6 +521,9 @@ pub struct RingEvaluation {
     /// Ring-liner friction on the ring (N, up positive).
     pub friction_force: f64,
     pub film: FaceResponse,
+    /// Quasi-static twist (rad) and the Newton iterations it took.
+    pub twist: f64,
+    pub twist_iterations: u32,
     pub acceleration: f64,
 }
 
@@ -511,6 +596,13 @@ pub fn flank_gaps(lift: f64, ring: &RingConstants) -> (f64, f64) {
     (lift - edge, ring.groove_clearance - (lift + edge))
 }
 
+/// [`flank_gaps`] at twist `psi`, `|psi|` smoothed over [`TWIST_SMOOTHING`].
+pub fn twisted_flank_gaps(lift: f64, twist: f64, ring: &RingConstants) -> (f64, f64) {
+    let smooth = (twist * twist + TWIST_SMOOTHING * TWIST_SMOOTHING).sqrt() - TWIST_SMOOTHING;
+    let edge = 0.5 * ring.radial_width * smooth;
+    (lift - edge, ring.groove_clearance - (lift + edge))
+}
+
 /// A variable of the linearisation: its state column with `d variable / d state` (or
 /// `None` for an input, with its rate), and which partial derivative it takes.
 type ChainedVariable = (Option<(usize, f64)>, f64, usize);
@@ -550,7 +642,17 @@ impl PackSystem<'_> {
             let groove = evaluation.groove_pressure(i);
             let lift = core[RING_LIFT[i]];
             let lift_rate = core[RING_LIFT_RATE[i]];
-            let (lower_gap, upper_gap) = flank_gaps(lift, ring);
+            let viscosity = inputs.oil_viscosity;
+            let (film, friction_force) = constants.ring_film(
+                i,
+                core[FILM_GAP[i]],
+                motion.velocity,
+                (above, groove, below),
+                (viscosity, inputs.oil_pressure_coefficient),
+                0.0,
+            );
+            let twist = constants.ring_twist(i, lift, above, below, friction_force);
+            let (lower_gap, upper_gap) = twisted_flank_gaps(lift, twist.twist, ring);
             let leak = constants.flank_leak_gap;
             let circumference = constants.circumference;
             let orifice = &constants.orifice;
@@ -564,20 +666,13 @@ impl PackSystem<'_> {
             // so that round-off does not make it appear.
             let gas_force = 0.5 * ring.flank_area * (below - above);
             let inertia_force = -ring.mass * motion.acceleration;
-            let contact_force =
-                ring.flank_area * (constants.contact.pressure(lower_gap) - constants.contact.pressure(upper_gap));
-            let viscosity = inputs.oil_viscosity;
+            let contact_force = circumference * (twist.lower.force - twist.upper.force);
+            // The flank squeeze films at the middle of each (tilted) flank: taken at the
+            // sealing edge they would make a twisted ring's whole flank as thin as its edge.
+            let (lower_mid, upper_mid) = flank_gaps(lift, ring);
             let squeeze =
-                squeeze_force(lower_gap, lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer)
-                    - squeeze_force(upper_gap, -lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer);
-            let (film, friction_force) = constants.ring_film(
-                i,
-                core[FILM_GAP[i]],
-                motion.velocity,
-                (above, groove, below),
-                (viscosity, inputs.oil_pressure_coefficient),
-                0.0,
-            );
+                squeeze_force(lower_mid, lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer)
+                    - squeeze_force(upper_mid, -lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer);
             let total = gas_force + inertia_force + contact_force + squeeze + friction_force;
             evaluation.rings[i] = RingEvaluation {
                 upper_flank_flow,
@@ -589,6 +684,8 @@ impl PackSystem<'_> {
                 squeeze_force: squeeze,
                 friction_force,
                 film,
+                twist: twist.twist,
+                twist_iterations: twist.iterations,
                 acceleration: total / ring.mass,
             };
         }
@@ -651,7 +748,41 @@ impl PackSystem<'_> {
             };
             let lift = core[RING_LIFT[i]];
             let lift_rate = core[RING_LIFT_RATE[i]];
-            let (lower_gap, upper_gap) = flank_gaps(lift, ring);
+            // Film and friction: dual numbers through the tabulated film, by the gap, the
+            // sliding speed and the groove pressure (which sets the applied load); the edge
+            // pressures enter the balance through the gas load's weights.
+            let film_gap = core[FILM_GAP[i]];
+            let film = constants.ring_film_partials(
+                i,
+                film_gap,
+                velocity,
+                (above, groove, below),
+                (viscosity, inputs.oil_pressure_coefficient),
+            );
+            total_friction += film.friction;
+            let [rate_by_gap, rate_by_speed, rate_by_above, rate_by_groove, rate_by_below] = film.rate_by;
+            let [friction_by_gap, friction_by_speed, friction_by_above, friction_by_groove, friction_by_below] =
+                film.friction_by;
+            // Partials by (p_above, p_groove, p_below, lift, film, piston velocity).
+            let film_partials = [rate_by_above, rate_by_groove, rate_by_below, 0.0, rate_by_gap, rate_by_speed];
+            let friction_partials =
+                [friction_by_above, friction_by_groove, friction_by_below, 0.0, friction_by_gap, friction_by_speed];
+            // Twist: the moment balance's implicit derivative by the lift,
+            // d psi / d z = -(d R / d z) / R'.
+            let twist = constants.ring_twist(i, lift, above, below, film.friction);
+            let balance = twist.balance_slope;
+            let section = (ring.radial_width.powi(2) - ring.axial_height.powi(2)) / 12.0;
+            let twist_by_friction = -0.5 * ring.radial_width / (constants.circumference * balance);
+            let twist_by_lift = -(twist.upper.moment_by_gap + twist.lower.moment_by_gap) / balance;
+            let twist_partials = [
+                section / balance + twist_by_friction * friction_partials[0],
+                twist_by_friction * friction_partials[1],
+                -section / balance + twist_by_friction * friction_partials[2],
+                twist_by_lift,
+                twist_by_friction * friction_partials[4],
+                twist_by_friction * friction_partials[5],
+            ];
+            let (lower_gap, upper_gap) = twisted_flank_gaps(lift, twist.twist, ring);
             let leak = constants.flank_leak_gap;
             let circumference = constants.circumference;
             let orifice = &constants.orifice;
@@ -674,64 +805,65 @@ impl PackSystem<'_> {
                 orifice,
             );
             let gap = orifice.mass_flow_with_derivatives(above, below, ring.end_gap_area);
-            // Film and friction: dual numbers through the tabulated film, by the gap, the
-            // sliding speed and the groove pressure (which sets the applied load); the edge
-            // pressures enter the balance through the gas load's weights.
-            let film_gap = core[FILM_GAP[i]];
-            let film = constants.ring_film_partials(
-                i,
-                film_gap,
-                velocity,
-                (above, groove, below),
-                (viscosity, inputs.oil_pressure_coefficient),
-            );
-            total_friction += film.friction;
-            let [rate_by_gap, rate_by_speed, rate_by_above, rate_by_groove, rate_by_below] = film.rate_by;
-            let [friction_by_gap, friction_by_speed, friction_by_above, friction_by_groove, friction_by_below] =
-                film.friction_by;
-            let film_partials = [rate_by_above, rate_by_groove, rate_by_below, 0.0, rate_by_gap];
-            let friction_partials = [friction_by_above, friction_by_groove, friction_by_below, 0.0, friction_by_gap];
             // Partials with respect to (p_above, p_groove, p_below, lift, film); the upper
             // gap closes as the lift grows.
-            let upper_partials = [upper[1], upper[2], 0.0, -upper[3], 0.0];
-            let lower_partials = [0.0, lower[1], lower[2], lower[3], 0.0];
-            let gap_partials = [gap[1], 0.0, gap[2], 0.0, 0.0];
+            // The sealing-edge gaps move with the lift directly and through the twist:
+            // d gap_lower / dz = 1 - e' dpsi/dz, d gap_upper / dz = -1 - e' dpsi/dz.
+            let smooth = (twist.twist * twist.twist + TWIST_SMOOTHING * TWIST_SMOOTHING).sqrt();
+            let edge_by_twist = 0.5 * ring.radial_width * twist.twist / smooth;
+            // d gap / d variable of the lower and upper sealing edges.
+            let lower_gap_by: [f64; 6] =
+                std::array::from_fn(|v| f64::from(u8::from(v == 3)) - edge_by_twist * twist_partials[v]);
+            let upper_gap_by: [f64; 6] =
+                std::array::from_fn(|v| -f64::from(u8::from(v == 3)) - edge_by_twist * twist_partials[v]);
+            let upper_partials: [f64; 6] =
+                std::array::from_fn(|v| [upper[1], upper[2], 0.0, 0.0, 0.0, 0.0][v] + upper[3] * upper_gap_by[v]);
+            let lower_partials: [f64; 6] =
+                std::array::from_fn(|v| [0.0, lower[1], lower[2], 0.0, 0.0, 0.0][v] + lower[3] * lower_gap_by[v]);
+            let gap_partials = [gap[1], 0.0, gap[2], 0.0, 0.0, 0.0];
             let area = ring.flank_area;
-            let contact_by_lift =
-                area * (constants.contact.pressure_slope(lower_gap) + constants.contact.pressure_slope(upper_gap));
+            // Contact over the tilted flanks (lower gap z - psi r, upper c - z + psi r), the
+            // twist following the lift.
+            let contact_by_twist = circumference * (-twist.lower.force_by_slope - twist.upper.force_by_slope);
+            let contact_by_lift = circumference * (twist.lower.force_by_gap + twist.upper.force_by_gap);
+            let (lower_mid, upper_mid) = flank_gaps(lift, ring);
             let (lower_by_gap, lower_by_rate) = squeeze_force_derivatives(
-                lower_gap,
+                lower_mid,
                 lift_rate,
                 viscosity,
                 ring.squeeze_coefficient,
                 ring.flank_oil_layer,
             );
             let (upper_by_gap, upper_by_rate) = squeeze_force_derivatives(
-                upper_gap,
+                upper_mid,
                 -lift_rate,
                 viscosity,
                 ring.squeeze_coefficient,
                 ring.flank_oil_layer,
             );
-            let mechanical_partials =
-                [-0.5 * area, 0.0, 0.5 * area, contact_by_lift + lower_by_gap + upper_by_gap, 0.0];
+            // Gas, contact (directly by the lift, and through the twist) and flank squeeze
+            // (through both sealing-edge gaps).
+            let mechanical_partials: [f64; 6] = std::array::from_fn(|v| {
+                [-0.5 * area, 0.0, 0.5 * area, contact_by_lift, 0.0, 0.0][v]
+                    + contact_by_twist * twist_partials[v]
+                    + if v == 3 { lower_by_gap + upper_by_gap } else { 0.0 }
+            });
             let rate_row = RING_LIFT_RATE[i];
             let film_row = FILM_GAP[i];
             jacobian[(RING_LIFT[i], rate_row)] = 1.0;
             jacobian[(rate_row, rate_row)] = (lower_by_rate + upper_by_rate) / ring.mass;
-            result.core_by_time[rate_row] += -jerk + friction_by_speed * motion.acceleration / ring.mass;
-            result.core_by_time[film_row] += rate_by_speed * motion.acceleration;
-            result.quadrature_by_time[FRICTION_WORK] -= velocity * friction_by_speed * motion.acceleration;
+            result.core_by_time[rate_row] -= jerk;
             // Each variable: its column with its chain factor (or the time derivative with
             // the input's rate), and which partial it takes. The groove pressure enters twice:
             // through the groove's mass and through the film's share of its volume.
-            let variables: [ChainedVariable; 6] = [
+            let variables: [ChainedVariable; 7] = [
                 (above_column, above_rate, 0),
                 (Some((GROOVE[i], groove_slope)), 0.0, 1),
                 (Some((film_row, groove_by_film)), 0.0, 1),
                 (below_column, below_rate, 2),
                 (Some((RING_LIFT[i], 1.0)), 0.0, 3),
                 (Some((film_row, 1.0)), 0.0, 4),
+                (None, motion.acceleration, 5),
             ];
             for &(column, time_rate, v) in variables.iter() {
                 let factor = column.map_or(time_rate, |(_, slope)| slope);

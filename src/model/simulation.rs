@@ -422,10 +422,11 @@ impl Simulation {
         self.state.integrator.core[RING_LIFT[ring]].clamp(0.0, self.parameters.rings[ring].groove_clearance)
     }
 
-    /// Inner- and outer-edge lifts (m) with the static twist, clamped to `[0, c]`.
-    pub fn ring_edge_lifts(&self, ring: usize) -> (f64, f64) {
+    /// Inner- and outer-edge lifts (m) at the ring's twist `psi` (from `evaluation`),
+    /// `z +- (a/2) psi`, clamped to `[0, c]`.
+    pub fn ring_edge_lifts(&self, ring: usize, evaluation: &PackEvaluation) -> (f64, f64) {
         let lift = self.state.integrator.core[RING_LIFT[ring]];
-        let offset = self.constants.rings[ring].twist_edge_offset;
+        let offset = 0.5 * self.parameters.rings[ring].radial_width * evaluation.rings[ring].twist;
         let clearance = self.parameters.rings[ring].groove_clearance;
         ((lift + offset).clamp(0.0, clearance), (lift - offset).clamp(0.0, clearance))
     }

@@ -1,7 +1,7 @@
 //! Ring twist (MODEL.md 2.6, paper Eqs. 31-32): the torsional stiffness and the moments
-//! that twist a ring section. Building blocks for issue 3; the ring-pack ODE keeps the
-//! static twist until the balance `T_t (psi - psi0) = M_gas + M_friction + M_contact` is
-//! wired in (the flank-contact moment is `AsperityContact::flank_integrals`).
+//! that twist a ring section. `PackConstants::ring_twist` solves the quasi-static balance
+//! `T_t (psi - psi0) = M_gas + M_friction + M_contact` with these and the flank-contact
+//! moment of `AsperityContact::flank_integrals`.
 //!
 //! Sign convention: `psi > 0` turns the inner diameter up and the outer diameter down; a
 //! point `(r, z)` of the section (r outward from the centroid, z up) moves by

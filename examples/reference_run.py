@@ -343,6 +343,19 @@ def print_summary(run):
           f"(mean power {last.friction_fmep * reference_engine.DISPLACED_VOLUME / period:.0f} W), peak top-ring "
           f"friction {last.peak_top_ring_friction:.1f} N; oil viscosity at the liner "
           f"({LINER_TEMPERATURE:.0f} K) {run.result['oil.eta'][-1] * 1e3:.2f} mPa s")
+    # Film, friction and twist per ring over the last cycle.
+    angle, rows = last_cycle(run)
+    mid_stroke = np.zeros(len(angle), dtype=bool)
+    for centre in (90.0, 270.0, 450.0, 630.0):
+        mid_stroke |= np.abs(angle - centre) <= 20.0
+    for ring in (1, 2, 3):
+        film = rows[f"ring{ring}.h_film"]
+        twist = np.degrees(rows[f"ring{ring}.twist"])
+        friction = rows[f"ring{ring}.F_friction"]
+        print(f"ring {ring}, cycle {last.cycle}: film {film.min() / MICROMETRE:.3f} um at "
+              f"{angle[np.argmin(film)]:.0f} deg, {film[mid_stroke].min() / MICROMETRE:.2f}-"
+              f"{film[mid_stroke].max() / MICROMETRE:.2f} um at mid-stroke; peak |friction| "
+              f"{np.abs(friction).max():.1f} N; twist {twist.min():+.4f} .. {twist.max():+.4f} deg")
     deviation = max(abs(row.blowby_mass - row.blowby_mass_cumulative)
                     / max(abs(row.blowby_mass_cumulative), 1e-30) for row in summary)
     late = [row.cycle for row in summary if row.readout_sample != run.boundary_index(row.cycle)]

@@ -166,6 +166,10 @@ impl AsperityContact {
         let half = 0.5 * width;
         let scale = self.pressure_scale;
         let (start, end) = ((gap - slope * half) / sigma, (gap + slope * half) / sigma);
+        if start >= F52_CUTOFF && end >= F52_CUTOFF {
+            // Clear of contact all across the flank.
+            return FlankIntegrals::default();
+        }
         if (slope * width).abs() < 1e-6 * sigma {
             // Parallel flank: the first-order expansion about the centre.
             let (value, _, _) = self.law(gap / sigma);

@@ -12,7 +12,7 @@ use std::time::Instant;
 
 use ringpack::fmi2::types::*;
 use ringpack::fmi2::*;
-use ringpack::model::{Input, Inputs, Parameters, Simulation};
+use ringpack::model::{Inputs, Parameters, Simulation};
 use ringpack::model_description::guid;
 use ringpack::reference::PressureTrace;
 use ringpack::variables::{value_reference, variables, Causality};
@@ -38,11 +38,7 @@ fn run(parameters: Parameters, trace: &PressureTrace, cycles: usize) -> Run {
     let (mut first_cycle_land2, mut first_cycle_land3) = (Vec::new(), Vec::new());
     for cycle in 0..cycles {
         for _ in 0..720 {
-            let theta = simulation.state.theta;
-            let pressure = trace.pressure(theta);
-            simulation.set_input(Input::CylinderPressure, pressure).unwrap();
-            let rate = (trace.pressure(theta + 1f64.to_radians()) - pressure) / one_degree();
-            simulation.set_input_rate(Input::CylinderPressure, rate).unwrap();
+            trace.set_ramp(&mut simulation, 1f64.to_radians(), one_degree()).unwrap();
             simulation.do_step(simulation.time(), one_degree()).unwrap_or_else(|e| panic!("cycle {cycle}: {e}"));
             if cycle == 0 {
                 let evaluation = simulation.evaluate();

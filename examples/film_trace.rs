@@ -4,7 +4,7 @@
 //! Run: `cargo run --release --example film_trace [-- CYCLES]`.
 
 use ringpack::model::pack::FILM_GAP;
-use ringpack::model::{Input, Inputs, Parameters, Simulation};
+use ringpack::model::{Inputs, Parameters, Simulation};
 use ringpack::reference::PressureTrace;
 
 fn main() {
@@ -18,11 +18,7 @@ fn main() {
     println!("deg  steps   h1 um   h2 um   h3 um   F1 N    F2 N    F3 N   W_a1 N/m  lift1 lift2 lift3");
     for cycle in 0..cycles {
         for degree in 0..720 {
-            let theta = simulation.state.theta;
-            let pressure = trace.pressure(theta);
-            simulation.set_input(Input::CylinderPressure, pressure).unwrap();
-            let rate = (trace.pressure(theta + 1f64.to_radians()) - pressure) / step;
-            simulation.set_input_rate(Input::CylinderPressure, rate).unwrap();
+            trace.set_ramp(&mut simulation, 1f64.to_radians(), step).unwrap();
             let before = simulation.statistics();
             simulation.do_step(simulation.time(), step).unwrap();
             let after = simulation.statistics();

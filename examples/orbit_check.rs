@@ -2,7 +2,7 @@
 //! (`rtol reuse_error cycles`): which periodic orbit a setting settles on.
 //! Run: `cargo run --release --example orbit_check -- 1e-4 0.3 12`.
 
-use ringpack::model::simulation::{Input, Inputs, Simulation};
+use ringpack::model::simulation::{Inputs, Simulation};
 use ringpack::model::Parameters;
 use ringpack::reference::PressureTrace;
 
@@ -23,11 +23,7 @@ fn main() {
     let mut line = String::new();
     for _ in 0..cycles {
         for _ in 0..720 {
-            let theta = simulation.state.theta;
-            let pressure = trace.pressure(theta);
-            simulation.set_input(Input::CylinderPressure, pressure).unwrap();
-            let rate = (trace.pressure(theta + 1f64.to_radians()) - pressure) / step;
-            simulation.set_input_rate(Input::CylinderPressure, rate).unwrap();
+            trace.set_ramp(&mut simulation, 1f64.to_radians(), step).unwrap();
             simulation.do_step(simulation.time(), step).unwrap();
         }
         let blowby = simulation.state.last_cycle.map_or(0.0, |c| c.blowby);

@@ -62,7 +62,7 @@ fn main() {
             || {
                 simulation
                     .constants
-                    .ring_film(0, black_box(core[FILM_GAP[0]]), -10.0, (3e5, 3e5, 2e5), (0.0045, 1e-8), 0.0)
+                    .ring_film(0, black_box(core[FILM_GAP[0]]), -10.0, (3e5, 3e5, 2e5), (0.0045, 1e-8))
                     .1
             },
             50_000,

@@ -3,7 +3,7 @@
 //! cylinder pressure piecewise linear (value and derivative at each 1-degree point).
 //! Run: `cargo run --release --example step_profile [-- JACOBIAN_REUSE_ERROR]`.
 
-use ringpack::model::{Input, Inputs, Parameters, Simulation};
+use ringpack::model::{Inputs, Parameters, Simulation};
 use ringpack::reference::PressureTrace;
 
 fn main() {
@@ -18,11 +18,7 @@ fn main() {
     let mut windows = vec![(0u64, 0u64, [0.0f64; 3]); 24];
     for cycle in 0..4 {
         for degree in 0..720 {
-            let theta = simulation.state.theta;
-            let pressure = trace.pressure(theta);
-            simulation.set_input(Input::CylinderPressure, pressure).unwrap();
-            let rate = (trace.pressure(theta + 1f64.to_radians()) - pressure) / step;
-            simulation.set_input_rate(Input::CylinderPressure, rate).unwrap();
+            trace.set_ramp(&mut simulation, 1f64.to_radians(), step).unwrap();
             let before = simulation.statistics();
             simulation.do_step(simulation.time(), step).unwrap();
             if cycle == 3 {

@@ -5,6 +5,8 @@
 
 use std::path::Path;
 
+use crate::model::simulation::{Input, InputError, Simulation};
+
 /// A periodic pressure trace over one 720-degree cycle, uniformly sampled.
 #[derive(Clone, Debug)]
 pub struct PressureTrace {
@@ -44,6 +46,16 @@ impl PressureTrace {
         let next = (index + 1) % self.pressures.len();
         let fraction = position - position.floor();
         self.pressures[index] * (1.0 - fraction) + self.pressures[next] * fraction
+    }
+
+    /// Give `simulation` the trace as a master with input derivatives does for a step of
+    /// `step` seconds covering `step_angle` (rad): the pressure at its crank angle and the
+    /// slope to the trace's value `step_angle` later.
+    pub fn set_ramp(&self, simulation: &mut Simulation, step_angle: f64, step: f64) -> Result<(), InputError> {
+        let theta = simulation.state.theta;
+        let pressure = self.pressure(theta);
+        simulation.set_input(Input::CylinderPressure, pressure)?;
+        simulation.set_input_rate(Input::CylinderPressure, (self.pressure(theta + step_angle) - pressure) / step)
     }
 
     /// Peak pressure (Pa).

@@ -16,10 +16,7 @@ fn one_degree() -> f64 {
 fn run_reference(simulation: &mut Simulation, cycles: usize, mut each_step: impl FnMut(&Simulation)) {
     let trace = PressureTrace::reference().expect("reference trace");
     for _ in 0..cycles * 720 {
-        let theta = simulation.state.theta;
-        simulation.set_input(Input::CylinderPressure, trace.pressure(theta)).unwrap();
-        let rate = (trace.pressure(theta + 1f64.to_radians()) - trace.pressure(theta)) / one_degree();
-        simulation.set_input_rate(Input::CylinderPressure, rate).unwrap();
+        trace.set_ramp(simulation, 1f64.to_radians(), one_degree()).unwrap();
         simulation.do_step(simulation.time(), one_degree()).unwrap();
         each_step(simulation);
     }
@@ -349,8 +346,8 @@ fn a_seated_ring_twists_little_and_its_moment_balance_holds() {
     let twist = constants.ring_twist(0, lift, above, below, 0.0);
     assert!(twist.twist > 0.0 && twist.twist < 0.1 * free, "{}", twist.twist);
     // The balance: T_t (psi - psi0) = M_gas + contact moment (upper flank out of contact).
-    let residual = constants.twist_residual(0, lift, twist.twist, constants.twist_moment(0, above, below, 0.0));
-    assert!(residual.twist.abs() < 1e-9 * ring.twist_stiffness * twist.twist, "{}", residual.twist);
+    let (residual, _) = constants.twist_residual(0, lift, twist.twist, constants.twist_moment(0, above, below, 0.0));
+    assert!(residual.abs() < 1e-9 * ring.twist_stiffness * twist.twist, "{residual}");
     assert_eq!(twist.upper.force, 0.0);
     assert!(twist.lower.force > 0.0);
 }

@@ -118,38 +118,29 @@ pub struct FaceInputs {
     pub applied_load: f64,
 }
 
-/// The film's response with values of type `S` where derivatives may be wanted.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The film's response: its rate and what it carries (per unit circumference), with
+/// values of type `S` where derivatives may be wanted (`f64` or [`Dual`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FilmValues<S> {
+    /// `dh/dt` (m/s).
     pub gap_rate: S,
     pub gas_load: f64,
     pub hydrodynamic_load: f64,
     pub asperity_load: S,
-    pub viscous_friction: S,
-    pub contact_area: S,
-    pub gas_weight: f64,
-    pub gas_shear_coefficient: f64,
-}
-
-/// The film's response: its rate and what it carries (per unit circumference).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct FaceResponse {
-    /// `dh/dt` (m/s).
-    pub gap_rate: f64,
-    pub gas_load: f64,
-    pub hydrodynamic_load: f64,
-    pub asperity_load: f64,
     /// Viscous friction on the face along `+x` (N/m): shear of the sliding and squeeze
     /// flows and of the gas-driven flow.
-    pub viscous_friction: f64,
+    pub viscous_friction: S,
     /// `int F_2(h(x)/sigma) dx` (m): the contact area of Eq. 26 per unit circumference
     /// without its factor `pi^2 (sigma beta xi)^2`.
-    pub contact_area: f64,
+    pub contact_area: S,
     /// `d gas_load / d p_U / b` (the lower edge's share is one minus it).
     pub gas_weight: f64,
     /// `d viscous_friction / d (p_U - p_B)` (m).
     pub gas_shear_coefficient: f64,
 }
+
+/// The film's response in plain numbers.
+pub type FaceResponse = FilmValues<f64>;
 
 impl FaceTable {
     /// The table for `key`, built on first use and shared by every instance in the
@@ -291,24 +282,14 @@ impl FaceTable {
 
     /// The film's rate and loads for `inputs`: the radial balance solved for `dh/dt`.
     pub fn respond(&self, inputs: &FaceInputs) -> FaceResponse {
-        let values = self.evaluate(
+        self.evaluate(
             inputs.gap,
             inputs.sliding_velocity,
             inputs.applied_load,
             inputs.viscosity,
             inputs.pressure_upper,
             inputs.pressure_lower,
-        );
-        FaceResponse {
-            gap_rate: values.gap_rate,
-            gas_load: values.gas_load,
-            hydrodynamic_load: values.hydrodynamic_load,
-            asperity_load: values.asperity_load,
-            viscous_friction: values.viscous_friction,
-            contact_area: values.contact_area,
-            gas_weight: values.gas_weight,
-            gas_shear_coefficient: values.gas_shear_coefficient,
-        }
+        )
     }
 
     /// [`Self::respond`] with the partial derivatives of every value with respect to

@@ -9,18 +9,24 @@ const ROELANDS_PRESSURE: f64 = 1.96e8;
 /// Roelands' temperature asymptote (K).
 const ROELANDS_TEMPERATURE: f64 = 138.0;
 
-/// Roelands viscosity (Pa s) at temperature `t` (K) and gauge pressure `p` (Pa), Eqs. 2-4:
-/// `eta = eta0 exp((ln eta0 + 9.67)(((T - 138)/(T0 - 138))^(-S0) (1 + p/1.96e8)^Z - 1))`.
-pub fn roelands_viscosity(oil: &OilParameters, t: f64, p: f64) -> f64 {
-    let eta0 = oil.reference_viscosity;
-    let log_ratio = eta0.ln() + ROELANDS_LOG_OFFSET;
+/// Roelands' `ln(eta0) + 9.67`, pressure index `Z` and temperature factor
+/// `((T - 138)/(T0 - 138))^(-S0)` at temperature `t` (Eqs. 3-4).
+fn roelands_terms(oil: &OilParameters, t: f64) -> (f64, f64, f64) {
+    let log_ratio = oil.reference_viscosity.ln() + ROELANDS_LOG_OFFSET;
     let pressure_index = oil.pressure_viscosity_coefficient * ROELANDS_PRESSURE / log_ratio;
     let temperature_index =
         oil.temperature_viscosity_coefficient * (oil.reference_temperature - ROELANDS_TEMPERATURE) / log_ratio;
     let temperature_term =
         ((t - ROELANDS_TEMPERATURE) / (oil.reference_temperature - ROELANDS_TEMPERATURE)).powf(-temperature_index);
+    (log_ratio, pressure_index, temperature_term)
+}
+
+/// Roelands viscosity (Pa s) at temperature `t` (K) and gauge pressure `p` (Pa), Eqs. 2-4:
+/// `eta = eta0 exp((ln eta0 + 9.67)(((T - 138)/(T0 - 138))^(-S0) (1 + p/1.96e8)^Z - 1))`.
+pub fn roelands_viscosity(oil: &OilParameters, t: f64, p: f64) -> f64 {
+    let (log_ratio, pressure_index, temperature_term) = roelands_terms(oil, t);
     let pressure_term = (1.0 + p.max(0.0) / ROELANDS_PRESSURE).powf(pressure_index);
-    eta0 * (log_ratio * (temperature_term * pressure_term - 1.0)).exp()
+    oil.reference_viscosity * (log_ratio * (temperature_term * pressure_term - 1.0)).exp()
 }
 
 /// `d ln(eta) / dp` of Roelands' law at temperature `t` and zero gauge pressure (1/Pa):
@@ -28,13 +34,7 @@ pub fn roelands_viscosity(oil: &OilParameters, t: f64, p: f64) -> f64 {
 /// `eta(T, p) = eta(T, 0) exp(coefficient p)`: for film pressures up to 100 bar it is within
 /// 0.13 % of Roelands ((1 + p/1.96e8)^Z to first order), one exponential instead of two powers.
 pub fn roelands_pressure_coefficient(oil: &OilParameters, t: f64) -> f64 {
-    let eta0 = oil.reference_viscosity;
-    let log_ratio = eta0.ln() + ROELANDS_LOG_OFFSET;
-    let pressure_index = oil.pressure_viscosity_coefficient * ROELANDS_PRESSURE / log_ratio;
-    let temperature_index =
-        oil.temperature_viscosity_coefficient * (oil.reference_temperature - ROELANDS_TEMPERATURE) / log_ratio;
-    let temperature_term =
-        ((t - ROELANDS_TEMPERATURE) / (oil.reference_temperature - ROELANDS_TEMPERATURE)).powf(-temperature_index);
+    let (log_ratio, pressure_index, temperature_term) = roelands_terms(oil, t);
     log_ratio * temperature_term * pressure_index / ROELANDS_PRESSURE
 }
 

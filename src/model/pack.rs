@@ -287,6 +287,40 @@ impl PackConstants {
         }
     }
 
+    /// The face film's inputs for ring `i`: its applied load (elastic plus groove-back
+    /// pressure) and the Roelands viscosity at the face's mean pressure, with
+    /// `d viscosity / d p_groove`.
+    fn face_inputs(
+        &self,
+        i: usize,
+        gap: f64,
+        piston_velocity: f64,
+        (above, groove, below): (f64, f64, f64),
+        (viscosity_at_zero_pressure, pressure_coefficient): (f64, f64),
+    ) -> (FaceInputs, f64) {
+        let ring = &self.rings[i];
+        let applied_load = ring.elastic_load + ring.axial_height * groove;
+        let mean_gauge = applied_load / ring.axial_height - AMBIENT_PRESSURE;
+        let viscosity = viscosity_at_zero_pressure * (pressure_coefficient * mean_gauge.max(0.0)).exp();
+        let viscosity_by_groove = if mean_gauge > 0.0 { viscosity * pressure_coefficient } else { 0.0 };
+        // The liner moves past the ring at -v: along +x (downward) when the piston rises.
+        let inputs = FaceInputs {
+            gap,
+            sliding_velocity: piston_velocity,
+            viscosity,
+            pressure_upper: above,
+            pressure_lower: below,
+            applied_load,
+        };
+        (inputs, viscosity_by_groove)
+    }
+
+    /// Boundary friction `tau0 A_e + zeta W_a` of ring `i` (N/m) from the face's contact
+    /// integral and asperity load.
+    fn boundary_friction(&self, i: usize, contact_area: f64, asperity_load: f64) -> f64 {
+        self.rings[i].boundary_shear * contact_area + self.asperity_friction_coefficient * asperity_load
+    }
+
     /// Film response and the axial friction force on ring `i` (N, up positive): viscous
     /// shear plus boundary friction `tau0 A_e + zeta W_a` against the sliding direction.
     pub fn ring_film(
@@ -295,41 +329,25 @@ impl PackConstants {
         gap: f64,
         piston_velocity: f64,
         pressures: (f64, f64, f64),
-        (viscosity_at_zero_pressure, pressure_coefficient): (f64, f64),
-        extra_load: f64,
+        oil: (f64, f64),
     ) -> (FaceResponse, f64) {
-        let ring = &self.rings[i];
-        let (above, groove, below) = pressures;
-        let applied_load = ring.elastic_load + ring.axial_height * groove;
-        let mean_gauge = (applied_load / ring.axial_height - AMBIENT_PRESSURE).max(0.0);
-        let viscosity = viscosity_at_zero_pressure * (pressure_coefficient * mean_gauge).exp();
-        let applied_load = applied_load + extra_load;
-        // The liner moves past the ring at -v: along +x (downward) when the piston rises.
-        let response = ring.face.respond(&FaceInputs {
-            gap,
-            sliding_velocity: piston_velocity,
-            viscosity,
-            pressure_upper: above,
-            pressure_lower: below,
-            applied_load,
-        });
-        let boundary =
-            ring.boundary_shear * response.contact_area + self.asperity_friction_coefficient * response.asperity_load;
-        let direction = piston_velocity
-            / (piston_velocity * piston_velocity + FRICTION_SMOOTHING_SPEED * FRICTION_SMOOTHING_SPEED).sqrt();
+        let (inputs, _) = self.face_inputs(i, gap, piston_velocity, pressures, oil);
+        let response = self.rings[i].face.respond(&inputs);
+        let boundary = self.boundary_friction(i, response.contact_area, response.asperity_load);
+        let (direction, _) = friction_direction(piston_velocity);
         let axial = -self.circumference * (response.viscous_friction + boundary * direction);
         (response, axial)
     }
 
-    /// Moment-balance residual of ring `i` at twist `psi`, with the flank contact.
-    pub fn twist_residual(&self, i: usize, lift: f64, twist: f64, external: f64) -> RingTwist {
+    /// Moment-balance residual of ring `i` at twist `psi`, and the flank contact there.
+    pub fn twist_residual(&self, i: usize, lift: f64, twist: f64, external: f64) -> (f64, RingTwist) {
         let ring = &self.rings[i];
         let width = ring.radial_width;
         let lower = self.contact.flank_integrals(lift, -twist, width);
         let upper = self.contact.flank_integrals(ring.groove_clearance - lift, twist, width);
         let residual = ring.twist_stiffness * (twist - ring.static_twist) - external - (upper.moment - lower.moment);
         let slope = ring.twist_stiffness - lower.moment_by_slope - upper.moment_by_slope;
-        RingTwist { twist: residual, lower, upper, balance_slope: slope, iterations: 0 }
+        (residual, RingTwist { twist, lower, upper, balance_slope: slope, iterations: 0 })
     }
 
     /// External twisting moment on ring `i` (N m/m): gas and friction.
@@ -354,10 +372,9 @@ impl PackConstants {
         let mut twist = ring.static_twist;
         let mut result = RingTwist::default();
         for iteration in 0..60 {
-            let evaluation = self.twist_residual(i, lift, twist, external);
-            let (residual, slope) = (evaluation.twist, evaluation.balance_slope);
-            result = RingTwist { twist, iterations: iteration + 1, ..evaluation };
-            let step = residual / slope;
+            let (residual, evaluation) = self.twist_residual(i, lift, twist, external);
+            result = RingTwist { iterations: iteration + 1, ..evaluation };
+            let step = residual / evaluation.balance_slope;
             // Round-off leaves the residual at about 1e-12 of the moments: stop at 1e-10.
             if step.abs() <= 1e-10 * twist.abs() + 1e-15 {
                 break;
@@ -375,47 +392,30 @@ impl PackConstants {
         gap: f64,
         piston_velocity: f64,
         pressures: (f64, f64, f64),
-        (viscosity_at_zero_pressure, pressure_coefficient): (f64, f64),
+        oil: (f64, f64),
     ) -> FilmPartials {
-        let ring = &self.rings[i];
-        let (above, groove, below) = pressures;
-        let height = ring.axial_height;
-        let applied_load = ring.elastic_load + height * groove;
-        let mean_gauge = applied_load / height - AMBIENT_PRESSURE;
-        let viscosity = viscosity_at_zero_pressure * (pressure_coefficient * mean_gauge.max(0.0)).exp();
-        let viscosity_by_groove = if mean_gauge > 0.0 { viscosity * pressure_coefficient } else { 0.0 };
-        let values = ring.face.respond_with_derivatives(&FaceInputs {
-            gap,
-            sliding_velocity: piston_velocity,
-            viscosity,
-            pressure_upper: above,
-            pressure_lower: below,
-            applied_load,
-        });
+        let height = self.rings[i].axial_height;
+        let (inputs, viscosity_by_groove) = self.face_inputs(i, gap, piston_velocity, pressures, oil);
+        let values = self.rings[i].face.respond_with_derivatives(&inputs);
         // Each value's partials: gap, velocity, p_above, p_groove, p_below. The gas load
-        // b (w p_U + (1 - w) p_B) enters the balance as a negative applied load.
+        // b (w p_U + (1 - w) p_B), b the face width (the axial height), enters the balance
+        // as a negative applied load.
         let by = |dual: Dual, shear: f64| {
             let [gap, velocity, load, eta] = dual.gradient;
-            let width = height;
             [
                 gap,
                 velocity,
-                -load * width * values.gas_weight + shear,
+                -load * height * values.gas_weight + shear,
                 load * height + eta * viscosity_by_groove,
-                -load * width * (1.0 - values.gas_weight) - shear,
+                -load * height * (1.0 - values.gas_weight) - shear,
             ]
         };
         let viscous = by(values.viscous_friction, values.gas_shear_coefficient);
         let rate_by = by(values.gap_rate, 0.0);
-        let smoothing = FRICTION_SMOOTHING_SPEED * FRICTION_SMOOTHING_SPEED;
-        let speed_squared = piston_velocity * piston_velocity + smoothing;
-        let direction = piston_velocity / speed_squared.sqrt();
-        let direction_by_velocity = smoothing / (speed_squared * speed_squared.sqrt());
-        let boundary_shear = ring.boundary_shear;
-        let zeta = self.asperity_friction_coefficient;
-        let boundary = boundary_shear * values.contact_area.value + zeta * values.asperity_load.value;
+        let (direction, direction_by_velocity) = friction_direction(piston_velocity);
+        let boundary = self.boundary_friction(i, values.contact_area.value, values.asperity_load.value);
         let boundary_by_gap =
-            boundary_shear * values.contact_area.gradient[0] + zeta * values.asperity_load.gradient[0];
+            self.boundary_friction(i, values.contact_area.gradient[0], values.asperity_load.gradient[0]);
         let c = -self.circumference;
         FilmPartials {
             rate: values.gap_rate.value,
@@ -588,6 +588,15 @@ impl PackEvaluation {
     }
 }
 
+/// Direction of boundary friction: `sign(v)` smoothed over
+/// [`FRICTION_SMOOTHING_SPEED`], `v / sqrt(v^2 + v0^2)`, and its derivative by `v`.
+#[inline]
+fn friction_direction(piston_velocity: f64) -> (f64, f64) {
+    let smoothing = FRICTION_SMOOTHING_SPEED * FRICTION_SMOOTHING_SPEED;
+    let speed_squared = piston_velocity * piston_velocity + smoothing;
+    (piston_velocity / speed_squared.sqrt(), smoothing / (speed_squared * speed_squared.sqrt()))
+}
+
 /// Axial flank gaps of a ring at lift `z` with its static twist: the smallest gap along
 /// each flank (MODEL.md 2.4), `z_top = max(z_ID, z_OD)`, `z_bot = min(z_ID, z_OD)`.
 /// Returns `(lower gap, upper gap)`, unfloored.
@@ -649,7 +658,6 @@ impl PackSystem<'_> {
                 motion.velocity,
                 (above, groove, below),
                 (viscosity, inputs.oil_pressure_coefficient),
-                0.0,
             );
             let twist = constants.ring_twist(i, lift, above, below, friction_force);
             let (lower_gap, upper_gap) = twisted_flank_gaps(lift, twist.twist, ring);

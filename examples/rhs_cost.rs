@@ -53,7 +53,7 @@ fn main() {
             oil_viscosity: 0.0045,
             oil_pressure_coefficient: 1e-8,
         };
-        let system = PackSystem { constants: &simulation.constants, inputs: ramp };
+        let system = PackSystem::new(&simulation.constants, ramp, simulation.state.twist_start);
         let time = simulation.time();
         let rhs = median_ns(|| system.rhs(black_box(time), black_box(&core)).0[0], 20_000);
         let linearisation =

@@ -64,9 +64,9 @@ pub extern "C" fn ringpack_diagnostic_rhs(
     let result = std::panic::catch_unwind(|| {
         let parameters = Parameters::default();
         let constants = PackConstants::new(&parameters);
-        let system = PackSystem {
-            constants: &constants,
-            inputs: InputRamp {
+        let system = PackSystem::new(
+            &constants,
+            InputRamp {
                 start_time: 0.0,
                 cylinder_pressure: p_cyl,
                 cylinder_pressure_rate: 0.0,
@@ -80,7 +80,8 @@ pub extern "C" fn ringpack_diagnostic_rhs(
                 oil_viscosity: roelands_viscosity(&parameters.oil, t_liner, 0.0),
                 oil_pressure_coefficient: roelands_pressure_coefficient(&parameters.oil, t_liner),
             },
-        };
+            std::array::from_fn(|i| parameters.rings[i].static_twist),
+        );
         system.rhs(0.0, &state)
     });
     let Ok((rates, quadratures)) = result else { return -2 };

@@ -120,7 +120,7 @@ fn analytic_linearisation_matches_finite_differences_along_a_run() {
             oil_viscosity: 0.004,
             oil_pressure_coefficient: 1e-8,
         };
-        let system = PackSystem { constants: &s.constants, inputs: ramp };
+        let system = PackSystem::new(&s.constants, ramp, s.state.twist_start);
         let core = s.state.integrator.core;
         let analytic = system.linearisation(evaluation_time, &core);
         let scale = s.constants.core_scale;
@@ -131,16 +131,27 @@ fn analytic_linearisation_matches_finite_differences_along_a_run() {
             plus[column] += h;
             minus[column] -= h;
             use ringpack::solver::OdeSystem;
-            let (f0, q0) = system.rhs(evaluation_time, &core);
-            let (fp, qp) = system.rhs(evaluation_time, &plus);
-            let (fm, qm) = system.rhs(evaluation_time, &minus);
+            // Each difference from the same twist start.
+            let rhs = |state: &CoreState| {
+                PackSystem::new(&s.constants, ramp, s.state.twist_start).rhs(evaluation_time, state)
+            };
+            let (f0, q0) = rhs(&core);
+            let (fp, qp) = rhs(&plus);
+            let (fm, qm) = rhs(&minus);
+            // A central difference ten times wider, for entries where round-off in a flow
+            // that is a small difference of large ones swamps the narrow one.
+            let (mut wide_plus, mut wide_minus) = (core, core);
+            wide_plus[column] += 10.0 * h;
+            wide_minus[column] -= 10.0 * h;
+            let ((fpw, qpw), (fmw, qmw)) = (rhs(&wide_plus), rhs(&wide_minus));
             // One-sided differences: at a kink (a flow law switching, a squeeze film
             // starting, contact beginning) the analytic value is one of the two sides.
-            let matches = |exact: f64, f0: f64, fp: f64, fm: f64, tolerance: f64, floor: f64| {
+            let matches = |exact: f64, [f0, fp, fm, fpw, fmw]: [f64; 5], tolerance: f64, floor: f64| {
                 let forward = (fp - f0) / h;
                 let backward = (f0 - fm) / h;
                 let central = (fp - fm) / (2.0 * h);
-                [forward, backward, central]
+                let wide = (fpw - fmw) / (20.0 * h);
+                [forward, backward, central, wide]
                     .iter()
                     .any(|&numeric| (numeric - exact).abs() <= tolerance * numeric.abs().max(exact.abs()) + floor)
             };
@@ -154,7 +165,12 @@ fn analytic_linearisation_matches_finite_differences_along_a_run() {
                 let film = FILM_GAP.contains(&row) || FILM_GAP.contains(&column);
                 let tolerance = if film { 1e-2 } else { 1e-3 };
                 assert!(
-                    matches(exact, f0[row], fp[row], fm[row], tolerance, 1e-7 * row_scale / scale[column]),
+                    matches(
+                        exact,
+                        [f0[row], fp[row], fm[row], fpw[row], fmw[row]],
+                        tolerance,
+                        1e-7 * row_scale / scale[column]
+                    ),
                     "J[{row},{column}] analytic {exact:e} vs numeric {:e} / {:e} at theta {}",
                     (fp[row] - f0[row]) / h,
                     (f0[row] - fm[row]) / h,
@@ -167,7 +183,7 @@ fn analytic_linearisation_matches_finite_differences_along_a_run() {
                 // one-sided differences part by 2 % where the central one agrees to 0.2 %.
                 let tolerance = if row == FRICTION_WORK || FILM_GAP.contains(&column) { 1e-2 } else { 3e-3 };
                 assert!(
-                    matches(exact, q0[row], qp[row], qm[row], tolerance, 1e-30),
+                    matches(exact, [q0[row], qp[row], qm[row], qpw[row], qmw[row]], tolerance, 1e-30),
                     "Jq[{row},{column}]: {exact:e} vs {:e} / {:e} at theta {}",
                     (qp[row] - q0[row]) / h,
                     (q0[row] - qm[row]) / h,
@@ -303,7 +319,7 @@ fn a_seated_ring_lifts_exactly_when_inertia_beats_the_gas_load() {
             oil_viscosity: 0.004,
             oil_pressure_coefficient: 1e-8,
         };
-        let system = PackSystem { constants: &constants, inputs };
+        let system = PackSystem::new(&constants, inputs, [0.0; 3]);
         let ring = system.evaluate(0.0, &core).rings[1];
         // At a dead centre only the gas-driven shear of the face film is left of friction
         // (a few mN): take it out of the balance under test.
@@ -324,11 +340,11 @@ fn twist_is_the_free_twist_in_flight_and_follows_the_static_twist() {
         let mut parameters = Parameters::default();
         parameters.rings[0].static_twist = static_twist;
         let constants = PackConstants::new(&parameters);
-        let twist = constants.ring_twist(0, 35e-6, 6e5, 1e5, 0.0);
+        let twist = constants.ring_twist(0, 35e-6, (6e5, 1e5), 0.0, static_twist);
         let expected = static_twist + 5e5 * (3.2e-3f64.powi(2) - 2e-3f64.powi(2)) / 12.0 / 167.8;
         assert!((twist.twist - expected).abs() < 1e-3 * expected.abs().max(1e-4), "{} vs {expected}", twist.twist);
         // With no moment the twist is the static twist: its sign follows the parameter.
-        let at_rest = constants.ring_twist(0, 35e-6, 1e5, 1e5, 0.0);
+        let at_rest = constants.ring_twist(0, 35e-6, (1e5, 1e5), 0.0, static_twist);
         assert_eq!(at_rest.twist, static_twist);
     }
 }
@@ -343,10 +359,10 @@ fn a_seated_ring_twists_little_and_its_moment_balance_holds() {
     let free = ring.static_twist + constants.twist_moment(0, above, below, 0.0) / ring.twist_stiffness;
     assert!((free - 0.0201).abs() < 0.0005, "{free}");
     let lift = 0.3e-6;
-    let twist = constants.ring_twist(0, lift, above, below, 0.0);
+    let twist = constants.ring_twist(0, lift, (above, below), 0.0, ring.static_twist);
     assert!(twist.twist > 0.0 && twist.twist < 0.1 * free, "{}", twist.twist);
     // The balance: T_t (psi - psi0) = M_gas + contact moment (upper flank out of contact).
-    let (residual, _) = constants.twist_residual(0, lift, twist.twist, constants.twist_moment(0, above, below, 0.0));
+    let (residual, _, _) = constants.twist_residual(0, lift, twist.twist, constants.twist_moment(0, above, below, 0.0));
     assert!(residual.abs() < 1e-9 * ring.twist_stiffness * twist.twist, "{residual}");
     assert_eq!(twist.upper.force, 0.0);
     assert!(twist.lower.force > 0.0);

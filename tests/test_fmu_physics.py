@@ -1,5 +1,5 @@
 """Physics of the reference case through fmpy: SK-MDF300 at 3600 rpm, p_cyl from
-examples/reference_engine.py, 1-degree communication steps, 10 cycles (fixture
+examples/reference_engine.py, 1-degree communication steps, 14 cycles (fixture
 `reference_run` in conftest.py), plus step-strategy and parameter checks.
 
 The model has genuine cycle-to-cycle variability of a few per cent (coexisting periodic
@@ -13,7 +13,8 @@ import helpers_fmu as h
 from helpers_fmu import BAR, FOUR_PI, OMEGA, VARIABLES
 
 MG = 1.0e-6  # kg
-SETTLED = slice(3, None)     # cycles 4.. (index 0 = cycle 1)
+SETTLED = slice(10, None)    # cycles 11-14, periodic (index 0 = cycle 1)
+SETTLING = slice(3, 10)      # cycles 4-10: the pack still settles
 COMPARED = slice(3, 8)       # cycles 4..8 for the step-strategy comparisons
 PRESSURES = ["land2.p", "land3.p", "groove1.p", "groove2.p", "groove3.p"]
 
@@ -27,8 +28,8 @@ def report(**numbers):
 # Reference case: ranges.
 
 def test_reference_run_covers_ten_cycles(reference_run):
-    assert reference_run.completed_cycles == 10
-    assert len(reference_run.schedule) == 7200
+    assert reference_run.completed_cycles == 14
+    assert len(reference_run.schedule) == 14 * 720
 
 
 def test_blowby_per_cycle(reference_run):
@@ -36,15 +37,18 @@ def test_blowby_per_cycle(reference_run):
     report(blowby_mg_per_cycle=np.round(per_cycle / MG, 4).tolist())
     settled = per_cycle[SETTLED]
     mean = settled.mean()
-    # 1.20 mg measured with the ring-face film, friction and twist (issue 3); 1.50 mg with
+    # 1.17 mg settled with the ring-face film, friction and twist (issue 3); 1.50 mg with
     # film and friction but static twist, 1.96 mg without the film; MODEL.md 5's independent
     # implementation without friction gave about 2.1 mg.
-    assert 1.0 * MG <= mean <= 2.1 * MG, f"mean blow-by over cycles 4-10 = {mean / MG:.4f} mg"
-    # Cycle-to-cycle variability of a few per cent, not more.
-    assert np.all(np.abs(settled / mean - 1.0) < 0.15), settled / MG
+    assert 1.0 * MG <= mean <= 2.1 * MG, f"mean blow-by over cycles 11-14 = {mean / MG:.4f} mg"
+    # Periodic by cycle 11: within 1 % from cycle to cycle.
+    assert np.all(np.abs(settled / mean - 1.0) < 0.01), settled / MG
+    # While the pack settles (cycles 4-10) single cycles swing by up to 15 % at the default
+    # tolerance (rtol 1e-4: the swing is integration error amplified by ring 2's flutter;
+    # at 5e-5 and below it stays under 4 %), not more.
+    assert np.all(np.abs(per_cycle[SETTLING] / mean - 1.0) < 0.2), per_cycle / MG
     # Warm-up: the pack fills from crankcase pressure, so the first cycles blow by less.
-    # With twist the third cycle overshoots (1.36 against a mean of 1.20 mg over cycles
-    # 4-10) and the pack settles over about ten cycles.
+    # With twist the third cycle overshoots (1.36 against 1.17 mg settled).
     assert per_cycle[0] < per_cycle[1] < per_cycle[2] <= 1.2 * mean
 
 
@@ -203,7 +207,7 @@ def test_mass_conservation(reference_run):
 
 
 def test_cumulative_blowby_is_the_sum_of_the_cycles(reference_run):
-    boundaries = [720 * cycle - 1 for cycle in range(1, 11)]   # step ending at 720 c deg
+    boundaries = [720 * cycle - 1 for cycle in range(1, reference_run.completed_cycles + 1)]  # ends at 720 c deg
     cumulative = reference_run["blowby.mass"][boundaries]
     np.testing.assert_allclose(cumulative, np.cumsum(reference_run.per_cycle()), rtol=1e-9)
     np.testing.assert_allclose(reference_run["blowby.per_cycle"][boundaries], reference_run.per_cycle(), rtol=0)

@@ -26,6 +26,8 @@
 //! boundary friction's direction is smoothed over [`FRICTION_SMOOTHING_SPEED`] so that it
 //! does not jump at the dead centres.
 
+use std::cell::Cell;
+
 use nalgebra::{SMatrix, SVector};
 
 use super::contact::FlankIntegrals;
@@ -124,6 +126,14 @@ pub struct RingTwist {
     /// `d residual / d psi` of the moment balance (N/rad per unit circumference).
     pub balance_slope: f64,
     pub iterations: u32,
+}
+
+/// Newton iterations allowed from a warm start before falling back to the static twist.
+pub const WARM_START_ITERATIONS: u32 = 8;
+
+struct NewtonOutcome {
+    twist: RingTwist,
+    converged: bool,
 }
 
 /// Twist below which the sealing edge is taken as smoothly in the middle (rad).
@@ -339,15 +349,19 @@ impl PackConstants {
         (response, axial)
     }
 
-    /// Moment-balance residual of ring `i` at twist `psi`, and the flank contact there.
-    pub fn twist_residual(&self, i: usize, lift: f64, twist: f64, external: f64) -> (f64, RingTwist) {
+    /// Moment-balance residual of ring `i` at twist `psi`, the flank contact there, and the
+    /// size of the moments that cancel in the residual (its round-off scale).
+    pub fn twist_residual(&self, i: usize, lift: f64, twist: f64, external: f64) -> (f64, RingTwist, f64) {
         let ring = &self.rings[i];
         let width = ring.radial_width;
         let lower = self.contact.flank_integrals(lift, -twist, width);
         let upper = self.contact.flank_integrals(ring.groove_clearance - lift, twist, width);
-        let residual = ring.twist_stiffness * (twist - ring.static_twist) - external - (upper.moment - lower.moment);
+        let elastic = ring.twist_stiffness * (twist - ring.static_twist);
+        let residual = elastic - external - (upper.moment - lower.moment);
         let slope = ring.twist_stiffness - lower.moment_by_slope - upper.moment_by_slope;
-        (residual, RingTwist { twist, lower, upper, balance_slope: slope, iterations: 0 })
+        let scale = elastic.abs() + external.abs() + upper.moment.abs() + lower.moment.abs();
+        let twist = RingTwist { twist, lower, upper, balance_slope: slope, iterations: 0 };
+        (residual, twist, scale)
     }
 
     /// External twisting moment on ring `i` (N m/m): gas and friction.
@@ -357,8 +371,17 @@ impl PackConstants {
             - 0.5 * ring.radial_width * friction_force / self.circumference
     }
 
-    /// Quasi-static twist of ring `i` at `lift` (MODEL.md 2.6, Eqs. 31-32).
-    pub fn ring_twist(&self, i: usize, lift: f64, above: f64, below: f64, friction_force: f64) -> RingTwist {
+    /// Quasi-static twist of ring `i` at `lift` (MODEL.md 2.6, Eqs. 31-32), by Newton from
+    /// `start` (the last seated twist of this ring, or its static twist). A start that does
+    /// not converge within [`WARM_START_ITERATIONS`] falls back to the static twist.
+    pub fn ring_twist(
+        &self,
+        i: usize,
+        lift: f64,
+        (above, below): (f64, f64),
+        friction_force: f64,
+        start: f64,
+    ) -> RingTwist {
         let ring = &self.rings[i];
         let external = self.twist_moment(i, above, below, friction_force);
         // A ring clear of both flanks at its free twist needs no contact at all.
@@ -368,20 +391,43 @@ impl PackConstants {
         if lift - free_edge > onset && ring.groove_clearance - lift - free_edge > onset {
             return RingTwist { twist: free, balance_slope: ring.twist_stiffness, ..RingTwist::default() };
         }
+        if start != ring.static_twist {
+            let warm = self.twist_newton(i, lift, external, start, WARM_START_ITERATIONS);
+            if warm.converged {
+                return warm.twist;
+            }
+        }
         // From the static twist: a seated ring ends near it (the contact takes the moment).
-        let mut twist = ring.static_twist;
+        self.twist_newton(i, lift, external, ring.static_twist, 60).twist
+    }
+
+    fn twist_newton(&self, i: usize, lift: f64, external: f64, start: f64, limit: u32) -> NewtonOutcome {
+        let mut twist = start;
         let mut result = RingTwist::default();
-        for iteration in 0..60 {
-            let (residual, evaluation) = self.twist_residual(i, lift, twist, external);
+        let mut previous_residual = f64::INFINITY;
+        for iteration in 0..limit {
+            let (residual, evaluation, scale) = self.twist_residual(i, lift, twist, external);
             result = RingTwist { iterations: iteration + 1, ..evaluation };
             let step = residual / evaluation.balance_slope;
-            // Round-off leaves the residual at about 1e-12 of the moments: stop at 1e-10.
-            if step.abs() <= 1e-10 * twist.abs() + 1e-15 {
-                break;
+            // Converge to round-off, so that the twist does not depend on where Newton
+            // started (a warm start must not show in finite differences of the flows, which
+            // go with the cube of the edge gap): a step of 1e-13 of the twist, or a
+            // residual at the round-off of the moments it balances.
+            if step.abs() <= 1e-13 * twist.abs() + 1e-18 {
+                return NewtonOutcome { twist: result, converged: true };
             }
+            // A ring pressed far into a flank (a rejected step's trial state) carries
+            // moments 1e6 times the gas moment, and round-off in the contact integrals stalls
+            // Newton: past the first overshoots, a growing residual at a small step is that
+            // round-off, and nothing better is to be had.
+            if iteration >= 4 && residual.abs() >= previous_residual && step.abs() <= 1e-6 * twist.abs() + 1e-12 {
+                return NewtonOutcome { twist: result, converged: true };
+            }
+            previous_residual = residual.abs();
+
             twist -= step;
         }
-        result
+        NewtonOutcome { twist: result, converged: false }
     }
 
     /// [`Self::ring_film`]'s rate and axial friction with their partial derivatives by
@@ -620,6 +666,26 @@ type ChainedVariable = (Option<(usize, f64)>, f64, usize);
 pub struct PackSystem<'a> {
     pub constants: &'a PackConstants,
     pub inputs: InputRamp,
+    /// Each ring's last twist solved in contact: the next Newton's start. It starts from
+    /// the simulation state, so a restored run repeats its iterations bit for bit.
+    pub twist_start: Cell<[f64; RING_COUNT]>,
+}
+
+impl<'a> PackSystem<'a> {
+    pub fn new(constants: &'a PackConstants, inputs: InputRamp, twist_start: [f64; RING_COUNT]) -> Self {
+        Self { constants, inputs, twist_start: Cell::new(twist_start) }
+    }
+
+    /// Twist of ring `i` from the last seated twist, which it then replaces.
+    fn solve_twist(&self, i: usize, lift: f64, edges: (f64, f64), friction_force: f64) -> RingTwist {
+        let mut starts = self.twist_start.get();
+        let twist = self.constants.ring_twist(i, lift, edges, friction_force, starts[i]);
+        if twist.iterations > 0 {
+            starts[i] = twist.twist;
+            self.twist_start.set(starts);
+        }
+        twist
+    }
 }
 
 impl PackSystem<'_> {
@@ -659,7 +725,7 @@ impl PackSystem<'_> {
                 (above, groove, below),
                 (viscosity, inputs.oil_pressure_coefficient),
             );
-            let twist = constants.ring_twist(i, lift, above, below, friction_force);
+            let twist = self.solve_twist(i, lift, (above, below), friction_force);
             let (lower_gap, upper_gap) = twisted_flank_gaps(lift, twist.twist, ring);
             let leak = constants.flank_leak_gap;
             let circumference = constants.circumference;
@@ -777,7 +843,7 @@ impl PackSystem<'_> {
                 [friction_by_above, friction_by_groove, friction_by_below, 0.0, friction_by_gap, friction_by_speed];
             // Twist: the moment balance's implicit derivative by the lift,
             // d psi / d z = -(d R / d z) / R'.
-            let twist = constants.ring_twist(i, lift, above, below, film.friction);
+            let twist = self.solve_twist(i, lift, (above, below), film.friction);
             let balance = twist.balance_slope;
             let section = (ring.radial_width.powi(2) - ring.axial_height.powi(2)) / 12.0;
             let twist_by_friction = -0.5 * ring.radial_width / (constants.circumference * balance);

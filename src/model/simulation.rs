@@ -4,7 +4,7 @@
 
 use super::oil::{roelands_pressure_coefficient, roelands_viscosity};
 use super::pack::*;
-use super::parameters::{ParameterError, Parameters};
+use super::parameters::{ParameterError, Parameters, RING_COUNT};
 use crate::solver::{JacobianCache, Rosenbrock, SolverError, SolverState, SolverStatistics};
 
 /// The integrator's kept Jacobian for this model.
@@ -143,6 +143,8 @@ pub struct SimulationState {
     /// closing `theta = ivc + 4 pi k`.
     pub next_cycle_boundary: i64,
     pub next_inlet_valve_closing: i64,
+    /// Each ring's last twist solved in contact (rad): where the next twist Newton starts.
+    pub twist_start: [f64; RING_COUNT],
 }
 
 /// Angle within which an event counts as reached at a step's end (rad).
@@ -189,6 +191,7 @@ impl Simulation {
                 trapped_mass: 0.0,
                 next_cycle_boundary,
                 next_inlet_valve_closing,
+                twist_start: std::array::from_fn(|i| parameters.rings[i].static_twist),
             },
             solver: Rosenbrock::new(parameters.solver),
             viscosity_cache: std::cell::Cell::new((f64::NAN, 0.0, 0.0)),
@@ -379,7 +382,7 @@ impl Simulation {
             }
         }
         events[..count].sort_by(|a, b| a.0.total_cmp(&b.0));
-        let system = PackSystem { constants: &self.constants, inputs: ramp };
+        let system = PackSystem::new(&self.constants, ramp, self.state.twist_start);
         for &(time, is_boundary) in &events[..count] {
             if time > self.state.integrator.time {
                 self.solver.advance_to(&system, &mut self.state.integrator, time)?;
@@ -395,6 +398,7 @@ impl Simulation {
             }
         }
         self.solver.advance_to(&system, &mut self.state.integrator, end)?;
+        self.state.twist_start = system.twist_start.get();
         self.state.theta = theta_end;
         self.state.next_cycle_boundary = next_boundary;
         self.state.next_inlet_valve_closing = next_ivc;
@@ -408,7 +412,8 @@ impl Simulation {
 
     /// Everything the model computes at the current time with the current inputs.
     pub fn evaluate(&self) -> PackEvaluation {
-        let system = PackSystem { constants: &self.constants, inputs: self.ramp() };
+        // Outputs do not move the twist start: reading them leaves the run unchanged.
+        let system = PackSystem::new(&self.constants, self.ramp(), self.state.twist_start);
         system.evaluate(self.state.integrator.time, &self.state.integrator.core)
     }
 
@@ -547,6 +552,7 @@ impl SimulationState {
             v.count(&mut bits);
             *index = bits as i64;
         }
+        self.twist_start.iter_mut().for_each(|x| v.real(x));
     }
 }
 

@@ -124,6 +124,21 @@ fn analytic_linearisation_matches_finite_differences_along_a_run() {
         let core = s.state.integrator.core;
         let analytic = system.linearisation(evaluation_time, &core);
         let scale = s.constants.core_scale;
+        {
+            // The one-pass rates and Jacobian the solver takes on a fresh-Jacobian step
+            // agree with the separate right-hand side and linearisation.
+            use ringpack::solver::OdeSystem;
+            let fresh = || PackSystem::new(&s.constants, ramp, s.state.twist_start);
+            let ((rates, quadrature_rates), combined) =
+                fresh().rhs_and_linearisation(evaluation_time, &core).expect("analytic");
+            let (separate, separate_quadrature) = fresh().rhs(evaluation_time, &core);
+            for (a, b) in
+                rates.iter().zip(separate.iter()).chain(quadrature_rates.iter().zip(separate_quadrature.iter()))
+            {
+                assert!((a - b).abs() <= 1e-12 * b.abs() + 1e-300, "one-pass rate {a:e} vs {b:e}");
+            }
+            assert_eq!(combined, fresh().linearisation(evaluation_time, &core));
+        }
         for column in 0..CORE_STATES {
             let h = 1e-7 * core[column].abs().max(scale[column]);
             let mut plus = core;
@@ -362,7 +377,7 @@ fn a_seated_ring_twists_little_and_its_moment_balance_holds() {
     let twist = constants.ring_twist(0, lift, (above, below), 0.0, ring.static_twist);
     assert!(twist.twist > 0.0 && twist.twist < 0.1 * free, "{}", twist.twist);
     // The balance: T_t (psi - psi0) = M_gas + contact moment (upper flank out of contact).
-    let (residual, _, _) = constants.twist_residual(0, lift, twist.twist, constants.twist_moment(0, above, below, 0.0));
+    let (residual, _) = constants.twist_residual(0, lift, twist.twist, constants.twist_moment(0, above, below, 0.0));
     assert!(residual.abs() < 1e-9 * ring.twist_stiffness * twist.twist, "{residual}");
     assert_eq!(twist.upper.force, 0.0);
     assert!(twist.lower.force > 0.0);

@@ -43,10 +43,11 @@ def test_blowby_per_cycle(reference_run):
     assert 1.0 * MG <= mean <= 2.1 * MG, f"mean blow-by over cycles 11-14 = {mean / MG:.4f} mg"
     # Periodic by cycle 11: within 1 % from cycle to cycle.
     assert np.all(np.abs(settled / mean - 1.0) < 0.01), settled / MG
-    # While the pack settles (cycles 4-10) single cycles swing by up to 15 % at the default
-    # tolerance (rtol 1e-4: the swing is integration error amplified by ring 2's flutter;
-    # at 5e-5 and below it stays under 4 %), not more.
-    assert np.all(np.abs(per_cycle[SETTLING] / mean - 1.0) < 0.2), per_cycle / MG
+    # While the pack settles (cycles 4-10) it overshoots by about 17 % in odd cycles at
+    # every tolerance (rtol 1e-6 included); at the default rtol 1e-4 integration error,
+    # amplified by ring 2's flutter between its flanks, moves single cycles by up to 15 %
+    # more or less, and shifts the overshoots by a cycle. Within 25 %, not more.
+    assert np.all(np.abs(per_cycle[SETTLING] / mean - 1.0) < 0.25), per_cycle / MG
     # Warm-up: the pack fills from crankcase pressure, so the first cycles blow by less.
     # With twist the third cycle overshoots (1.36 against 1.17 mg settled).
     assert per_cycle[0] < per_cycle[1] < per_cycle[2] <= 1.2 * mean

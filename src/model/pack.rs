@@ -128,8 +128,14 @@ pub struct RingTwist {
     pub iterations: u32,
 }
 
-/// Newton iterations allowed from a warm start before falling back to the static twist.
+/// Penetration of a flank, as a fraction of the groove clearance, beyond which a state is
+/// not admissible (see [`PackSystem::admissible`]).
+pub const MAX_FLANK_PENETRATION: f64 = 0.25;
+
+/// Newton iterations allowed from a warm start before falling back to the static twist,
+/// and from the static twist.
 pub const WARM_START_ITERATIONS: u32 = 8;
+pub const COLD_START_ITERATIONS: u32 = 30;
 
 struct NewtonOutcome {
     twist: RingTwist,
@@ -143,6 +149,8 @@ pub const TWIST_SMOOTHING: f64 = 1e-5;
 /// `(gap, piston velocity, p_above, p_groove, p_below)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FilmPartials {
+    /// The film's response in plain numbers (as [`PackConstants::ring_film`] gives it).
+    pub values: FaceResponse,
     pub rate: f64,
     pub friction: f64,
     pub rate_by: [f64; 5],
@@ -349,9 +357,8 @@ impl PackConstants {
         (response, axial)
     }
 
-    /// Moment-balance residual of ring `i` at twist `psi`, the flank contact there, and the
-    /// size of the moments that cancel in the residual (its round-off scale).
-    pub fn twist_residual(&self, i: usize, lift: f64, twist: f64, external: f64) -> (f64, RingTwist, f64) {
+    /// Moment-balance residual of ring `i` at twist `psi`, and the flank contact there.
+    pub fn twist_residual(&self, i: usize, lift: f64, twist: f64, external: f64) -> (f64, RingTwist) {
         let ring = &self.rings[i];
         let width = ring.radial_width;
         let lower = self.contact.flank_integrals(lift, -twist, width);
@@ -359,9 +366,7 @@ impl PackConstants {
         let elastic = ring.twist_stiffness * (twist - ring.static_twist);
         let residual = elastic - external - (upper.moment - lower.moment);
         let slope = ring.twist_stiffness - lower.moment_by_slope - upper.moment_by_slope;
-        let scale = elastic.abs() + external.abs() + upper.moment.abs() + lower.moment.abs();
-        let twist = RingTwist { twist, lower, upper, balance_slope: slope, iterations: 0 };
-        (residual, twist, scale)
+        (residual, RingTwist { twist, lower, upper, balance_slope: slope, iterations: 0 })
     }
 
     /// External twisting moment on ring `i` (N m/m): gas and friction.
@@ -398,7 +403,9 @@ impl PackConstants {
             }
         }
         // From the static twist: a seated ring ends near it (the contact takes the moment).
-        self.twist_newton(i, lift, external, ring.static_twist, 60).twist
+        // It converges within 15 iterations wherever the ring is in its groove; the cap
+        // ends the round-off walks of trial states deep in a flank.
+        self.twist_newton(i, lift, external, ring.static_twist, COLD_START_ITERATIONS).twist
     }
 
     fn twist_newton(&self, i: usize, lift: f64, external: f64, start: f64, limit: u32) -> NewtonOutcome {
@@ -406,25 +413,23 @@ impl PackConstants {
         let mut result = RingTwist::default();
         let mut previous_residual = f64::INFINITY;
         for iteration in 0..limit {
-            let (residual, evaluation, scale) = self.twist_residual(i, lift, twist, external);
+            let (residual, evaluation) = self.twist_residual(i, lift, twist, external);
             result = RingTwist { iterations: iteration + 1, ..evaluation };
             let step = residual / evaluation.balance_slope;
             // Converge to round-off, so that the twist does not depend on where Newton
             // started (a warm start must not show in finite differences of the flows, which
-            // go with the cube of the edge gap): a step of 1e-13 of the twist, or a
-            // residual at the round-off of the moments it balances.
+            // go with the cube of the edge gap): a step of 1e-13 of the twist.
             if step.abs() <= 1e-13 * twist.abs() + 1e-18 {
                 return NewtonOutcome { twist: result, converged: true };
             }
             // A ring pressed far into a flank (a rejected step's trial state) carries
             // moments 1e6 times the gas moment, and round-off in the contact integrals stalls
             // Newton: past the first overshoots, a growing residual at a small step is that
-            // round-off, and nothing better is to be had.
-            if iteration >= 4 && residual.abs() >= previous_residual && step.abs() <= 1e-6 * twist.abs() + 1e-12 {
+            // round-off, and nothing better is to be had (such states are rejected anyway).
+            if iteration >= 4 && residual.abs() >= previous_residual && step.abs() <= 1e-3 * twist.abs() + 1e-12 {
                 return NewtonOutcome { twist: result, converged: true };
             }
             previous_residual = residual.abs();
-
             twist -= step;
         }
         NewtonOutcome { twist: result, converged: false }
@@ -464,6 +469,16 @@ impl PackConstants {
             self.boundary_friction(i, values.contact_area.gradient[0], values.asperity_load.gradient[0]);
         let c = -self.circumference;
         FilmPartials {
+            values: FaceResponse {
+                gap_rate: values.gap_rate.value,
+                gas_load: values.gas_load,
+                hydrodynamic_load: values.hydrodynamic_load,
+                asperity_load: values.asperity_load.value,
+                viscous_friction: values.viscous_friction.value,
+                contact_area: values.contact_area.value,
+                gas_weight: values.gas_weight,
+                gas_shear_coefficient: values.gas_shear_coefficient,
+            },
             rate: values.gap_rate.value,
             friction: c * (values.viscous_friction.value + boundary * direction),
             rate_by,
@@ -773,6 +788,17 @@ impl PackSystem<'_> {
     /// derivative from the input ramps and the piston's jerk. Each ring couples only to the
     /// volume above, its groove and the volume below.
     pub fn linearisation(&self, time: f64, core: &CoreState) -> Linearisation<CORE_STATES, QUADRATURES> {
+        self.evaluate_with_linearisation(time, core).1
+    }
+
+    /// [`Self::evaluate`] and [`Self::linearisation`] in one pass: the flows, forces, film
+    /// and twist the partial derivatives need are the values the evaluation is made of, so
+    /// a step that takes a fresh Jacobian gets its first right-hand side for nothing.
+    pub fn evaluate_with_linearisation(
+        &self,
+        time: f64,
+        core: &CoreState,
+    ) -> (PackEvaluation, Linearisation<CORE_STATES, QUADRATURES>) {
         let constants = self.constants;
         let inputs = &self.inputs;
         let tau = time - inputs.start_time;
@@ -798,6 +824,16 @@ impl PackSystem<'_> {
         let velocity = motion.velocity;
         let viscosity = inputs.oil_viscosity;
         let mut total_friction = 0.0;
+        let mut evaluation = PackEvaluation {
+            theta: inputs.theta_at(time),
+            piston_position: motion.position,
+            piston_velocity: motion.velocity,
+            piston_acceleration: motion.acceleration,
+            cylinder_pressure,
+            crankcase_pressure,
+            pressures: constants.pressures(core),
+            rings: [RingEvaluation::default(); RING_COUNT],
+        };
         for i in 0..RING_COUNT {
             let ring = &constants.rings[i];
             // Each of (p_above, p_groove, p_below): value, and its state column with
@@ -922,6 +958,28 @@ impl PackSystem<'_> {
                     + contact_by_twist * twist_partials[v]
                     + if v == 3 { lower_by_gap + upper_by_gap } else { 0.0 }
             });
+            // The evaluation, as `evaluate` makes it.
+            let gas_force = 0.5 * area * (below - above);
+            let inertia_force = -ring.mass * motion.acceleration;
+            let contact_force = circumference * (twist.lower.force - twist.upper.force);
+            let squeeze =
+                squeeze_force(lower_mid, lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer)
+                    - squeeze_force(upper_mid, -lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer);
+            let total = gas_force + inertia_force + contact_force + squeeze + film.friction;
+            evaluation.rings[i] = RingEvaluation {
+                upper_flank_flow: upper[0],
+                lower_flank_flow: lower[0],
+                end_gap_flow: gap[0],
+                gas_force,
+                inertia_force,
+                contact_force,
+                squeeze_force: squeeze,
+                friction_force: film.friction,
+                film: film.values,
+                twist: twist.twist,
+                twist_iterations: twist.iterations,
+                acceleration: total / ring.mass,
+            };
             let rate_row = RING_LIFT_RATE[i];
             let film_row = FILM_GAP[i];
             jacobian[(RING_LIFT[i], rate_row)] = 1.0;
@@ -986,20 +1044,11 @@ impl PackSystem<'_> {
         }
         // Friction power -F v: the velocity's own rate.
         result.quadrature_by_time[FRICTION_WORK] -= total_friction * motion.acceleration;
-        result
-    }
-}
-
-impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
-    const KINEMATIC_PAIRS: &'static [(usize, usize)] =
-        &[(RING_LIFT[0], RING_LIFT_RATE[0]), (RING_LIFT[1], RING_LIFT_RATE[1]), (RING_LIFT[2], RING_LIFT_RATE[2])];
-
-    fn linearise(&self, time: f64, core: &CoreState) -> Option<Linearisation<CORE_STATES, QUADRATURES>> {
-        Some(self.linearisation(time, core))
+        (evaluation, result)
     }
 
-    fn rhs(&self, time: f64, core: &CoreState) -> (CoreState, QuadratureState) {
-        let evaluation = self.evaluate(time, core);
+    /// The rates of the core and the quadratures from an evaluation at `core`.
+    fn rates(evaluation: &PackEvaluation, core: &CoreState) -> (CoreState, QuadratureState) {
         let [ring1, ring2, ring3] = evaluation.rings;
         let mut rate = CoreState::zeros();
         rate[GROOVE1_MASS] = ring1.upper_flank_flow - ring1.lower_flank_flow;
@@ -1020,6 +1069,28 @@ impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
         quadrature[FRICTION_WORK] = evaluation.friction_power();
         (rate, quadrature)
     }
+}
+
+impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
+    const KINEMATIC_PAIRS: &'static [(usize, usize)] =
+        &[(RING_LIFT[0], RING_LIFT_RATE[0]), (RING_LIFT[1], RING_LIFT_RATE[1]), (RING_LIFT[2], RING_LIFT_RATE[2])];
+
+    fn linearise(&self, time: f64, core: &CoreState) -> Option<Linearisation<CORE_STATES, QUADRATURES>> {
+        Some(self.linearisation(time, core))
+    }
+
+    fn rhs_and_linearisation(
+        &self,
+        time: f64,
+        core: &CoreState,
+    ) -> Option<((CoreState, QuadratureState), Linearisation<CORE_STATES, QUADRATURES>)> {
+        let (evaluation, linearisation) = self.evaluate_with_linearisation(time, core);
+        Some((Self::rates(&evaluation, core), linearisation))
+    }
+
+    fn rhs(&self, time: f64, core: &CoreState) -> (CoreState, QuadratureState) {
+        Self::rates(&self.evaluate(time, core), core)
+    }
 
     fn core_scale(&self) -> CoreState {
         self.constants.core_scale
@@ -1029,8 +1100,18 @@ impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
         self.constants.quadrature_scale
     }
 
+    /// Positive gas masses and films, and each ring within a quarter of its clearance of
+    /// its groove: a trial state further into a flank is far beyond the hard stop, where
+    /// the contact moments are round-off and the step is rejected anyway.
     fn admissible(&self, core: &CoreState) -> bool {
-        GAS_MASSES.iter().all(|&state| core[state] > 0.0) && FILM_GAP.iter().all(|&state| core[state] > 0.0)
+        let in_groove = |i: usize| {
+            let clearance = self.constants.rings[i].groove_clearance;
+            let lift = core[RING_LIFT[i]];
+            lift > -MAX_FLANK_PENETRATION * clearance && lift < (1.0 + MAX_FLANK_PENETRATION) * clearance
+        };
+        GAS_MASSES.iter().all(|&state| core[state] > 0.0)
+            && FILM_GAP.iter().all(|&state| core[state] > 0.0)
+            && (0..RING_COUNT).all(in_groove)
     }
 }
 

@@ -47,6 +47,17 @@ pub trait OdeSystem<const NC: usize, const NQ: usize> {
         None
     }
 
+    /// The rates and the analytic linearisation at one point in one pass, for systems that
+    /// compute the one from the other's parts; `None` (the default): `rhs` then `linearise`.
+    #[allow(clippy::type_complexity)]
+    fn rhs_and_linearisation(
+        &self,
+        _t: f64,
+        _core: &SVector<f64, NC>,
+    ) -> Option<((SVector<f64, NC>, SVector<f64, NQ>), Linearisation<NC, NQ>)> {
+        None
+    }
+
     /// Pairs `(position, velocity)` of core states with `d position / dt = velocity`
     /// exactly. The solver eliminates each position from the linear systems (a Schur
     /// complement that costs nothing): for the ring pack the 11 x 11 systems become 8 x 8.
@@ -355,13 +366,20 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
             if steps > self.settings.max_steps_per_call {
                 return Err(SolverError::TooManySteps { time: state.time, target: target_time });
             }
-            let (f0_core, f0_quad) = system.rhs(state.time, &state.core);
+            let fresh_jacobian = self.cache.jacobian_age >= self.settings.jacobian_max_age;
+            let combined = if fresh_jacobian { system.rhs_and_linearisation(state.time, &state.core) } else { None };
+            let (f0_core, f0_quad) = match &combined {
+                Some((rates, _)) => *rates,
+                None => system.rhs(state.time, &state.core),
+            };
             state.statistics.rhs_evaluations += 1;
             if !all_finite(&f0_core) || !all_finite(&f0_quad) {
                 return Err(SolverError::NonFiniteRhs { time: state.time });
             }
-            if self.cache.jacobian_age >= self.settings.jacobian_max_age {
-                self.evaluate_jacobian(system, state, &f0_core, &f0_quad, &core_scale, step);
+            match combined {
+                Some((_, linearisation)) => self.keep_jacobian(state, linearisation),
+                None if fresh_jacobian => self.evaluate_jacobian(system, state, &f0_core, &f0_quad, &core_scale, step),
+                None => {}
             }
             match self.try_step(system, state, step, &f0_core, &f0_quad, &core_scale, &quadrature_scale)? {
                 StepOutcome::Accepted { error_norm } => {
@@ -403,18 +421,26 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         step: f64,
     ) {
         if let Some(linearisation) = system.linearise(state.time, &state.core) {
-            self.cache.jacobian_core = linearisation.core_by_core;
-            self.cache.jacobian_quadrature = linearisation.quadrature_by_core;
-            self.cache.time_derivative_core = linearisation.core_by_time;
-            self.cache.time_derivative_quadrature = linearisation.quadrature_by_time;
-        } else {
-            self.finite_difference_jacobian(system, state, f0_core, f0_quad, core_scale);
-            let time_increment = f64::EPSILON.sqrt() * state.time.abs().max(step);
-            let (f_core, f_quad) = system.rhs(state.time + time_increment, &state.core);
-            self.cache.time_derivative_core = (f_core - f0_core) / time_increment;
-            self.cache.time_derivative_quadrature = (f_quad - f0_quad) / time_increment;
-            state.statistics.rhs_evaluations += 1;
+            self.keep_jacobian(state, linearisation);
+            return;
         }
+        self.finite_difference_jacobian(system, state, f0_core, f0_quad, core_scale);
+        let time_increment = f64::EPSILON.sqrt() * state.time.abs().max(step);
+        let (f_core, f_quad) = system.rhs(state.time + time_increment, &state.core);
+        self.cache.time_derivative_core = (f_core - f0_core) / time_increment;
+        self.cache.time_derivative_quadrature = (f_quad - f0_quad) / time_increment;
+        state.statistics.rhs_evaluations += 1;
+        state.statistics.jacobian_evaluations += 1;
+        self.cache.jacobian_age = 0;
+        self.cache.lu_step = 0.0;
+        self.lu = None;
+    }
+
+    fn keep_jacobian(&mut self, state: &mut SolverState<NC, NQ>, linearisation: Linearisation<NC, NQ>) {
+        self.cache.jacobian_core = linearisation.core_by_core;
+        self.cache.jacobian_quadrature = linearisation.quadrature_by_core;
+        self.cache.time_derivative_core = linearisation.core_by_time;
+        self.cache.time_derivative_quadrature = linearisation.quadrature_by_time;
         state.statistics.jacobian_evaluations += 1;
         self.cache.jacobian_age = 0;
         self.cache.lu_step = 0.0;

@@ -159,14 +159,22 @@ fn analytic_linearisation_matches_finite_differences_along_a_run() {
             wide_plus[column] += 10.0 * h;
             wide_minus[column] -= 10.0 * h;
             let ((fpw, qpw), (fmw, qmw)) = (rhs(&wide_plus), rhs(&wide_minus));
+            // And one-sided ones a thousand times narrower, for the film table's short
+            // pieces (its angle brackets), which the normal stencil can straddle.
+            let (mut narrow_plus, mut narrow_minus) = (core, core);
+            narrow_plus[column] += 1e-3 * h;
+            narrow_minus[column] -= 1e-3 * h;
+            let ((fpn, qpn), (fmn, qmn)) = (rhs(&narrow_plus), rhs(&narrow_minus));
             // One-sided differences: at a kink (a flow law switching, a squeeze film
             // starting, contact beginning) the analytic value is one of the two sides.
-            let matches = |exact: f64, [f0, fp, fm, fpw, fmw]: [f64; 5], tolerance: f64, floor: f64| {
+            let matches = |exact: f64, [f0, fp, fm, fpw, fmw, fpn, fmn]: [f64; 7], tolerance: f64, floor: f64| {
                 let forward = (fp - f0) / h;
                 let backward = (f0 - fm) / h;
                 let central = (fp - fm) / (2.0 * h);
                 let wide = (fpw - fmw) / (20.0 * h);
-                [forward, backward, central, wide]
+                let narrow_forward = (fpn - f0) / (1e-3 * h);
+                let narrow_backward = (f0 - fmn) / (1e-3 * h);
+                [forward, backward, central, wide, narrow_forward, narrow_backward]
                     .iter()
                     .any(|&numeric| (numeric - exact).abs() <= tolerance * numeric.abs().max(exact.abs()) + floor)
             };
@@ -182,7 +190,7 @@ fn analytic_linearisation_matches_finite_differences_along_a_run() {
                 assert!(
                     matches(
                         exact,
-                        [f0[row], fp[row], fm[row], fpw[row], fmw[row]],
+                        [f0[row], fp[row], fm[row], fpw[row], fmw[row], fpn[row], fmn[row]],
                         tolerance,
                         1e-7 * row_scale / scale[column]
                     ),
@@ -198,7 +206,12 @@ fn analytic_linearisation_matches_finite_differences_along_a_run() {
                 // one-sided differences part by 2 % where the central one agrees to 0.2 %.
                 let tolerance = if row == FRICTION_WORK || FILM_GAP.contains(&column) { 1e-2 } else { 3e-3 };
                 assert!(
-                    matches(exact, [q0[row], qp[row], qm[row], qpw[row], qmw[row]], tolerance, 1e-30),
+                    matches(
+                        exact,
+                        [q0[row], qp[row], qm[row], qpw[row], qmw[row], qpn[row], qmn[row]],
+                        tolerance,
+                        1e-30
+                    ),
                     "Jq[{row},{column}]: {exact:e} vs {:e} / {:e} at theta {}",
                     (qp[row] - q0[row]) / h,
                     (q0[row] - qm[row]) / h,

@@ -541,7 +541,12 @@ def test_input_derivatives_interpolate_inside_the_step(fmu):
     held, p_held = run(1, False)
     assert p_after == pytest.approx(p1, rel=1e-12), "the input stands at the end of its ramp"
     assert p_held == p0
-    np.testing.assert_allclose(one_step, ten_steps, rtol=2e-3)
+    # Pressures and mass to 0.2 %; ring 1 sits on its flank, where its lift is only
+    # controlled to the lift tolerance, 1e-4 of the clearance: within 1e-3 of it.
+    gases = [0, 1, 3]
+    np.testing.assert_allclose(one_step[gases], ten_steps[gases], rtol=2e-3)
+    clearance = VARIABLES["ring1.groove_clearance"].start
+    assert abs(one_step[2] - ten_steps[2]) <= 1e-3 * clearance, (one_step[2], ten_steps[2])
     assert abs(held[0] - one_step[0]) > 10 * abs(ten_steps[0] - one_step[0])
     assert held[3] < one_step[3], "a held (lower) pressure pushes less gas into the pack"
 

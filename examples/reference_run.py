@@ -27,7 +27,7 @@ sampled at the communication points: use --step-deg 0.1 (about 2 s for 10
 cycles) to resolve the short flow bursts in and out of groove 1.
 
 Usage: python examples/reference_run.py [--cycles N] [--fmu PATH] [--out DIR]
-[--step-deg DEG]. The function run() is the importable entry point (used by
+[--step-deg DEG] [--parameters FILE] (start values, e.g. examples/paper/calibrated.json). The function run() is the importable entry point (used by
 tests/test_reference_run.py).
 """
 import argparse
@@ -624,10 +624,12 @@ def write_plots(run, out_dir):
 # Entry points
 
 
-def run(cycles=10, fmu_path=DEFAULT_FMU, out_dir=DEFAULT_OUT_DIR, step_degrees=1.0, verbose=True):
-    """Simulate, summarise and plot; returns a ReferenceRun. Raises ReferenceRunError."""
+def run(cycles=10, fmu_path=DEFAULT_FMU, out_dir=DEFAULT_OUT_DIR, step_degrees=1.0, verbose=True,
+        parameters=None):
+    """Simulate, summarise and plot; returns a ReferenceRun. Raises ReferenceRunError.
+    `parameters` maps variable names to start values (e.g. a calibration file's set)."""
     per_cycle = samples_per_cycle(step_degrees)
-    result = simulate(fmu_path, cycles, step_degrees)
+    result = simulate(fmu_path, cycles, step_degrees, parameters)
     reference = ReferenceRun(result=result, summary=summarise_cycles(result, per_cycle),
                              samples_per_cycle=per_cycle, step_degrees=step_degrees, plots=[])
     if verbose:
@@ -649,10 +651,20 @@ def main(argv=None):
                         help=f"directory for the plots (default {DEFAULT_OUT_DIR})")
     parser.add_argument("--step-deg", type=float, default=1.0,
                         help="communication step in crank degrees, must divide 720 (default 1)")
+    parser.add_argument("--parameters", type=pathlib.Path, default=None,
+                        help="start values from a parameter file (JSON with a 'parameters' map, e.g. "
+                             "examples/paper/calibrated.json)")
     arguments = parser.parse_args(argv)
     try:
+        parameters = None
+        if arguments.parameters is not None:
+            import json
+            try:
+                parameters = json.loads(arguments.parameters.read_text())["parameters"]
+            except (OSError, ValueError, KeyError) as error:
+                raise ReferenceRunError(f"cannot read parameters from {arguments.parameters}: {error}") from error
         run(cycles=arguments.cycles, fmu_path=arguments.fmu, out_dir=arguments.out,
-            step_degrees=arguments.step_deg)
+            step_degrees=arguments.step_deg, parameters=parameters)
     except ReferenceRunError as error:
         print(f"reference_run: error: {error}", file=sys.stderr)
         return 1

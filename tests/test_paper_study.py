@@ -1,0 +1,142 @@
+"""The paper study (examples/paper): the calibration file meets its three targets, the
+checked-in tables and report regenerate byte for byte from the checked-in results, and a
+fast version of the whole study (three cycles a case) runs end to end.
+
+The FMU is taken from $RINGPACK_FMU, else <repo>/target/fmu/RingPack.fmu
+(scripts/test.sh builds it before running pytest).
+"""
+import json
+import math
+import os
+import pathlib
+import sys
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+PAPER = ROOT / "examples" / "paper"
+sys.path.insert(0, str(PAPER))
+
+import calibrate  # noqa: E402
+import figures  # noqa: E402
+import report  # noqa: E402
+import runner  # noqa: E402
+import study  # noqa: E402
+
+FMU = pathlib.Path(os.environ.get("RINGPACK_FMU", ROOT / "target" / "fmu" / "RingPack.fmu"))
+
+
+@pytest.fixture(scope="module")
+def fmu():
+    if not FMU.is_file():
+        pytest.fail(f"FMU not found: {FMU} (scripts/test.sh builds it first)")
+    return FMU
+
+
+@pytest.fixture(scope="module")
+def calibration():
+    return json.loads((PAPER / "calibrated.json").read_text())
+
+
+def test_calibration_file_reproduces_its_three_targets(fmu, calibration):
+    run = runner.run_case(calibration["parameters"], fmu_path=fmu)
+    assert run.periodic
+    settled = run.settled
+    for name, target in calibrate.TARGETS.items():
+        ours = getattr(settled, name)
+        assert abs(ours / target - 1.0) <= calibrate.TARGET_TOLERANCE, (name, ours, target)
+        # The file says what the set gives (the set is stored to 6 digits).
+        assert ours == pytest.approx(calibration["achieved"][name], rel=2e-3), name
+    # Every fitted value inside its documented range.
+    for name, value in calibration["parameters"].items():
+        low, high = calibration["bounds"][name]
+        assert low <= value <= high, name
+
+
+def test_checked_in_tables_and_report_regenerate_identically():
+    results = json.loads((PAPER / "results.json").read_text())
+    assert (PAPER / "table.csv").read_text() == study.table_csv(results)
+    assert (PAPER / "table.md").read_text() == study.table_markdown(results)
+    text = report.render(results)
+    assert (PAPER / "REPORT.md").read_text() == text
+    # Every finding has the explanation written for its verdict.
+    assert "Warning" not in text
+    # The study ran on the checked-in calibration.
+    assert results["calibration"]["parameters"] == json.loads((PAPER / "calibrated.json").read_text())["parameters"]
+
+
+def test_every_checked_in_case_is_periodic_and_conserves_its_changes():
+    results = json.loads((PAPER / "results.json").read_text())
+    cases = results["cases"]
+    assert list(study.CASES) == sorted(cases, key=list(study.CASES).index)
+    base = results["calibration"]["parameters"]
+    for key, record in cases.items():
+        assert record["periodic"], key
+        # Only the modification's own parameters differ from the calibrated set.
+        changed = {name for name, value in record["parameters"].items() if base.get(name) != value}
+        _, factors, values = study.CASES[key]
+        assert changed == set(factors) | set(values), key
+    assert cases["mod1"]["parameters"]["ring1.end_gap"] == pytest.approx(0.75 * 0.25e-3)
+    assert cases["mod1"]["parameters"]["ring2.end_gap"] == pytest.approx(1.25 * 0.40e-3)
+    assert cases["mod6"]["parameters"]["ring1.static_twist"] == -study.TWIST
+
+
+def test_geometric_mass_is_the_fmus_own(fmu):
+    """mod4 scales the rings' geometric mass (their mass parameter is 0 = from geometry):
+    giving that mass explicitly must change nothing, which checks the formula against the
+    FMU's. By hand for ring 1: 7300 kg/m3 pi (78 - 3.2) mm 3.2 mm 2.0 mm = 10.98 g."""
+    defaults = runner.start_values(fmu)
+    mass = study.geometric_mass("ring1", defaults)
+    assert mass == pytest.approx(7300.0 * math.pi * (0.078 - 0.0032) * 0.0032 * 0.002, rel=1e-12)
+    assert mass == pytest.approx(10.98e-3, rel=1e-3)
+    implicit = runner.run_case({}, fmu_path=fmu, max_cycles=2, min_cycles=3)
+    explicit = runner.run_case({"ring1.mass": mass, "ring2.mass": study.geometric_mass("ring2", defaults)},
+                               fmu_path=fmu, max_cycles=2, min_cycles=3)
+    assert explicit.settled.blowby == pytest.approx(implicit.settled.blowby, rel=1e-9)
+    assert explicit.settled.peak_land2_pressure == pytest.approx(implicit.settled.peak_land2_pressure, rel=1e-9)
+
+
+def test_verdicts_follow_the_numbers():
+    """The comparison logic on made-up results: direction, size and absolute checks."""
+    def cycle(land2, land3, blowby):
+        return {"peak_land2_pressure": land2 * study.BAR, "peak_land3_pressure": land3 * study.BAR,
+                "blowby": blowby * study.MILLIGRAM, "blowby_fraction": 0.006, "groove_inflow": [1e-5] * 3,
+                "peak_groove_inflow": [1e-2] * 3, "ring_leakage": [1e-6] * 3, "peak_ring_leakage": [1e-3] * 3,
+                "blowback": 1e-7, "crevice_return": 1e-5}
+    numbers = {"reference": (3.9, 1.6, 1.0), "mod1": (3.5, 1.8, 1.0), "mod2": (3.0, 1.2, 1.0),
+               "mod3": (1.5, 2.5, 0.6), "mod4": (3.9, 1.6, 1.2), "mod5": (3.9, 1.6, 0.995), "mod6": (3.9, 1.6, 3.0)}
+    results = {"cases": {key: {"label": key, "periodic": True, "cycles": [cycle(*values)]}
+                         for key, values in numbers.items()}}
+    verdicts = {(row["case"], row["quantity"]): row["verdict"] for row in study.comparisons(results)}
+    assert verdicts[("reference", "peak_land2_bar")] == "agrees (within 10 %)"
+    assert verdicts[("reference", "blowby_percent")] == "agrees"                 # 0.6 % >= 0.5 %
+    assert verdicts[("mod1", "peak_land2_bar")] == "direction agrees, size within a factor 2"   # -10 % vs -11 %
+    assert verdicts[("mod1", "peak_land3_bar")] == "direction agrees, size within a factor 2"   # +12.5 % vs +10.5 %
+    assert verdicts[("mod2", "peak_land2_bar")] == "direction disagrees"
+    assert verdicts[("mod3", "peak_land2_bar")] == "agrees"                      # below 2 bar
+    assert verdicts[("mod3", "peak_land3_bar")] == "disagrees: above"
+    assert verdicts[("mod3", "blowby_mg")] == "direction agrees, size within a factor 2"       # -40 % vs -37 %
+    assert verdicts[("mod4", "blowby_mg")] == "direction agrees"
+    assert verdicts[("mod5", "blowby_mg")] == "disagrees: no change (< 1 %)"
+    assert verdicts[("mod6", "blowby_mg")] == "direction agrees"                 # +200 %: not within 2x
+
+
+def test_fast_study_runs_end_to_end_and_regenerates_identically(fmu, tmp_path):
+    out = tmp_path / "paper"
+    assert study.main(["--fmu", str(fmu), "--out", str(out), "--max-cycles", "3", "--min-cycles", "3",
+                       "--workers", "2"]) == 0
+    names = {path.name for path in (out / "figures").iterdir()}
+    assert names == set(figures.FIGURE_NAMES)
+    for name in figures.FIGURE_NAMES:
+        assert (out / "figures" / name).stat().st_size > 10_000, name
+    results = json.loads((out / "results.json").read_text())
+    assert set(results["cases"]) == set(study.CASES)
+    for key, record in results["cases"].items():
+        assert len(record["cycles"]) == 3, key
+        assert record["cycles"][-1]["blowby"] > 0.0, key
+    written = {name: (out / name).read_text() for name in ("table.csv", "table.md", "REPORT.md")}
+    assert study.main(["--out", str(out), "--report-only"]) == 0
+    for name, text in written.items():
+        assert (out / name).read_text() == text, name
+    # Three cycles are not periodic: the report says so for every case.
+    assert "not periodic in 3" in written["table.md"]

@@ -395,3 +395,44 @@ fn a_seated_ring_twists_little_and_its_moment_balance_holds() {
     assert_eq!(twist.upper.force, 0.0);
     assert!(twist.lower.force > 0.0);
 }
+
+#[test]
+fn the_flank_squeeze_films_sit_at_mid_flank_whatever_the_static_twist() {
+    // Ring 1 closing on its lower flank at 0.1 m/s, 2 um from it at mid-flank: the squeeze
+    // film is taken at the middle of the tilted flank, so a static twist (which moves the
+    // sealing edges by (a/2) psi0 = 8 um here) leaves the squeeze force as it is. By hand,
+    // MODEL.md 2.5: eta pi D L^3 (1/h^3 - 1/h_oil^3) |h'| with h = 2 um.
+    let squeeze_at = |static_twist: f64| {
+        let mut parameters = Parameters::default();
+        parameters.rings[0].static_twist = static_twist;
+        let constants = PackConstants::new(&parameters);
+        let mut core = constants.initial_state(1.013e5, 0.0, 0.004);
+        core[RING_LIFT[0]] = 2e-6;
+        core[RING_LIFT_RATE[0]] = -0.1;
+        let inputs = InputRamp {
+            start_time: 0.0,
+            cylinder_pressure: 1e5,
+            cylinder_pressure_rate: 0.0,
+            crankcase_pressure: 1e5,
+            crankcase_pressure_rate: 0.0,
+            theta: 0.0,
+            omega: OMEGA,
+            omega_rate: 0.0,
+            kinematic_omega_rate: 0.0,
+            start_sin_cos: (0.0, 1.0),
+            oil_viscosity: 0.004,
+            oil_pressure_coefficient: 1e-8,
+        };
+        let ring = &constants.rings[0];
+        let expected =
+            0.004 * ring.squeeze_coefficient * (1.0 / 2e-6f64.powi(3) - 1.0 / ring.flank_oil_layer.powi(3)) * 0.1;
+        let system = PackSystem::new(&constants, inputs, [static_twist; 3]);
+        (system.evaluate(0.0, &core).rings[0].squeeze_force, expected)
+    };
+    let (untwisted, expected) = squeeze_at(0.0);
+    assert!((untwisted - expected).abs() < 1e-9 * expected, "{untwisted} vs {expected}");
+    for static_twist in [0.005, -0.005] {
+        let (twisted, _) = squeeze_at(static_twist);
+        assert_eq!(twisted, untwisted, "static twist {static_twist}");
+    }
+}

@@ -97,20 +97,27 @@ EXPLANATIONS = {
         "reference (see the table below), ring 1 keeps its seat through compression and combustion, and "
         "most of the blow-by passes ring 1's end gap, which the mass does not change."),
     ("mod5", "blowby_mg"): (
-        "direction agrees",
-        "Positive static twist (inner edge up, 0.005 rad on both compression rings: the paper gives no "
-        "angle) lowers the blow-by, by 2 % against the paper's 7 %. The twisted top ring seals on the "
-        "outer edge of its lower flank and rises earlier in expansion; land 2 holds more gas (its peak "
-        "+39 %) and blows back more of it into the cylinder."),
+        "disagrees: no change (< 1 %)",
+        "Positive static twist (inner edge up; 0.005 rad on both compression rings, as the paper gives no "
+        "angle) leaves the blow-by where it is (-0.2 %, paper -7.3 %). Both rings now seal on the outer "
+        "edge of their lower flanks, but they seal there as well as flat rings do on the whole flank, "
+        "and the second ring flutters after firing TDC as in the reference (its mean position over the "
+        "first 90 degrees is 0.45 in both), so its venting of land 2, which sets our blow-by, is "
+        "unchanged. The paper's reduction comes with a top ring that lifts as a whole during combustion "
+        "(its Fig. 18a); ours stays seated."),
     ("mod6", "blowby_mg"): (
-        "direction agrees",
-        "Same direction, far larger: negative twist (inner edge down) makes the top ring seal on the "
-        "outer edge of its upper flank once land 2 is above the cylinder pressure. From firing TDC on it "
-        "rides on its upper flank, land 2 and groove 1 are joined under it and fill to 40-60 bar, and "
-        "they empty only through the small calibrated second-ring gap and back through the top ring's "
-        "gap: twelve times the reference blow-by. The tight calibrated second ring and small land-2 "
-        "volume make this much stronger than with the default ring data; the paper's +16 % suggests its "
-        "rings never reach this reverse-sealing state."),
+        "direction disagrees",
+        "Negative twist (inner edge down) lowers our blow-by by a third where the paper has it rise by "
+        "16 %. The twisted second ring presses its inner edge on its lower flank, and inertia around "
+        "firing TDC now only lifts its outer edge a little: the flutter of the reference, which vents "
+        "land 2 into land 3, is almost gone (mean position 0.21 against 0.45 over the first 90 "
+        "degrees). Land 2 holds its gas (peak +10 %) and sends three times as much of it back into the "
+        "cylinder past the top ring, which rattles on its edges in late expansion. The paper's second "
+        "ring never flutters, so it has no flutter to lose and sees only the open outer edge admitting "
+        "gas; ours is dominated by the flutter, so the sign of this finding depends on ring data the "
+        "paper does not give. An earlier version of the model took the flank squeeze films at the "
+        "static sealing edge instead of mid-flank and found +1200 % here: the twist modifications are "
+        "sensitive to how the flank oil films are placed."),
 }
 
 VERDICT_MARK = {True: "yes", False: "no"}

@@ -658,15 +658,16 @@ fn friction_direction(piston_velocity: f64) -> (f64, f64) {
     (piston_velocity / speed_squared.sqrt(), smoothing / (speed_squared * speed_squared.sqrt()))
 }
 
-/// Axial flank gaps of a ring at lift `z` with its static twist: the smallest gap along
-/// each flank (MODEL.md 2.4), `z_top = max(z_ID, z_OD)`, `z_bot = min(z_ID, z_OD)`.
-/// Returns `(lower gap, upper gap)`, unfloored.
-pub fn flank_gaps(lift: f64, ring: &RingConstants) -> (f64, f64) {
-    let edge = ring.twist_edge_offset.abs();
-    (lift - edge, ring.groove_clearance - (lift + edge))
+/// Axial gaps at the middle of each flank of a ring at lift `z`, whatever its twist:
+/// `(z, c - z)`, unfloored (where the flank squeeze films are taken).
+pub fn mid_flank_gaps(lift: f64, ring: &RingConstants) -> (f64, f64) {
+    (lift, ring.groove_clearance - lift)
 }
 
-/// [`flank_gaps`] at twist `psi`, `|psi|` smoothed over [`TWIST_SMOOTHING`].
+/// Axial flank gaps at the sealing edges of a ring at lift `z` and twist `psi`: the
+/// smallest gap along each flank (MODEL.md 2.4), `z_bot = min(z_ID, z_OD)` and
+/// `c - max(z_ID, z_OD)`, `|psi|` smoothed over [`TWIST_SMOOTHING`]. Returns
+/// `(lower gap, upper gap)`, unfloored.
 pub fn twisted_flank_gaps(lift: f64, twist: f64, ring: &RingConstants) -> (f64, f64) {
     let smooth = (twist * twist + TWIST_SMOOTHING * TWIST_SMOOTHING).sqrt() - TWIST_SMOOTHING;
     let edge = 0.5 * ring.radial_width * smooth;
@@ -758,7 +759,7 @@ impl PackSystem<'_> {
             let contact_force = circumference * (twist.lower.force - twist.upper.force);
             // The flank squeeze films at the middle of each (tilted) flank: taken at the
             // sealing edge they would make a twisted ring's whole flank as thin as its edge.
-            let (lower_mid, upper_mid) = flank_gaps(lift, ring);
+            let (lower_mid, upper_mid) = mid_flank_gaps(lift, ring);
             let squeeze =
                 squeeze_force(lower_mid, lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer)
                     - squeeze_force(upper_mid, -lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer);
@@ -936,7 +937,7 @@ impl PackSystem<'_> {
             // twist following the lift.
             let contact_by_twist = circumference * (-twist.lower.force_by_slope - twist.upper.force_by_slope);
             let contact_by_lift = circumference * (twist.lower.force_by_gap + twist.upper.force_by_gap);
-            let (lower_mid, upper_mid) = flank_gaps(lift, ring);
+            let (lower_mid, upper_mid) = mid_flank_gaps(lift, ring);
             let (lower_by_gap, lower_by_rate) = squeeze_force_derivatives(
                 lower_mid,
                 lift_rate,

@@ -175,6 +175,43 @@ def render(results):
         "",
         study.table_markdown(results).rstrip(),
         "",
+        "## Numerical check",
+        "",
+        f"Every case was run a second time with the solver's tolerance tightened from its default to "
+        f"{study.TIGHT_TOLERANCE:g} (`solver.relative_tolerance` and `solver.absolute_tolerance_factor`). "
+        "The settled values move by:",
+        "",
+        "| case | blow-by (mg/cycle), default -> tight | peak p loc. 1 | peak p loc. 2 |",
+        "|---|---|---|---|",
+    ]
+    worst = 0.0
+    for key in study.CASES:
+        record = cases[key]
+        tight = record.get("tight", {})
+        if "settled" not in tight:
+            lines.append(f"| {record['label']} | tight run failed: {tight.get('error', 'missing')} | | |")
+            continue
+        ours, check = study.settled_metrics(record["cycles"][-1]), study.settled_metrics(tight["settled"])
+        changes = {name: study.relative_percent(check[name], ours[name])
+                   for name in ("blowby_mg", "peak_land2_bar", "peak_land3_bar")}
+        worst = max(worst, *(abs(value) for value in changes.values()))
+        lines.append(f"| {record['label']} | {ours['blowby_mg']:.4f} -> {check['blowby_mg']:.4f} "
+                     f"({changes['blowby_mg']:+.2f} %) | {changes['peak_land2_bar']:+.2f} % | "
+                     f"{changes['peak_land3_bar']:+.2f} % |")
+    robust, relative = 0, 0
+    for row in study.comparisons(results):
+        tight = cases[row["case"]].get("tight", {})
+        if row["change_percent"] is None or "settled" not in tight:
+            continue
+        relative += 1
+        ours = study.settled_metrics(cases[row["case"]]["cycles"][-1])[row["quantity"]]
+        check = study.settled_metrics(tight["settled"])[row["quantity"]]
+        robust += abs(row["change_percent"]) > 2.0 * abs(study.relative_percent(check, ours))
+    lines += [
+        "",
+        f"At most {worst:.1f} %. {robust} of the {relative} changes against the reference that the "
+        "findings below compare are more than twice their case's own numerical change.",
+        "",
         "## Finding by finding",
         "",
     ]

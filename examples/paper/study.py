@@ -81,6 +81,7 @@ PAPER = [
 ]
 
 POSITION_WINDOW = 90   # degrees (samples) per window of the ring-position summary
+TIGHT_TOLERANCE = 1e-5  # the numerical check: every case again at this solver tolerance
 
 QUANTITIES = {  # key: (column header, unit)
     "peak_land2_bar": ("peak p location 1 (land 2)", "bar"),
@@ -140,15 +141,17 @@ def settled_metrics(cycle):
 
 
 def run_one(arguments):
-    """One case in a worker process (key, record or error text); progress goes to `queue`."""
-    key, parameters, fmu_path, max_cycles, min_cycles, queue = arguments
+    """One run in a worker process: (job, record or None, error text or None, trace or
+    None); progress goes to `queue` as (job, cycles so far), and (job, None) at the end."""
+    job, parameters, fmu_path, max_cycles, min_cycles, queue = arguments
+    key = job[0]
     try:
         run = runner.run_case(parameters, fmu_path=fmu_path, max_cycles=max_cycles, min_cycles=min_cycles,
-                              progress=lambda cycle: queue.put((key, cycle)))
+                              progress=lambda cycle: queue.put((job, cycle)))
     except runner.RunnerError as error:
-        queue.put((key, None))
-        return key, None, str(error).splitlines()[0], None
-    queue.put((key, None))
+        queue.put((job, None))
+        return job, None, str(error).splitlines()[0], None
+    queue.put((job, None))
     windows = range(0, runner.SAMPLES_PER_CYCLE, POSITION_WINDOW)
     record = {
         "label": CASES[key][0],
@@ -161,46 +164,60 @@ def run_one(arguments):
                                                          .mean()), 3) for start in windows]
                       for ring in (1, 2, 3) for edge in ("lift", "lift_ID", "lift_OD")},
     }
-    return key, record, None, {name: values.tolist() for name, values in run.trace.items()}
+    return job, record, None, {name: values.tolist() for name, values in run.trace.items()}
 
 
 def progress_bar(done_cycles, finished, total_cases, budget, width=32):
     """One line: cycles run against the worst-case budget, and finished cases."""
     filled = min(width, int(width * done_cycles / budget))
-    sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {finished}/{total_cases} cases, "
+    sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {finished}/{total_cases} runs, "
                      f"{done_cycles} cycles")
     sys.stderr.flush()
 
 
 def run_study(base, fmu_path=runner.DEFAULT_FMU, max_cycles=30, min_cycles=8, workers=None, show_progress=True):
-    """Every case; returns (cases, traces): cases[key] a JSON-able record (or
-    {"error": text}), traces[key] the last cycle's samples."""
+    """Every case, at the default tolerance and again at TIGHT_TOLERANCE (the numerical
+    check); returns (cases, traces): cases[key] a JSON-able record (or {"error": text})
+    with the tight run's settled cycle under "tight", traces[key] the last cycle's samples
+    at the default tolerance."""
     defaults = runner.start_values(fmu_path)
     context = multiprocessing.get_context("spawn")
     manager = context.Manager()
     queue = manager.Queue()
-    jobs = [(key, case_parameters(key, base, defaults), str(fmu_path), max_cycles, min_cycles, queue)
-            for key in CASES]
-    results, traces = {}, {}
+    tight = {"solver.relative_tolerance": TIGHT_TOLERANCE, "solver.absolute_tolerance_factor": TIGHT_TOLERANCE}
+    jobs = []
+    for key in CASES:
+        parameters = case_parameters(key, base, defaults)
+        jobs.append(((key, "default"), parameters, str(fmu_path), max_cycles, min_cycles, queue))
+        jobs.append(((key, "tight"), {**parameters, **tight}, str(fmu_path), max_cycles, min_cycles, queue))
     workers = max(1, min(workers or os.cpu_count() or 1, len(jobs)))
     cycles_done, finished = {}, 0
     with context.Pool(workers) as pool:
         pending = pool.map_async(run_one, jobs)
         while finished < len(jobs):
-            key, cycle = queue.get()
+            job, cycle = queue.get()
             if cycle is None:
                 finished += 1
             else:
-                cycles_done[key] = cycle
+                cycles_done[job] = cycle
             if show_progress:
                 progress_bar(sum(cycles_done.values()), finished, len(jobs), max_cycles * len(jobs))
-        for key, record, error, trace in pending.get():
-            results[key] = record if record is not None else {"label": CASES[key][0], "error": error}
-            if trace is not None:
-                traces[key] = trace
+        runs = {job: (record, error, trace) for job, record, error, trace in pending.get()}
     manager.shutdown()
     if show_progress:
         sys.stderr.write("\n")
+    results, traces = {}, {}
+    for key in CASES:
+        record, error, trace = runs[(key, "default")]
+        if record is None:
+            results[key] = {"label": CASES[key][0], "error": error}
+            continue
+        tight_record, tight_error, _ = runs[(key, "tight")]
+        record["tight"] = ({"error": tight_error} if tight_record is None else
+                           {"relative_tolerance": TIGHT_TOLERANCE, "periodic": tight_record["periodic"],
+                            "cycle_count": len(tight_record["cycles"]), "settled": tight_record["cycles"][-1]})
+        results[key] = record
+        traces[key] = trace
     return results, traces
 
 

@@ -183,10 +183,20 @@ def input_signals(cycles, step_degrees):
 # failure) raises an error here instead of being retried.
 
 
-def simulate(fmu_path, cycles, step_degrees, parameters=None):
-    """Run the FMU for `cycles` cycles; returns a structured array (time, OUTPUTS...)
-    with one row at the start and one after every communication step. `parameters`
-    maps variable names to start values set before initialization ends."""
+def load_parameters(path):
+    """The parameter set (variable name -> start value) of a JSON file with a "parameters"
+    map, such as examples/paper/calibrated.json."""
+    import json
+    try:
+        return json.loads(pathlib.Path(path).read_text())["parameters"]
+    except (OSError, ValueError, KeyError) as error:
+        raise ReferenceRunError(f"cannot read parameters from {path}: {error}") from error
+
+
+def open_slave(fmu_path, parameters=None, instance_name="reference_run"):
+    """The FMU instantiated at the reference operating point (omega, p_crankcase, T_liner)
+    with `parameters` as start values, out of initialization mode; returns (slave,
+    value references by name). The caller frees the slave."""
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
 
@@ -194,17 +204,13 @@ def simulate(fmu_path, cycles, step_degrees, parameters=None):
     if not fmu_path.is_file():
         raise ReferenceRunError(f"FMU not found: {fmu_path} (build it with "
                                 "`cargo run --release -p fmu-build` or pass --fmu PATH)")
-    if cycles < 1:
-        raise ReferenceRunError(f"--cycles must be at least 1, got {cycles}")
-    signals = input_signals(cycles, step_degrees)
-    step = math.radians(step_degrees) / CRANK_SPEED
     description = read_model_description(str(fmu_path))
     references = {variable.name: variable.valueReference for variable in description.modelVariables}
-    output_references = [references[name] for name in OUTPUTS]
-    result = np.zeros(signals.size, dtype=[("time", np.float64)] + [(name, np.float64) for name in OUTPUTS])
-    directory = extract(str(fmu_path))
-    slave = FMU2Slave(guid=description.guid, unzipDirectory=directory,
-                      modelIdentifier=description.coSimulation.modelIdentifier, instanceName="reference_run")
+    unknown = sorted(set(parameters or {}) - set(references))
+    if unknown:
+        raise ReferenceRunError(f"{fmu_path} has no variable named {', '.join(map(repr, unknown))}")
+    slave = FMU2Slave(guid=description.guid, unzipDirectory=extract(str(fmu_path)),
+                      modelIdentifier=description.coSimulation.modelIdentifier, instanceName=instance_name)
     try:
         slave.instantiate()
         slave.setupExperiment(startTime=0.0)
@@ -212,10 +218,26 @@ def simulate(fmu_path, cycles, step_degrees, parameters=None):
         slave.setReal([references["omega"], references["p_crankcase"], references["T_liner"]],
                       [CRANK_SPEED, CRANKCASE_PRESSURE, LINER_TEMPERATURE])
         for name, value in (parameters or {}).items():
-            if name not in references:
-                raise ReferenceRunError(f"{fmu_path} has no variable named {name!r}")
             slave.setReal([references[name]], [float(value)])
         slave.exitInitializationMode()
+    except Exception as error:  # fmpy raises plain Exceptions for FMI errors
+        slave.freeInstance()
+        raise ReferenceRunError(f"initialization of {fmu_path} failed: {error}") from error
+    return slave, references
+
+
+def simulate(fmu_path, cycles, step_degrees, parameters=None):
+    """Run the FMU for `cycles` cycles; returns a structured array (time, OUTPUTS...)
+    with one row at the start and one after every communication step. `parameters`
+    maps variable names to start values set before initialization ends."""
+    if cycles < 1:
+        raise ReferenceRunError(f"--cycles must be at least 1, got {cycles}")
+    signals = input_signals(cycles, step_degrees)
+    step = math.radians(step_degrees) / CRANK_SPEED
+    slave, references = open_slave(fmu_path, parameters)
+    output_references = [references[name] for name in OUTPUTS]
+    result = np.zeros(signals.size, dtype=[("time", np.float64)] + [(name, np.float64) for name in OUTPUTS])
+    try:
         p_cyl = references["p_cyl"]
         result[0] = (0.0, *slave.getReal(output_references))
         for k in range(signals.size - 1):
@@ -656,13 +678,7 @@ def main(argv=None):
                              "examples/paper/calibrated.json)")
     arguments = parser.parse_args(argv)
     try:
-        parameters = None
-        if arguments.parameters is not None:
-            import json
-            try:
-                parameters = json.loads(arguments.parameters.read_text())["parameters"]
-            except (OSError, ValueError, KeyError) as error:
-                raise ReferenceRunError(f"cannot read parameters from {arguments.parameters}: {error}") from error
+        parameters = None if arguments.parameters is None else load_parameters(arguments.parameters)
         run(cycles=arguments.cycles, fmu_path=arguments.fmu, out_dir=arguments.out,
             step_degrees=arguments.step_deg, parameters=parameters)
     except ReferenceRunError as error:

@@ -39,20 +39,7 @@ fn main() {
         }
         let core = simulation.state.integrator.core;
         let theta = simulation.state.theta;
-        let ramp = InputRamp {
-            start_time: simulation.time(),
-            cylinder_pressure: trace.pressure(theta),
-            cylinder_pressure_rate: 0.0,
-            crankcase_pressure: 1.013e5,
-            crankcase_pressure_rate: 0.0,
-            theta,
-            omega,
-            omega_rate: 0.0,
-            kinematic_omega_rate: 0.0,
-            start_sin_cos: theta.sin_cos(),
-            oil_viscosity: 0.0045,
-            oil_pressure_coefficient: 1e-8,
-        };
+        let ramp = InputRamp::held(simulation.time(), theta, omega, (trace.pressure(theta), 1.013e5), (0.0045, 1e-8));
         let system = PackSystem::new(&simulation.constants, ramp, simulation.state.twist_start);
         let time = simulation.time();
         let rhs = median_ns(|| system.rhs(black_box(time), black_box(&core)).0[0], 20_000);

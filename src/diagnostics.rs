@@ -66,20 +66,16 @@ pub extern "C" fn ringpack_diagnostic_rhs(
         let constants = PackConstants::new(&parameters);
         let system = PackSystem::new(
             &constants,
-            InputRamp {
-                start_time: 0.0,
-                cylinder_pressure: p_cyl,
-                cylinder_pressure_rate: 0.0,
-                crankcase_pressure: p_crankcase,
-                crankcase_pressure_rate: 0.0,
+            InputRamp::held(
+                0.0,
                 theta,
                 omega,
-                omega_rate: 0.0,
-                kinematic_omega_rate: 0.0,
-                start_sin_cos: theta.sin_cos(),
-                oil_viscosity: roelands_viscosity(&parameters.oil, t_liner, 0.0),
-                oil_pressure_coefficient: roelands_pressure_coefficient(&parameters.oil, t_liner),
-            },
+                (p_cyl, p_crankcase),
+                (
+                    roelands_viscosity(&parameters.oil, t_liner, 0.0),
+                    roelands_pressure_coefficient(&parameters.oil, t_liner),
+                ),
+            ),
             std::array::from_fn(|i| parameters.rings[i].static_twist),
         );
         system.rhs(0.0, &state)

@@ -308,6 +308,11 @@ fn cycle_boundaries_are_found_with_uneven_steps() {
     assert_eq!(boundaries, 3);
 }
 
+/// Firing TDC at the reference speed, 1 bar in the cylinder and the crankcase, inputs held.
+fn tdc_at_rest() -> InputRamp {
+    InputRamp::held(0.0, 0.0, OMEGA, (1e5, 1e5), (0.004, 1e-8))
+}
+
 #[test]
 fn a_seated_ring_lifts_exactly_when_inertia_beats_the_gas_load() {
     // Ring 2 resting at the onset of flank contact, at rest (no squeeze), piston at TDC
@@ -333,20 +338,7 @@ fn a_seated_ring_lifts_exactly_when_inertia_beats_the_gas_load() {
         core[LAND2_MASS] = (below + delta_p) / constants.pressure_per_mass[LAND2_MASS];
         core[GROOVE2_MASS] = (below + delta_p) / constants.pressure_per_mass[GROOVE2_MASS];
         core[LAND3_MASS] = below / constants.pressure_per_mass[LAND3_MASS];
-        let inputs = InputRamp {
-            start_time: 0.0,
-            cylinder_pressure: 1e5,
-            cylinder_pressure_rate: 0.0,
-            crankcase_pressure: 1e5,
-            crankcase_pressure_rate: 0.0,
-            theta: 0.0,
-            omega: OMEGA,
-            omega_rate: 0.0,
-            kinematic_omega_rate: 0.0,
-            start_sin_cos: (0.0, 1.0),
-            oil_viscosity: 0.004,
-            oil_pressure_coefficient: 1e-8,
-        };
+        let inputs = tdc_at_rest();
         let system = PackSystem::new(&constants, inputs, [0.0; 3]);
         let ring = system.evaluate(0.0, &core).rings[1];
         // At a dead centre only the gas-driven shear of the face film is left of friction
@@ -409,20 +401,7 @@ fn the_flank_squeeze_films_sit_at_mid_flank_whatever_the_static_twist() {
         let mut core = constants.initial_state(1.013e5, 0.0, 0.004);
         core[RING_LIFT[0]] = 2e-6;
         core[RING_LIFT_RATE[0]] = -0.1;
-        let inputs = InputRamp {
-            start_time: 0.0,
-            cylinder_pressure: 1e5,
-            cylinder_pressure_rate: 0.0,
-            crankcase_pressure: 1e5,
-            crankcase_pressure_rate: 0.0,
-            theta: 0.0,
-            omega: OMEGA,
-            omega_rate: 0.0,
-            kinematic_omega_rate: 0.0,
-            start_sin_cos: (0.0, 1.0),
-            oil_viscosity: 0.004,
-            oil_pressure_coefficient: 1e-8,
-        };
+        let inputs = tdc_at_rest();
         let ring = &constants.rings[0];
         let expected =
             0.004 * ring.squeeze_coefficient * (1.0 / 2e-6f64.powi(3) - 1.0 / ring.flank_oil_layer.powi(3)) * 0.1;

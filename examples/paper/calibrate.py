@@ -174,11 +174,6 @@ def calibrate(fmu_path=runner.DEFAULT_FMU, workers=None, verbose=True, start=Non
     return record
 
 
-def load(path):
-    """The parameter set of a calibration file (for start values)."""
-    return json.loads(pathlib.Path(path).read_text())["parameters"]
-
-
 def print_fit(record):
     print("calibrated ring data (default -> fitted):")
     for name, value in record["parameters"].items():
@@ -201,7 +196,7 @@ def main(argv=None):
     parser.add_argument("--start", type=pathlib.Path, default=None,
                         help="start from the parameter set of this calibration file")
     arguments = parser.parse_args(argv)
-    start = load(arguments.start) if arguments.start else None
+    start = runner.reference_run.load_parameters(arguments.start) if arguments.start else None
     record = calibrate(arguments.fmu, arguments.workers, start=start)
     print_fit(record)
     arguments.out.write_text(json.dumps(record, indent=2) + "\n")

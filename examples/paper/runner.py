@@ -111,35 +111,16 @@ def run_case(parameters, fmu_path=DEFAULT_FMU, max_cycles=30, min_cycles=8, tole
              progress=None):
     """Run one case until periodic (see the module docstring). `parameters` maps FMU
     variable names to start values. `progress(cycle)` is called after every cycle."""
-    from fmpy import extract, read_model_description
-    from fmpy.fmi2 import FMU2Slave
-
-    fmu_path = pathlib.Path(fmu_path)
-    if not fmu_path.is_file():
-        raise RunnerError(f"FMU not found: {fmu_path} (build it with `cargo run --release -p fmu-build`)")
-    description = read_model_description(str(fmu_path))
-    references = {variable.name: variable.valueReference for variable in description.modelVariables}
-    unknown = sorted(set(parameters) - set(references))
-    if unknown:
-        raise RunnerError(f"{fmu_path.name} has no variable named {', '.join(map(repr, unknown))}")
+    try:
+        slave, references = reference_run.open_slave(fmu_path, parameters, instance_name="paper")
+    except reference_run.ReferenceRunError as error:
+        raise RunnerError(str(error)) from error
     outputs = [references[name] for name in TRACE_OUTPUTS]
-    directory = extract(str(fmu_path))
-    slave = FMU2Slave(guid=description.guid, unzipDirectory=directory,
-                      modelIdentifier=description.coSimulation.modelIdentifier, instanceName="paper")
     angles = np.arange(SAMPLES_PER_CYCLE + 1) * STEP_DEGREES
     p_cyl = reference_run.reference_engine.cylinder_pressure(angles)
     slopes = np.diff(p_cyl) / STEP
-    cycles = []
+    cycles, periodic = [], False
     try:
-        slave.instantiate()
-        slave.setupExperiment(startTime=0.0)
-        slave.enterInitializationMode()
-        slave.setReal([references["omega"], references["p_crankcase"], references["T_liner"]],
-                      [reference_run.CRANK_SPEED, reference_run.CRANKCASE_PRESSURE,
-                       reference_run.LINER_TEMPERATURE])
-        for name, value in parameters.items():
-            slave.setReal([references[name]], [float(value)])
-        slave.exitInitializationMode()
         p_reference = references["p_cyl"]
         rows = np.zeros((SAMPLES_PER_CYCLE + 1, len(outputs)))
         rows[0] = slave.getReal(outputs)
@@ -155,7 +136,8 @@ def run_case(parameters, fmu_path=DEFAULT_FMU, max_cycles=30, min_cycles=8, tole
             cycles.append(cycle_metrics(number, samples))
             if progress:
                 progress(number)
-            if is_periodic(cycles, min_cycles, tolerance):
+            periodic = is_periodic(cycles, min_cycles, tolerance)
+            if periodic:
                 break
             rows[0] = rows[-1]
         slave.terminate()
@@ -164,8 +146,7 @@ def run_case(parameters, fmu_path=DEFAULT_FMU, max_cycles=30, min_cycles=8, tole
     finally:
         slave.freeInstance()
     samples["angle_deg"] = angles
-    return CaseRun(parameters=dict(parameters), cycles=cycles,
-                   periodic=is_periodic(cycles, min_cycles, tolerance), trace=samples)
+    return CaseRun(parameters=dict(parameters), cycles=cycles, periodic=periodic, trace=samples)
 
 
 def start_values(fmu_path=DEFAULT_FMU):

@@ -348,10 +348,6 @@ def results_json(results):
     return json.dumps(results, indent=1, sort_keys=True) + "\n"
 
 
-def load_parameters(path):
-    return json.loads(pathlib.Path(path).read_text())["parameters"]
-
-
 def main(argv=None):
     import report
 

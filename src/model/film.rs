@@ -142,6 +142,22 @@ pub struct FilmValues<S> {
 /// The film's response in plain numbers.
 pub type FaceResponse = FilmValues<f64>;
 
+impl FilmValues<Dual> {
+    /// The plain values, without their derivatives.
+    pub fn values(&self) -> FaceResponse {
+        FilmValues {
+            gap_rate: self.gap_rate.value,
+            gas_load: self.gas_load,
+            hydrodynamic_load: self.hydrodynamic_load,
+            asperity_load: self.asperity_load.value,
+            viscous_friction: self.viscous_friction.value,
+            contact_area: self.contact_area.value,
+            gas_weight: self.gas_weight,
+            gas_shear_coefficient: self.gas_shear_coefficient,
+        }
+    }
+}
+
 impl FaceTable {
     /// The table for `key`, built on first use and shared by every instance in the
     /// process (a few MB at most: one per distinct face).

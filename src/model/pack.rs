@@ -469,16 +469,7 @@ impl PackConstants {
             self.boundary_friction(i, values.contact_area.gradient[0], values.asperity_load.gradient[0]);
         let c = -self.circumference;
         FilmPartials {
-            values: FaceResponse {
-                gap_rate: values.gap_rate.value,
-                gas_load: values.gas_load,
-                hydrodynamic_load: values.hydrodynamic_load,
-                asperity_load: values.asperity_load.value,
-                viscous_friction: values.viscous_friction.value,
-                contact_area: values.contact_area.value,
-                gas_weight: values.gas_weight,
-                gas_shear_coefficient: values.gas_shear_coefficient,
-            },
+            values: values.values(),
             rate: values.gap_rate.value,
             friction: c * (values.viscous_friction.value + boundary * direction),
             rate_by,
@@ -543,6 +534,26 @@ pub struct InputRamp {
 }
 
 impl InputRamp {
+    /// Inputs held at their values from `start_time` on (no rates): for evaluating the
+    /// model at one operating point. `pressures` are (cylinder, crankcase), `oil` the
+    /// viscosity at zero gauge pressure and its pressure coefficient.
+    pub fn held(start_time: f64, theta: f64, omega: f64, pressures: (f64, f64), oil: (f64, f64)) -> Self {
+        Self {
+            start_time,
+            cylinder_pressure: pressures.0,
+            cylinder_pressure_rate: 0.0,
+            crankcase_pressure: pressures.1,
+            crankcase_pressure_rate: 0.0,
+            theta,
+            omega,
+            omega_rate: 0.0,
+            kinematic_omega_rate: 0.0,
+            start_sin_cos: theta.sin_cos(),
+            oil_viscosity: oil.0,
+            oil_pressure_coefficient: oil.1,
+        }
+    }
+
     pub fn theta_at(&self, time: f64) -> f64 {
         self.theta + self.angle_since_start(time)
     }
@@ -805,11 +816,11 @@ impl PackSystem<'_> {
         let tau = time - inputs.start_time;
         let cylinder_pressure = (inputs.cylinder_pressure + inputs.cylinder_pressure_rate * tau).max(0.0);
         let crankcase_pressure = (inputs.crankcase_pressure + inputs.crankcase_pressure_rate * tau).max(0.0);
-        // Pressure of a gas-mass state and d p / d m (GAS_MASSES is the identity map 0..5).
-        let pressure = |state: usize| {
-            let per_mass = constants.pressure_per_mass_now(state, core);
-            (core[state].max(0.0) * per_mass, if core[state] > 0.0 { per_mass } else { 0.0 })
-        };
+        // Pressure of a gas-mass state and d p / d m (GAS_MASSES is the identity map 0..5),
+        // each computed once: a land is below one ring and above the next.
+        let per_mass: [f64; 5] = std::array::from_fn(|k| constants.pressure_per_mass_now(k, core));
+        let pressures: [f64; 5] = std::array::from_fn(|k| core[k].max(0.0) * per_mass[k]);
+        let pressure = |state: usize| (pressures[state], if core[state] > 0.0 { per_mass[state] } else { 0.0 });
         let mut result = Linearisation {
             core_by_core: CoreJacobian::zeros(),
             quadrature_by_core: QuadratureJacobian::zeros(),
@@ -832,7 +843,7 @@ impl PackSystem<'_> {
             piston_acceleration: motion.acceleration,
             cylinder_pressure,
             crankcase_pressure,
-            pressures: constants.pressures(core),
+            pressures,
             rings: [RingEvaluation::default(); RING_COUNT],
         };
         for i in 0..RING_COUNT {
@@ -848,8 +859,7 @@ impl PackSystem<'_> {
             };
             let (groove, groove_slope) = pressure(GROOVE[i]);
             // The film takes groove volume: d p_g / d h = p_g A_back / V.
-            let groove_by_film = groove * ring.back_area * constants.pressure_per_mass_now(GROOVE[i], core)
-                / constants.gas_constant_temperature;
+            let groove_by_film = groove * ring.back_area * per_mass[GROOVE[i]] / constants.gas_constant_temperature;
             let (below, below_column, below_rate) = match REGION_BELOW[i] {
                 Some(state) => {
                     let (p, slope) = pressure(state);

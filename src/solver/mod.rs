@@ -437,10 +437,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         self.cache.time_derivative_core = (f_core - f0_core) / time_increment;
         self.cache.time_derivative_quadrature = (f_quad - f0_quad) / time_increment;
         state.statistics.rhs_evaluations += 1;
-        state.statistics.jacobian_evaluations += 1;
-        self.cache.jacobian_age = 0;
-        self.cache.lu_step = 0.0;
-        self.lu = None;
+        self.jacobian_renewed(state);
     }
 
     fn keep_jacobian(&mut self, state: &mut SolverState<NC, NQ>, linearisation: Linearisation<NC, NQ>) {
@@ -448,6 +445,11 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         self.cache.jacobian_quadrature = linearisation.quadrature_by_core;
         self.cache.time_derivative_core = linearisation.core_by_time;
         self.cache.time_derivative_quadrature = linearisation.quadrature_by_time;
+        self.jacobian_renewed(state);
+    }
+
+    /// The cache holds a new Jacobian: count it, and let the LU be rebuilt from it.
+    fn jacobian_renewed(&mut self, state: &mut SolverState<NC, NQ>) {
         state.statistics.jacobian_evaluations += 1;
         self.cache.jacobian_age = 0;
         self.cache.lu_step = 0.0;

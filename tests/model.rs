@@ -180,6 +180,13 @@ fn analytic_linearisation_matches_finite_differences_along_a_run() {
             };
             for row in 0..CORE_STATES {
                 let exact = analytic.core_by_core[(row, column)];
+                if !JACOBIAN_PATTERN[row][column] {
+                    // Outside the declared pattern (which the solver's elimination skips)
+                    // neither the analytic nor the numerical derivative is anything but 0.
+                    assert_eq!(exact, 0.0, "J[{row},{column}] outside the pattern");
+                    assert_eq!((fp[row] - fm[row], fpw[row] - fmw[row]), (0.0, 0.0), "J[{row},{column}]");
+                    continue;
+                }
                 // Round-off floor: 1e-7 of the row's largest scaled entry.
                 let row_scale =
                     (0..CORE_STATES).map(|c| analytic.core_by_core[(row, c)].abs() * scale[c]).fold(0.0, f64::max);

@@ -82,6 +82,42 @@ pub type QuadratureJacobian = SMatrix<f64, QUADRATURES, CORE_STATES>;
 const REGION_ABOVE: [Option<usize>; RING_COUNT] = [None, Some(LAND2_MASS), Some(LAND3_MASS)];
 const GROOVE: [usize; RING_COUNT] = [GROOVE1_MASS, GROOVE2_MASS, GROOVE3_MASS];
 const REGION_BELOW: [Option<usize>; RING_COUNT] = [Some(LAND2_MASS), Some(LAND3_MASS), None];
+
+/// Where `d rate / d state` can be non-zero (`[row][column]`): each ring's flows, axial
+/// force and film depend on the pressures above, in the groove and below it, its lift and
+/// its film (the groove pressure through the film's share of the groove volume as well);
+/// its lift rate only on its own velocity, which enters only its own squeeze force.
+/// `linearisation_stays_inside_the_declared_pattern` checks it along a run.
+pub const JACOBIAN_PATTERN: [[bool; CORE_STATES]; CORE_STATES] = {
+    let mut pattern = [[false; CORE_STATES]; CORE_STATES];
+    let mut i = 0;
+    while i < RING_COUNT {
+        let none = CORE_STATES;
+        const fn unwrap(region: Option<usize>) -> usize {
+            match region {
+                Some(state) => state,
+                None => CORE_STATES,
+            }
+        }
+        let rows = [unwrap(REGION_ABOVE[i]), GROOVE[i], unwrap(REGION_BELOW[i]), RING_LIFT_RATE[i], FILM_GAP[i]];
+        let columns = [unwrap(REGION_ABOVE[i]), GROOVE[i], unwrap(REGION_BELOW[i]), RING_LIFT[i], FILM_GAP[i]];
+        let mut r = 0;
+        while r < rows.len() {
+            let mut c = 0;
+            while c < columns.len() {
+                if rows[r] != none && columns[c] != none {
+                    pattern[rows[r]][columns[c]] = true;
+                }
+                c += 1;
+            }
+            r += 1;
+        }
+        pattern[RING_LIFT[i]][RING_LIFT_RATE[i]] = true;
+        pattern[RING_LIFT_RATE[i]][RING_LIFT_RATE[i]] = true;
+        i += 1;
+    }
+    pattern
+};
 pub type QuadratureState = SVector<f64, QUADRATURES>;
 
 /// Per-ring constants derived once from the parameters.
@@ -1085,6 +1121,7 @@ impl PackSystem<'_> {
 impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
     const KINEMATIC_PAIRS: &'static [(usize, usize)] =
         &[(RING_LIFT[0], RING_LIFT_RATE[0]), (RING_LIFT[1], RING_LIFT_RATE[1]), (RING_LIFT[2], RING_LIFT_RATE[2])];
+    const JACOBIAN_PATTERN: [[bool; CORE_STATES]; CORE_STATES] = JACOBIAN_PATTERN;
 
     fn linearise(&self, time: f64, core: &CoreState) -> Option<Linearisation<CORE_STATES, QUADRATURES>> {
         Some(self.linearisation(time, core))

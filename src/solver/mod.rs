@@ -16,13 +16,20 @@
 //! only when the step size moves by more than `lu_reuse_ratio`. The default re-evaluates it
 //! every step (see [`SolverSettings::jacobian_reuse_error`] for why).
 //!
+//! The linear systems are factorised over the system's declared Jacobian pattern
+//! ([`OdeSystem::JACOBIAN_PATTERN`], `linear.rs`): for the ring pack 80 multiply-adds where
+//! a dense 11 x 11 LU takes 440.
+//!
 //! The complete integrator state is [`SolverState`]: plain `Copy` data, so an FMU state
 //! copy is a copy and a restored run repeats bit for bit.
 
 use nalgebra::{SMatrix, SVector};
 
+mod linear;
 #[cfg(test)]
 mod tests;
+
+use linear::{DenseLu, EliminationPlan, Factorisation, SparseLu};
 
 #[cfg(test)]
 mod controller_tests {
@@ -62,6 +69,11 @@ pub trait OdeSystem<const NC: usize, const NQ: usize> {
     /// exactly. The solver eliminates each position from the linear systems (a Schur
     /// complement that costs nothing): for the ring pack the 11 x 11 systems become 8 x 8.
     const KINEMATIC_PAIRS: &'static [(usize, usize)] = &[];
+
+    /// Which entries of `d f_core / d core` may be non-zero, `[row][column]`. The solver
+    /// factorises its linear systems in a fill-reducing order over this pattern and skips
+    /// the rest; entries outside it are taken as zero. Default: dense.
+    const JACOBIAN_PATTERN: [[bool; NC]; NC] = [[true; NC]; NC];
 
     /// Typical magnitude of each core state (used for absolute tolerances and for the
     /// finite-difference increments of the Jacobian). Must be positive.
@@ -308,12 +320,14 @@ pub struct Rosenbrock<const NC: usize, const NQ: usize> {
     /// The Jacobian kept between steps (part of an FMU state).
     pub cache: JacobianCache<NC, NQ>,
     /// LU of the iteration matrix: derived from `cache` and the step, never saved.
-    lu: Option<(DenseLu<NC>, f64)>,
+    lu: Option<(Factorisation<NC>, f64)>,
+    /// Elimination order for the system's Jacobian pattern, built at the first step.
+    plan: Option<Box<EliminationPlan<NC>>>,
 }
 
 impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
     pub fn new(settings: SolverSettings) -> Self {
-        Self { settings, tableau: Tableau::ros34pw2(), cache: JacobianCache::default(), lu: None }
+        Self { settings, tableau: Tableau::ros34pw2(), cache: JacobianCache::default(), lu: None, plan: None }
     }
 
     /// Forget the Jacobian and LU: the next step evaluates a fresh one. Call after the
@@ -484,6 +498,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         state: &mut SolverState<NC, NQ>,
         step: f64,
         pairs: &[(usize, usize)],
+        pattern: &[[bool; NC]; NC],
     ) -> Result<(), SolverError> {
         let within = |built_for: f64| {
             let ratio = step / built_for;
@@ -497,6 +512,17 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         };
         if !reusable {
             let diagonal = 1.0 / (step * self.tableau.gamma);
+            if !self.plan.as_ref().is_some_and(|plan| plan.fits(pattern, pairs)) {
+                self.plan = Some(Box::new(EliminationPlan::new(pattern, pairs)));
+            }
+            let plan = self.plan.as_ref().expect("built above");
+            if let Some(lu) = SparseLu::factorise(plan, &self.cache.jacobian_core, diagonal) {
+                self.lu = Some((Factorisation::Sparse(lu), step));
+                self.cache.lu_step = step;
+                state.statistics.lu_factorisations += 1;
+                return Ok(());
+            }
+            // A small diagonal pivot: partial pivoting over the dense matrix.
             let mut matrix = SMatrix::<f64, NC, NC>::from_diagonal_element(diagonal) - self.cache.jacobian_core;
             // Row `position` of the matrix is `d e_position - e_velocity`: substitute
             // u_position = (r_position + u_velocity) / d into the other rows and factorise
@@ -511,7 +537,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
             }
             let lu = DenseLu::factorise(matrix, pairs.iter().map(|pair| pair.0))
                 .ok_or(SolverError::SingularMatrix { time: state.time })?;
-            self.lu = Some((lu, step));
+            self.lu = Some((Factorisation::Dense(lu), step));
             self.cache.lu_step = step;
             state.statistics.lu_factorisations += 1;
         }
@@ -530,9 +556,10 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         quadrature_scale: &SVector<f64, NQ>,
     ) -> Result<StepOutcome, SolverError> {
         let pairs = S::KINEMATIC_PAIRS;
-        self.factorise(state, step, pairs)?;
+        self.factorise(state, step, pairs, &S::JACOBIAN_PATTERN)?;
         let tableau = &self.tableau;
         let (lu, built_for) = self.lu.as_ref().expect("factorised above");
+        let plan = self.plan.as_ref().expect("built with the factorisation");
         // The quadrature block of the iteration matrix is diagonal, 1/(h gamma), taken
         // with the same step the core LU was built for so that the whole matrix is one
         // consistent W.
@@ -567,7 +594,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
             let time_coefficient = tableau.gamma_sum[i] * step;
             axpy(&mut rhs_core, time_coefficient, &self.cache.time_derivative_core.data.0[0]);
             axpy(&mut rhs_quad, time_coefficient, &self.cache.time_derivative_quadrature.data.0[0]);
-            let u_core = solve_reduced(lu, *built_for * tableau.gamma, &self.cache.jacobian_core, pairs, rhs_core);
+            let u_core = solve_reduced(lu, plan, *built_for * tableau.gamma, &self.cache.jacobian_core, pairs, rhs_core);
             for (column, &value) in u_core.iter().enumerate() {
                 axpy(&mut rhs_quad, value, &jacobian_quadrature[column]);
             }
@@ -631,7 +658,8 @@ fn step_factor(error_norm: f64) -> f64 {
 /// eliminated (`inverse_diagonal` = 1/d): fold each position's right-hand side into the
 /// other rows, solve the reduced system, recover the positions.
 fn solve_reduced<const N: usize>(
-    lu: &DenseLu<N>,
+    lu: &Factorisation<N>,
+    plan: &EliminationPlan<N>,
     inverse_diagonal: f64,
     jacobian: &SMatrix<f64, N, N>,
     pairs: &[(usize, usize)],
@@ -648,7 +676,7 @@ fn solve_reduced<const N: usize>(
             }
         }
     }
-    let mut solution = lu.solve(&rhs);
+    let mut solution = lu.solve(plan, &rhs);
     for &(position, velocity) in pairs {
         solution[position] = inverse_diagonal * (rhs[position] + solution[velocity]);
     }
@@ -678,120 +706,4 @@ fn axpy<const N: usize>(y: &mut [f64; N], a: f64, x: &[f64; N]) {
 
 fn all_finite<const N: usize>(vector: &SVector<f64, N>) -> bool {
     vector.iter().all(|value| value.is_finite())
-}
-
-/// LU factorisation with partial pivoting of a small dense matrix, restricted to the
-/// indices that are not excluded (the eliminated positions): they are compacted into the
-/// leading block, so an 11 x 11 system with three kinematic pairs costs an 8 x 8 one.
-/// nalgebra's own `LU` needs `DimMin` bounds that const-generic code cannot state; this is
-/// the same Doolittle algorithm on plain column-major arrays, with no allocation.
-#[derive(Clone, Copy, Debug)]
-struct DenseLu<const N: usize> {
-    /// `columns[c][r]` of the compacted block: L below the diagonal (unit diagonal
-    /// implied), U on and above.
-    columns: [[f64; N]; N],
-    pivots: [usize; N],
-    /// `1 / U[k][k]`: the back substitution is a chain of dependent steps, and a
-    /// multiplication there is four times quicker than a division (measured: the division
-    /// was a fifth of the solver's time).
-    inverse_diagonal: [f64; N],
-    /// Original index of each compacted index, and the block size.
-    active: [usize; N],
-    size: usize,
-}
-
-impl<const N: usize> DenseLu<N> {
-    fn factorise(matrix: SMatrix<f64, N, N>, excluded: impl Iterator<Item = usize> + Clone) -> Option<Self> {
-        let mut active = [0usize; N];
-        let mut size = 0;
-        for index in 0..N {
-            if !excluded.clone().any(|e| e == index) {
-                active[size] = index;
-                size += 1;
-            }
-        }
-        let full = &matrix.data.0;
-        let mut columns = [[0.0; N]; N];
-        for c in 0..size {
-            for r in 0..size {
-                columns[c][r] = full[active[c]][active[r]];
-            }
-        }
-        let mut pivots = [0usize; N];
-        for k in 0..size {
-            let mut pivot_row = k;
-            let mut pivot_value = columns[k][k].abs();
-            for row in (k + 1)..size {
-                let value = columns[k][row].abs();
-                if value > pivot_value {
-                    pivot_value = value;
-                    pivot_row = row;
-                }
-            }
-            if !(pivot_value > 0.0) || !pivot_value.is_finite() {
-                return None;
-            }
-            pivots[k] = pivot_row;
-            if pivot_row != k {
-                for column in columns.iter_mut().take(size) {
-                    column.swap(k, pivot_row);
-                }
-            }
-            let inverse_pivot = 1.0 / columns[k][k];
-            let mut multipliers = columns[k];
-            for row in (k + 1)..size {
-                multipliers[row] *= inverse_pivot;
-            }
-            columns[k] = multipliers;
-            for column in columns.iter_mut().take(size).skip(k + 1) {
-                let pivot_entry = column[k];
-                if pivot_entry != 0.0 {
-                    for row in (k + 1)..size {
-                        column[row] -= multipliers[row] * pivot_entry;
-                    }
-                }
-            }
-        }
-        let mut inverse_diagonal = [0.0; N];
-        for k in 0..size {
-            inverse_diagonal[k] = 1.0 / columns[k][k];
-        }
-        Some(Self { columns, pivots, inverse_diagonal, active, size })
-    }
-
-    /// Solve for the active indices; excluded ones come back as 0.
-    fn solve(&self, rhs: &[f64; N]) -> [f64; N] {
-        let size = self.size;
-        let mut b = [0.0; N];
-        for k in 0..size {
-            b[k] = rhs[self.active[k]];
-        }
-        for k in 0..size {
-            b.swap(k, self.pivots[k]);
-        }
-        for k in 0..size {
-            let value = b[k];
-            if value != 0.0 {
-                let column = &self.columns[k];
-                for row in (k + 1)..size {
-                    b[row] -= column[row] * value;
-                }
-            }
-        }
-        for k in (0..size).rev() {
-            let column = &self.columns[k];
-            let value = b[k] * self.inverse_diagonal[k];
-            b[k] = value;
-            if value != 0.0 {
-                for row in 0..k {
-                    b[row] -= column[row] * value;
-                }
-            }
-        }
-        let mut solution = [0.0; N];
-        for k in 0..size {
-            solution[self.active[k]] = b[k];
-        }
-        solution
-    }
 }

@@ -1,0 +1,507 @@
+//! The iteration matrix's factorisations, on plain arrays with no allocation.
+//!
+//! The matrix is `d I - J` with each kinematic pair's position eliminated (see
+//! [`super::solve_reduced`]). Its pattern follows the system's declared Jacobian pattern,
+//! and for the ring pack three quarters of the reduced 11 x 11 matrix is structurally
+//! zero. [`SparseLu`] eliminates in a fill-reducing order worked out once
+//! ([`EliminationPlan`]) and touches only the entries that can be non-zero; it pivots on
+//! the diagonal, and gives up when a pivot is small beside its column, so that
+//! [`DenseLu`] with partial pivoting takes that matrix instead.
+
+use nalgebra::SMatrix;
+
+/// A diagonal pivot is kept while elimination has left at least this fraction of the
+/// diagonal entry it started from. The states' units differ by ten orders of magnitude
+/// (kg of gas, m of lift, m/s), so the test compares a pivot only with its own entry:
+/// the ratio does not change with the units, where partial pivoting's comparison with the
+/// rest of the column does.
+const PIVOT_THRESHOLD: f64 = 0.1;
+
+/// A factorised iteration matrix.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Factorisation<const N: usize> {
+    Sparse(SparseLu<N>),
+    Dense(DenseLu<N>),
+}
+
+impl<const N: usize> Factorisation<N> {
+    /// Solve for the active indices; excluded ones come back as 0.
+    pub(super) fn solve(&self, plan: &EliminationPlan<N>, rhs: &[f64; N]) -> [f64; N] {
+        match self {
+            Factorisation::Sparse(lu) => lu.solve(plan, rhs),
+            Factorisation::Dense(lu) => lu.solve(rhs),
+        }
+    }
+}
+
+/// Where the reduced matrix can be non-zero, the order to eliminate it in, and, per
+/// pivot, the rows below and columns right of it that are non-zero after fill-in. Built
+/// once per pattern; indices are positions in the elimination order.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct EliminationPlan<const N: usize> {
+    /// What the plan was built from: the declared Jacobian pattern and the excluded
+    /// (eliminated position) indices.
+    declared: [[bool; N]; N],
+    excluded: [bool; N],
+    /// `order[k]`: the original index eliminated `k`-th; `size` of them.
+    order: [usize; N],
+    size: usize,
+    /// For each column position `c`, the excluded position folded into it (`N` = none).
+    folded_into: [usize; N],
+    /// Per row (in order): the columns (in order) of the assembled matrix's entries.
+    entries: [[u8; N]; N],
+    entry_count: [u8; N],
+    /// Per pivot `k`: rows `i > k` with `L[i][k]` possibly non-zero, columns `j > k` with
+    /// `U[k][j]` possibly non-zero.
+    below: [[u8; N]; N],
+    below_count: [u8; N],
+    right: [[u8; N]; N],
+    right_count: [u8; N],
+}
+
+impl<const N: usize> EliminationPlan<N> {
+    /// The plan for a Jacobian pattern (`declared[row][column]`) with the kinematic pairs
+    /// `(position, velocity)` eliminated.
+    pub(super) fn new(declared: &[[bool; N]; N], pairs: &[(usize, usize)]) -> Self {
+        let mut excluded = [false; N];
+        let mut folded_into = [N; N];
+        for &(position, velocity) in pairs {
+            excluded[position] = true;
+            folded_into[velocity] = position;
+        }
+        // The reduced matrix: d on the diagonal, J, and each position's column folded
+        // into its velocity's.
+        let reduced = |row: usize, column: usize| {
+            row == column
+                || declared[row][column]
+                || (folded_into[column] < N && declared[row][folded_into[column]])
+        };
+        let active: Vec<usize> = (0..N).filter(|&index| !excluded[index]).collect();
+        // Greedy minimum degree on the symmetrised pattern, ties to the lower index.
+        let mut adjacent = [[false; N]; N];
+        for &row in &active {
+            for &column in &active {
+                if row != column && (reduced(row, column) || reduced(column, row)) {
+                    adjacent[row][column] = true;
+                }
+            }
+        }
+        let mut remaining = active.clone();
+        let mut order = [0usize; N];
+        for slot in order.iter_mut().take(active.len()) {
+            let degree = |node: usize| remaining.iter().filter(|&&other| adjacent[node][other]).count();
+            let (at, &node) = remaining
+                .iter()
+                .enumerate()
+                .min_by_key(|&(_, &node)| (degree(node), node))
+                .expect("a node remains");
+            remaining.remove(at);
+            for &a in &remaining {
+                for &b in &remaining {
+                    if a != b && adjacent[node][a] && adjacent[node][b] {
+                        adjacent[a][b] = true;
+                    }
+                }
+            }
+            *slot = node;
+        }
+        let size = active.len();
+        // Symbolic elimination in that order (the unsymmetric pattern, diagonal pivots).
+        let mut filled = [[false; N]; N];
+        for k in 0..size {
+            for m in 0..size {
+                filled[k][m] = reduced(order[k], order[m]);
+            }
+        }
+        let mut plan = Self {
+            declared: *declared,
+            excluded,
+            order,
+            size,
+            folded_into,
+            entries: [[0; N]; N],
+            entry_count: [0; N],
+            below: [[0; N]; N],
+            below_count: [0; N],
+            right: [[0; N]; N],
+            right_count: [0; N],
+        };
+        for k in 0..size {
+            for m in 0..size {
+                if filled[k][m] {
+                    plan.entries[k][plan.entry_count[k] as usize] = m as u8;
+                    plan.entry_count[k] += 1;
+                }
+            }
+        }
+        for k in 0..size {
+            for i in (k + 1)..size {
+                if filled[i][k] {
+                    for j in (k + 1)..size {
+                        if filled[k][j] {
+                            filled[i][j] = true;
+                        }
+                    }
+                }
+            }
+            for i in (k + 1)..size {
+                if filled[i][k] {
+                    plan.below[k][plan.below_count[k] as usize] = i as u8;
+                    plan.below_count[k] += 1;
+                }
+                if filled[k][i] {
+                    plan.right[k][plan.right_count[k] as usize] = i as u8;
+                    plan.right_count[k] += 1;
+                }
+            }
+        }
+        plan
+    }
+
+    /// Whether this plan was built for the pattern and pairs.
+    pub(super) fn fits(&self, declared: &[[bool; N]; N], pairs: &[(usize, usize)]) -> bool {
+        self.declared == *declared
+            && (0..N).all(|index| self.excluded[index] == pairs.iter().any(|pair| pair.0 == index))
+    }
+
+    /// Multiply-adds of one factorisation.
+    #[cfg(test)]
+    fn factorisation_work(&self) -> usize {
+        (0..self.size).map(|k| self.below_count[k] as usize * (1 + self.right_count[k] as usize)).sum()
+    }
+
+    fn below(&self, k: usize) -> &[u8] {
+        &self.below[k][..self.below_count[k] as usize]
+    }
+
+    fn right(&self, k: usize) -> &[u8] {
+        &self.right[k][..self.right_count[k] as usize]
+    }
+}
+
+/// LU of the reduced matrix in the plan's order with diagonal pivots: `values[k][m]`
+/// holds L below the diagonal (unit diagonal implied) and U on and above, in order.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct SparseLu<const N: usize> {
+    values: [[f64; N]; N],
+    inverse_diagonal: [f64; N],
+}
+
+impl<const N: usize> SparseLu<N> {
+    /// Factorise `d I - J` (`jacobian[(row, column)]`, positions folded into their
+    /// velocities with `1/d`), or `None` when a pivot fails the threshold test.
+    pub(super) fn factorise(plan: &EliminationPlan<N>, jacobian: &SMatrix<f64, N, N>, diagonal: f64) -> Option<Self> {
+        let size = plan.size;
+        let j = &jacobian.data.0; // j[column][row]
+        let mut values = [[0.0; N]; N];
+        for k in 0..size {
+            let row = plan.order[k];
+            for &m in &plan.entries[k][..plan.entry_count[k] as usize] {
+                let column = plan.order[m as usize];
+                let mut value = -j[column][row];
+                if row == column {
+                    value += diagonal;
+                }
+                let position = plan.folded_into[column];
+                if position < N {
+                    value -= j[position][row] / diagonal;
+                }
+                values[k][m as usize] = value;
+            }
+        }
+        let original_diagonal: [f64; N] = std::array::from_fn(|k| values[k][k].abs());
+        let mut inverse_diagonal = [0.0; N];
+        for k in 0..size {
+            let pivot = values[k][k];
+            if !(pivot.abs() >= PIVOT_THRESHOLD * original_diagonal[k]) || !pivot.is_finite() {
+                return None;
+            }
+            let inverse = 1.0 / pivot;
+            inverse_diagonal[k] = inverse;
+            let pivot_row = values[k];
+            for &i in plan.below(k) {
+                let row = &mut values[i as usize];
+                let multiplier = row[k] * inverse;
+                row[k] = multiplier;
+                if multiplier != 0.0 {
+                    for &m in plan.right(k) {
+                        row[m as usize] -= multiplier * pivot_row[m as usize];
+                    }
+                }
+            }
+        }
+        Some(Self { values, inverse_diagonal })
+    }
+
+    fn solve(&self, plan: &EliminationPlan<N>, rhs: &[f64; N]) -> [f64; N] {
+        let size = plan.size;
+        let mut b = [0.0; N];
+        for k in 0..size {
+            b[k] = rhs[plan.order[k]];
+        }
+        for k in 0..size {
+            let value = b[k];
+            for &i in plan.below(k) {
+                b[i as usize] -= self.values[i as usize][k] * value;
+            }
+        }
+        for k in (0..size).rev() {
+            let row = &self.values[k];
+            let mut value = b[k];
+            for &m in plan.right(k) {
+                value -= row[m as usize] * b[m as usize];
+            }
+            b[k] = value * self.inverse_diagonal[k];
+        }
+        let mut solution = [0.0; N];
+        for k in 0..size {
+            solution[plan.order[k]] = b[k];
+        }
+        solution
+    }
+}
+
+/// LU factorisation with partial pivoting of a small dense matrix, restricted to the
+/// indices that are not excluded (the eliminated positions): they are compacted into the
+/// leading block, so a 14 x 14 system with three kinematic pairs costs an 11 x 11 one.
+/// nalgebra's own `LU` needs `DimMin` bounds that const-generic code cannot state; this is
+/// the same Doolittle algorithm on plain column-major arrays, with no allocation.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct DenseLu<const N: usize> {
+    /// `columns[c][r]` of the compacted block: L below the diagonal (unit diagonal
+    /// implied), U on and above.
+    columns: [[f64; N]; N],
+    pivots: [usize; N],
+    /// `1 / U[k][k]`: the back substitution is a chain of dependent steps, and a
+    /// multiplication there is four times quicker than a division (measured: the division
+    /// was a fifth of the solver's time).
+    inverse_diagonal: [f64; N],
+    /// Original index of each compacted index, and the block size.
+    active: [usize; N],
+    size: usize,
+}
+
+impl<const N: usize> DenseLu<N> {
+    pub(super) fn factorise(matrix: SMatrix<f64, N, N>, excluded: impl Iterator<Item = usize> + Clone) -> Option<Self> {
+        let mut active = [0usize; N];
+        let mut size = 0;
+        for index in 0..N {
+            if !excluded.clone().any(|e| e == index) {
+                active[size] = index;
+                size += 1;
+            }
+        }
+        let full = &matrix.data.0;
+        let mut columns = [[0.0; N]; N];
+        for c in 0..size {
+            for r in 0..size {
+                columns[c][r] = full[active[c]][active[r]];
+            }
+        }
+        let mut pivots = [0usize; N];
+        for k in 0..size {
+            let mut pivot_row = k;
+            let mut pivot_value = columns[k][k].abs();
+            for row in (k + 1)..size {
+                let value = columns[k][row].abs();
+                if value > pivot_value {
+                    pivot_value = value;
+                    pivot_row = row;
+                }
+            }
+            if !(pivot_value > 0.0) || !pivot_value.is_finite() {
+                return None;
+            }
+            pivots[k] = pivot_row;
+            if pivot_row != k {
+                for column in columns.iter_mut().take(size) {
+                    column.swap(k, pivot_row);
+                }
+            }
+            let inverse_pivot = 1.0 / columns[k][k];
+            let mut multipliers = columns[k];
+            for row in (k + 1)..size {
+                multipliers[row] *= inverse_pivot;
+            }
+            columns[k] = multipliers;
+            for column in columns.iter_mut().take(size).skip(k + 1) {
+                let pivot_entry = column[k];
+                if pivot_entry != 0.0 {
+                    for row in (k + 1)..size {
+                        column[row] -= multipliers[row] * pivot_entry;
+                    }
+                }
+            }
+        }
+        let mut inverse_diagonal = [0.0; N];
+        for k in 0..size {
+            inverse_diagonal[k] = 1.0 / columns[k][k];
+        }
+        Some(Self { columns, pivots, inverse_diagonal, active, size })
+    }
+
+    /// Solve for the active indices; excluded ones come back as 0.
+    pub(super) fn solve(&self, rhs: &[f64; N]) -> [f64; N] {
+        let size = self.size;
+        let mut b = [0.0; N];
+        for k in 0..size {
+            b[k] = rhs[self.active[k]];
+        }
+        for k in 0..size {
+            b.swap(k, self.pivots[k]);
+        }
+        for k in 0..size {
+            let value = b[k];
+            if value != 0.0 {
+                let column = &self.columns[k];
+                for row in (k + 1)..size {
+                    b[row] -= column[row] * value;
+                }
+            }
+        }
+        for k in (0..size).rev() {
+            let column = &self.columns[k];
+            let value = b[k] * self.inverse_diagonal[k];
+            b[k] = value;
+            if value != 0.0 {
+                for row in 0..k {
+                    b[row] -= column[row] * value;
+                }
+            }
+        }
+        let mut solution = [0.0; N];
+        for k in 0..size {
+            solution[self.active[k]] = b[k];
+        }
+        solution
+    }
+}
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A deterministic pseudo-random stream in [-1, 1).
+    fn stream(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        }
+    }
+
+    /// An arrowhead-like 8-state pattern: states 0..3 coupled in a chain, 4..7 each tied
+    /// to one chain state; one kinematic pair (6 = position of velocity 7).
+    fn pattern() -> [[bool; 8]; 8] {
+        let mut pattern = [[false; 8]; 8];
+        for k in 0..4 {
+            pattern[k][k] = true;
+            if k > 0 {
+                pattern[k][k - 1] = true;
+                pattern[k - 1][k] = true;
+            }
+            pattern[k][k + 4] = true;
+            pattern[k + 4][k] = true;
+            pattern[k + 4][k + 4] = true;
+        }
+        pattern[6][7] = true;
+        pattern[7][6] = true;
+        pattern
+    }
+
+    /// A Jacobian with random entries on `pattern`, scaled per state by `units` (so that
+    /// the matrix mixes magnitudes the way kg, m and m/s do).
+    fn jacobian(pattern: &[[bool; 8]; 8], units: &[f64; 8], seed: u64) -> SMatrix<f64, 8, 8> {
+        let mut random = stream(seed);
+        SMatrix::from_fn(|row, column| {
+            if pattern[row][column] {
+                let stiff = if row == column { -50.0 } else { 0.0 };
+                (stiff + 10.0 * random()) * units[row] / units[column]
+            } else {
+                0.0
+            }
+        })
+    }
+
+    /// The reduced matrix the solver factorises, as `solve_reduced` defines it: d I - J
+    /// over the active indices, each position's column folded into its velocity's.
+    fn reduced(jacobian: &SMatrix<f64, 8, 8>, diagonal: f64, pairs: &[(usize, usize)]) -> SMatrix<f64, 8, 8> {
+        let mut matrix = SMatrix::<f64, 8, 8>::from_diagonal_element(diagonal) - jacobian;
+        for &(position, velocity) in pairs {
+            for row in 0..8 {
+                if row != position {
+                    let entry = matrix[(row, position)];
+                    matrix[(row, velocity)] += entry / diagonal;
+                }
+            }
+        }
+        matrix
+    }
+
+    #[test]
+    fn sparse_and_dense_factorisations_solve_the_same_systems() {
+        let pairs = [(6, 7)];
+        let units = [1e-7, 1e-5, 1.0, 1e-3, 1e2, 1e-6, 1e-4, 1.0];
+        let plan = EliminationPlan::new(&pattern(), &pairs);
+        for seed in 0..20 {
+            let diagonal = 10f64.powi(seed as i32 % 5);
+            let jacobian = jacobian(&pattern(), &units, seed);
+            let sparse = SparseLu::factorise(&plan, &jacobian, diagonal).expect("diagonal pivots hold");
+            let matrix = reduced(&jacobian, diagonal, &pairs);
+            let dense = DenseLu::factorise(matrix, pairs.iter().map(|pair| pair.0)).expect("regular");
+            let mut random = stream(100 + seed);
+            let rhs: [f64; 8] = std::array::from_fn(|k| random() * units[k]);
+            let (x_sparse, x_dense) = (sparse.solve(&plan, &rhs), dense.solve(&rhs));
+            for k in 0..8 {
+                if k == 6 {
+                    assert_eq!((x_sparse[k], x_dense[k]), (0.0, 0.0), "the excluded position comes back as 0");
+                    continue;
+                }
+                let scale = x_dense[k].abs().max(1e-300);
+                assert!((x_sparse[k] - x_dense[k]).abs() <= 1e-10 * scale, "{k}: {} vs {}", x_sparse[k], x_dense[k]);
+            }
+            // And the residual of the reduced system itself is round-off.
+            for row in (0..8).filter(|&row| row != 6) {
+                let residual: f64 = (0..8).filter(|&c| c != 6).map(|c| matrix[(row, c)] * x_sparse[c]).sum::<f64>() - rhs[row];
+                let size: f64 = (0..8).filter(|&c| c != 6).map(|c| (matrix[(row, c)] * x_sparse[c]).abs()).sum::<f64>();
+                assert!(residual.abs() <= 1e-12 * size.max(rhs[row].abs()), "row {row}: residual {residual:e}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_plan_eliminates_leaves_first_and_skips_structural_zeros() {
+        let plan = EliminationPlan::new(&pattern(), &[(6, 7)]);
+        assert_eq!(plan.size, 7);
+        // The reduced pattern is the chain 0-1-2-3 with leaves 4 and 5 on 0 and 1, and 7
+        // tied to 3 and (through its folded position 6) to 2. Minimum degree starts at a
+        // leaf and never fills in: L and U hold exactly the off-diagonal entries of the
+        // matrix, and the work is a fraction of a dense 7 x 7 elimination's
+        // sum_k (n-k-1)(n-k) = 112 multiply-adds.
+        assert!([4, 5].contains(&plan.order[0]), "{:?}", &plan.order[..plan.size]);
+        let stored: usize = (0..plan.size).map(|k| plan.below(k).len() + plan.right(k).len()).sum();
+        let active = [0, 1, 2, 3, 4, 5, 7];
+        let declared = pattern();
+        let off_diagonal = active
+            .iter()
+            .flat_map(|&row| active.iter().map(move |&column| (row, column)))
+            .filter(|&(row, column)| row != column && (declared[row][column] || (column == 7 && declared[row][6])))
+            .count();
+        assert_eq!(stored, off_diagonal);
+        assert!(plan.factorisation_work() < 20, "{}", plan.factorisation_work());
+        assert!(plan.fits(&pattern(), &[(6, 7)]));
+        assert!(!plan.fits(&pattern(), &[]));
+        assert!(!plan.fits(&[[true; 8]; 8], &[(6, 7)]));
+    }
+
+    #[test]
+    fn a_pivot_that_elimination_cancels_is_refused() {
+        // [[1, 1], [1, 1 + 1e-3]]: eliminating the first row leaves a pivot 1e-3 of its
+        // entry. Diagonal pivoting would lose digits there: the factorisation declines,
+        // and the dense one with partial pivoting takes it.
+        let plan = EliminationPlan::new(&[[true; 2]; 2], &[]);
+        let jacobian = SMatrix::<f64, 2, 2>::new(0.0, -1.0, -1.0, -1e-3);
+        assert!(SparseLu::factorise(&plan, &jacobian, 1.0).is_none());
+        let healthy = SMatrix::<f64, 2, 2>::new(-5.0, -1.0, -1.0, -5.0);
+        assert!(SparseLu::factorise(&plan, &healthy, 1.0).is_some());
+    }
+}

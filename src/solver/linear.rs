@@ -48,6 +48,10 @@ pub(super) struct EliminationPlan<const N: usize> {
     size: usize,
     /// For each column position `c`, the excluded position folded into it (`N` = none).
     folded_into: [usize; N],
+    /// For each excluded position, the other rows whose Jacobian entry in its column may
+    /// be non-zero (where its right-hand side is folded in).
+    fold_rows: [[u8; N]; N],
+    fold_row_count: [u8; N],
     /// Per row (in order): the columns (in order) of the assembled matrix's entries.
     entries: [[u8; N]; N],
     entry_count: [u8; N],
@@ -119,6 +123,8 @@ impl<const N: usize> EliminationPlan<N> {
             order,
             size,
             folded_into,
+            fold_rows: [[0; N]; N],
+            fold_row_count: [0; N],
             entries: [[0; N]; N],
             entry_count: [0; N],
             below: [[0; N]; N],
@@ -126,6 +132,12 @@ impl<const N: usize> EliminationPlan<N> {
             right: [[0; N]; N],
             right_count: [0; N],
         };
+        for &(position, _) in pairs {
+            for row in (0..N).filter(|&row| row != position && declared[row][position]) {
+                plan.fold_rows[position][plan.fold_row_count[position] as usize] = row as u8;
+                plan.fold_row_count[position] += 1;
+            }
+        }
         for k in 0..size {
             for m in 0..size {
                 if filled[k][m] {
@@ -168,6 +180,11 @@ impl<const N: usize> EliminationPlan<N> {
     #[cfg(test)]
     fn factorisation_work(&self) -> usize {
         (0..self.size).map(|k| self.below_count[k] as usize * (1 + self.right_count[k] as usize)).sum()
+    }
+
+    /// Rows other than `position` with a possibly non-zero entry in its column.
+    pub(super) fn fold_rows(&self, position: usize) -> &[u8] {
+        &self.fold_rows[position][..self.fold_row_count[position] as usize]
     }
 
     fn below(&self, k: usize) -> &[u8] {

@@ -354,6 +354,10 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
     ) -> Result<(), SolverError> {
         let core_scale = system.core_scale();
         let quadrature_scale = system.quadrature_scale();
+        if !self.plan.as_ref().is_some_and(|plan| plan.fits(&S::JACOBIAN_PATTERN, S::KINEMATIC_PAIRS)) {
+            self.plan = Some(Box::new(EliminationPlan::new(&S::JACOBIAN_PATTERN, S::KINEMATIC_PAIRS)));
+            self.lu = None;
+        }
         let mut steps = 0u32;
         // No growth right after a rejection (Hairer & Wanner IV.8): 27 % fewer rejections.
         let mut after_rejection = false;
@@ -498,7 +502,6 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         state: &mut SolverState<NC, NQ>,
         step: f64,
         pairs: &[(usize, usize)],
-        pattern: &[[bool; NC]; NC],
     ) -> Result<(), SolverError> {
         let within = |built_for: f64| {
             let ratio = step / built_for;
@@ -512,10 +515,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         };
         if !reusable {
             let diagonal = 1.0 / (step * self.tableau.gamma);
-            if !self.plan.as_ref().is_some_and(|plan| plan.fits(pattern, pairs)) {
-                self.plan = Some(Box::new(EliminationPlan::new(pattern, pairs)));
-            }
-            let plan = self.plan.as_ref().expect("built above");
+            let plan = self.plan.as_ref().expect("built at the start of advance_to");
             if let Some(lu) = SparseLu::factorise(plan, &self.cache.jacobian_core, diagonal) {
                 self.lu = Some((Factorisation::Sparse(lu), step));
                 self.cache.lu_step = step;
@@ -556,7 +556,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         quadrature_scale: &SVector<f64, NQ>,
     ) -> Result<StepOutcome, SolverError> {
         let pairs = S::KINEMATIC_PAIRS;
-        self.factorise(state, step, pairs, &S::JACOBIAN_PATTERN)?;
+        self.factorise(state, step, pairs)?;
         let tableau = &self.tableau;
         let (lu, built_for) = self.lu.as_ref().expect("factorised above");
         let plan = self.plan.as_ref().expect("built with the factorisation");
@@ -669,10 +669,8 @@ fn solve_reduced<const N: usize>(
         let folded = rhs[position] * inverse_diagonal;
         if folded != 0.0 {
             let column = &jacobian.data.0[position];
-            for row in 0..N {
-                if row != position {
-                    rhs[row] += column[row] * folded;
-                }
+            for &row in plan.fold_rows(position) {
+                rhs[row as usize] += column[row as usize] * folded;
             }
         }
     }

@@ -60,12 +60,15 @@ const SMALLEST_GAP_RATIO: f64 = 0.02;
 const LARGEST_GAP: f64 = 100e-6;
 /// Suction of a separating film as a fraction of the full-film squeeze load.
 pub const SEPARATION_SUCTION: f64 = 1.0;
-/// Share of full-film squeeze resistance blended into every approaching film (the rest is
-/// the cavitated solution): without it a diverging wedge (a taper on its down-stroke)
-/// offers no resistance to a range of approach rates, and the film rate jumps where the
-/// required load crosses zero (scipy's Radau cannot pass such a jump). Moves a sliding
-/// film's load by 2 %.
-pub const APPROACH_SQUEEZE_SHARE: f64 = 0.02;
+/// Share of full-film squeeze resistance blended into an approaching film, times the
+/// approach's share of the motion (`-sin` of the squeeze-to-sliding angle; the rest is the
+/// cavitated solution): without it a diverging wedge (a taper on its down-stroke) offers
+/// no resistance to a range of approach rates, and the film rate jumps where the required
+/// load crosses zero (scipy's Radau cannot pass such a jump). The taper ring's film sits
+/// on that jump through its down-strokes, and the integrator chattered across it: 0.1
+/// takes 13 % fewer steps than 0.02 and moves the periodic blow-by by 0.1 % and FMEP by
+/// -2 %. Pure sliding and pure squeeze are left exact.
+pub const APPROACH_SQUEEZE_SHARE: f64 = 0.1;
 /// Film thickness (m) beyond which a stiff stop holds a collapsing ring.
 pub const FILM_STOP: f64 = 50e-6;
 /// Stop stiffness (N/m per m^2 of excess film): 10 um beyond the stop carries 1e5 N/m,
@@ -227,11 +230,13 @@ impl FaceTable {
                     if j == 0 {
                         full_film_squeeze = g;
                     }
-                    // A share of full-film squeeze on the approach side keeps the load
-                    // strictly monotone: a diverging wedge vents a slow approach entirely,
-                    // and that plateau made the rate jump. Exact at pure squeeze.
+                    // A share of full-film squeeze on the approach side, growing with the
+                    // approach, keeps the load strictly monotone: a diverging wedge vents a
+                    // slow approach entirely, and that plateau made the rate jump. Exact at
+                    // pure sliding and at pure squeeze.
                     let approach = (-angle_sin[j]).max(0.0);
-                    g = (1.0 - APPROACH_SQUEEZE_SHARE) * g + APPROACH_SQUEEZE_SHARE * approach * full_film_squeeze;
+                    g = (1.0 - APPROACH_SQUEEZE_SHARE * approach) * g
+                        + APPROACH_SQUEEZE_SHARE * approach * full_film_squeeze;
                     g -= SEPARATION_SUCTION * angle_sin[j].max(0.0) * full_film_squeeze;
                     let k = (side * GAP_KNOTS + i) * ANGLE_KNOTS + j;
                     load[k] = g;
@@ -484,7 +489,10 @@ mod tests {
         let full_film_squeeze = |rate: f64| {
             solve_film::<TABLE_NODES>(&FilmConditions { sliding_velocity: 0.0, squeeze_rate: -rate, ..base }).load
         };
-        let hydro = (1.0 - APPROACH_SQUEEZE_SHARE) * cavitated
+        // The approach's share of the motion: -sin of the squeeze-to-sliding angle.
+        let squeeze = table.key.width / gap * rate;
+        let approach = (-squeeze).max(0.0) / (velocity * velocity + squeeze * squeeze).sqrt().max(f64::MIN_POSITIVE);
+        let hydro = (1.0 - APPROACH_SQUEEZE_SHARE * approach) * cavitated
             + APPROACH_SQUEEZE_SHARE * full_film_squeeze((-rate).max(0.0))
             - SEPARATION_SUCTION * full_film_squeeze(rate.max(0.0));
         let gas = solve_film::<TABLE_NODES>(&FilmConditions {

@@ -43,14 +43,14 @@ EXPLANATIONS = {
         "land 3 freely, less supply wins over the wider second gap, and the third-land peak falls by "
         "10 %."),
     ("mod2", "peak_land2_bar"): (
-        "direction agrees",
-        "Same direction, twice the size: the wider top gap lifts the land-2 peak to 8.5 bar (paper "
+        "direction agrees, size within a factor 2",
+        "Same direction, 1.9 times the size: the wider top gap lifts the land-2 peak to 8.2 bar (paper "
         "6.63 bar). With the higher land-2 pressure the second ring stays on its lower flank all cycle "
         "(it no longer flutters, see the ring positions) and seals land 2 much better than in the "
         "reference, so land 2 fills further than the extra flow alone would make it."),
     ("mod2", "peak_land3_bar"): (
         "direction disagrees",
-        "The second ring's flutter is what fills land 3 in our reference. With land 2 at 8.5 bar the ring "
+        "The second ring's flutter is what fills land 3 in our reference. With land 2 at 8.2 bar the ring "
         "is held on its lower flank, its flank path stays closed, and land 3 only gets the flow through "
         "its (calibrated, small) end gap: the third-land peak falls by a third where the paper has it "
         "rise by 38 %."),
@@ -93,31 +93,31 @@ EXPLANATIONS = {
         "Land 3 is set by the oil ring's drain and by the blow-by, which hardly moves."),
     ("mod4", "blowby_mg"): (
         "direction disagrees",
-        "Blow-by hardly changes (-2 %): the rings' positions over the cycle are nearly those of the "
+        "Blow-by hardly changes (-1 %): the rings' positions over the cycle are nearly those of the "
         "reference (see the table below), ring 1 keeps its seat through compression and combustion, and "
         "most of the blow-by passes ring 1's end gap, which the mass does not change."),
     ("mod5", "blowby_mg"): (
         "disagrees: no change (< 1 %)",
         "Positive static twist (inner edge up; 0.005 rad on both compression rings, as the paper gives no "
-        "angle) leaves the blow-by where it is (-0.2 %, paper -7.3 %). Both rings now seal on the outer "
+        "angle) leaves the blow-by where it is (+0.9 %, paper -7.3 %). Both rings now seal on the outer "
         "edge of their lower flanks, but they seal there as well as flat rings do on the whole flank, "
         "and the second ring flutters after firing TDC as in the reference (its mean position over the "
         "first 90 degrees is 0.45 in both), so its venting of land 2, which sets our blow-by, is "
         "unchanged. The paper's reduction comes with a top ring that lifts as a whole during combustion "
         "(its Fig. 18a); ours stays seated."),
     ("mod6", "blowby_mg"): (
-        "direction disagrees",
-        "Negative twist (inner edge down) lowers our blow-by by a third where the paper has it rise by "
-        "16 %. The twisted second ring presses its inner edge on its lower flank, and inertia around "
-        "firing TDC now only lifts its outer edge a little: the flutter of the reference, which vents "
-        "land 2 into land 3, is almost gone (mean position 0.21 against 0.45 over the first 90 "
-        "degrees). Land 2 holds its gas (peak +10 %) and sends three times as much of it back into the "
-        "cylinder past the top ring, which rattles on its edges in late expansion. The paper's second "
-        "ring never flutters, so it has no flutter to lose and sees only the open outer edge admitting "
-        "gas; ours is dominated by the flutter, so the sign of this finding depends on ring data the "
-        "paper does not give. An earlier version of the model took the flank squeeze films at the "
-        "static sealing edge instead of mid-flank and found +1200 % here: the twist modifications are "
-        "sensitive to how the flank oil films are placed."),
+        "direction agrees",
+        "Negative twist (inner edge down) raises our blow-by by 3 %, the paper's by 16 %: same direction, "
+        "a fifth of the size. Both rings now seal on the inner edge of their lower flanks and leave the "
+        "outer edge open to the land below, the path the paper credits with its rise; the second ring "
+        "still flutters after firing TDC as in the reference (mean position 0.47 against 0.45 over the "
+        "first 90 degrees), so land 2 is vented as before and the open edges add only a little. This "
+        "finding sits on a knife edge in our model: with the film blend of the previous version (2 % "
+        "instead of 10 % of full-film squeeze on approach; APPROACH_SQUEEZE_SHARE in film.rs) the twisted "
+        "second ring stopped fluttering and the blow-by fell by 36 %, and a version that took the flank "
+        "squeeze films at the static sealing edge found +1200 %. Whether the twisted second ring "
+        "flutters decides the sign, and that depends on ring data the paper does not give. The case also "
+        "settles slowly (21 cycles against 8 for the others)."),
 }
 
 VERDICT_MARK = {True: "yes", False: "no"}

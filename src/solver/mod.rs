@@ -361,6 +361,9 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         let mut steps = 0u32;
         // No growth right after a rejection (Hairer & Wanner IV.8): 27 % fewer rejections.
         let mut after_rejection = false;
+        // A rejected step leaves the solution where it was: its retry reuses the rates
+        // there, and the Jacobian evaluated there.
+        let mut rates_here: Option<(SVector<f64, NC>, SVector<f64, NQ>)> = None;
         while state.time < target_time {
             let remaining = target_time - state.time;
             if remaining < self.settings.min_step {
@@ -386,21 +389,30 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
             if steps > self.settings.max_steps_per_call {
                 return Err(SolverError::TooManySteps { time: state.time, target: target_time });
             }
-            let fresh_jacobian = self.cache.jacobian_age >= self.settings.jacobian_max_age;
-            let combined = if fresh_jacobian { system.rhs_and_linearisation(state.time, &state.core) } else { None };
-            let (f0_core, f0_quad) = match &combined {
-                Some((rates, _)) => *rates,
-                None => system.rhs(state.time, &state.core),
+            let (f0_core, f0_quad) = match rates_here.take() {
+                Some(rates) => rates,
+                None => {
+                    let fresh_jacobian = self.cache.jacobian_age >= self.settings.jacobian_max_age;
+                    let combined =
+                        if fresh_jacobian { system.rhs_and_linearisation(state.time, &state.core) } else { None };
+                    let (f0_core, f0_quad) = match &combined {
+                        Some((rates, _)) => *rates,
+                        None => system.rhs(state.time, &state.core),
+                    };
+                    state.statistics.rhs_evaluations += 1;
+                    if !all_finite(&f0_core) || !all_finite(&f0_quad) {
+                        return Err(SolverError::NonFiniteRhs { time: state.time });
+                    }
+                    match combined {
+                        Some((_, linearisation)) => self.keep_jacobian(state, linearisation),
+                        None if fresh_jacobian => {
+                            self.evaluate_jacobian(system, state, &f0_core, &f0_quad, &core_scale, step)
+                        }
+                        None => {}
+                    }
+                    (f0_core, f0_quad)
+                }
             };
-            state.statistics.rhs_evaluations += 1;
-            if !all_finite(&f0_core) || !all_finite(&f0_quad) {
-                return Err(SolverError::NonFiniteRhs { time: state.time });
-            }
-            match combined {
-                Some((_, linearisation)) => self.keep_jacobian(state, linearisation),
-                None if fresh_jacobian => self.evaluate_jacobian(system, state, &f0_core, &f0_quad, &core_scale, step),
-                None => {}
-            }
             match self.try_step(system, state, step, &f0_core, &f0_quad, &core_scale, &quadrature_scale)? {
                 StepOutcome::Accepted { error_norm } => {
                     state.time = if hits_target { target_time } else { state.time + step };
@@ -429,6 +441,9 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
                     if self.cache.jacobian_age > 0 {
                         // A stale Jacobian is the first suspect.
                         self.cache.jacobian_age = u32::MAX;
+                    } else {
+                        // The Jacobian is this point's own: the retry needs only a new LU.
+                        rates_here = Some((f0_core, f0_quad));
                     }
                 }
             }

@@ -4,7 +4,8 @@
 //! cycle, and the cost of a bare `fmi2DoStep` through the C boundary.
 //!
 //! Run: `cargo run --release --example benchmark [-- --cycles N --runs N --rtol X
-//! --jacobian-age N --reuse-error X --lu-ratio R]`. A benchmark, not a test: the figures
+//! --jacobian-age N --reuse-error X --lu-ratio R --step-degrees D]` (`--step-degrees`: the
+//! communication step in crank degrees, 1 by default; 720 / D steps a cycle). A benchmark, not a test: the figures
 //! depend on the machine and its load.
 
 use std::ffi::CString;
@@ -31,15 +32,17 @@ struct Run {
     simulation: Simulation,
 }
 
-fn run(parameters: Parameters, trace: &PressureTrace, cycles: usize) -> Run {
+fn run(parameters: Parameters, trace: &PressureTrace, cycles: usize, step_degrees: f64) -> Run {
+    let steps_per_cycle = (720.0 / step_degrees).round() as usize;
+    let (angle, step) = (step_degrees.to_radians(), step_degrees * one_degree());
     let inputs = Inputs { crank_speed: OMEGA, ..Inputs::default() };
     let mut simulation = Simulation::new(parameters, inputs, 0.0).expect("valid parameters");
     let mut blowby = Vec::new();
     let (mut first_cycle_land2, mut first_cycle_land3) = (Vec::new(), Vec::new());
     for cycle in 0..cycles {
-        for _ in 0..720 {
-            trace.set_ramp(&mut simulation, 1f64.to_radians(), one_degree()).unwrap();
-            simulation.do_step(simulation.time(), one_degree()).unwrap_or_else(|e| panic!("cycle {cycle}: {e}"));
+        for _ in 0..steps_per_cycle {
+            trace.set_ramp(&mut simulation, angle, step).unwrap();
+            simulation.do_step(simulation.time(), step).unwrap_or_else(|e| panic!("cycle {cycle}: {e}"));
             if cycle == 0 {
                 let evaluation = simulation.evaluate();
                 first_cycle_land2.push(evaluation.pressures[1]);
@@ -112,6 +115,7 @@ fn main() {
     let trace = PressureTrace::reference().expect("tests/data/reference_cylinder_pressure.csv");
     let mut parameters = Parameters::default();
     let (mut cycles, mut runs) = (10, 5);
+    let mut step_degrees: f64 = 1.0;
     // --timing-only skips the accuracy reference and the bare-call figures (for profiling).
     let mut timing_only = false;
     let arguments: Vec<String> = std::env::args()
@@ -135,6 +139,11 @@ fn main() {
             "--jacobian-age" => solver.jacobian_max_age = value.parse().expect("--jacobian-age N"),
             "--reuse-error" => solver.jacobian_reuse_error = value.parse().expect("--reuse-error X"),
             "--lu-ratio" => solver.lu_reuse_ratio = value.parse().expect("--lu-ratio R"),
+            "--step-degrees" => {
+                step_degrees = value.parse().expect("--step-degrees D");
+                let steps: f64 = 720.0 / step_degrees;
+                assert!(step_degrees > 0.0 && (steps - steps.round()).abs() < 1e-9, "D must divide 720 degrees");
+            }
             other => panic!("unknown option {other}; see the doc comment of examples/benchmark.rs"),
         }
     }
@@ -143,7 +152,7 @@ fn main() {
     let mut last = None;
     for _ in 0..runs {
         let started = Instant::now();
-        let result = run(parameters, &trace, cycles);
+        let result = run(parameters, &trace, cycles, step_degrees);
         wall_times.push(started.elapsed().as_secs_f64());
         last = Some(result);
     }
@@ -152,7 +161,7 @@ fn main() {
     let wall = median(wall_times.clone());
     let statistics = result.simulation.statistics();
     let per_cycle = |count: u64| count as f64 / cycles as f64;
-    println!("reference case: SK-MDF300, 3600 rpm, full load, {cycles} cycles at 1-degree steps");
+    println!("reference case: SK-MDF300, 3600 rpm, full load, {cycles} cycles at {step_degrees}-degree steps");
     println!(
         "wall time: median {:.2} ms over {runs} runs (min {:.2}, max {:.2}); simulated {:.1} ms",
         wall * 1e3,
@@ -190,7 +199,7 @@ fn main() {
     tight.solver.relative_tolerance = 1e-7;
     tight.solver.absolute_tolerance_factor = 1e-7;
     tight.solver.jacobian_max_age = 1;
-    let reference = run(tight, &trace, 1);
+    let reference = run(tight, &trace, 1, step_degrees);
     println!(
         "first-cycle accuracy against rtol 1e-7: land 2 {:.2e}, land 3 {:.2e} of the peak; blow-by {:+.2e} relative",
         max_deviation(&result.first_cycle_land2, &reference.first_cycle_land2),

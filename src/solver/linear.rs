@@ -1,12 +1,13 @@
-//! The iteration matrix's factorisations, on plain arrays with no allocation.
+//! The iteration matrix's factorisations, on plain arrays: a factorisation and its solves
+//! allocate nothing (the elimination plan, built once, does).
 //!
 //! The matrix is `d I - J` with each kinematic pair's position eliminated (see
 //! [`super::solve_reduced`]). Its pattern follows the system's declared Jacobian pattern,
-//! and for the ring pack three quarters of the reduced 11 x 11 matrix is structurally
+//! and for the ring pack more than half of the reduced 11 x 11 matrix is structurally
 //! zero. [`SparseLu`] eliminates in a fill-reducing order worked out once
 //! ([`EliminationPlan`]) and touches only the entries that can be non-zero; it pivots on
-//! the diagonal, and gives up when a pivot is small beside its column, so that
-//! [`DenseLu`] with partial pivoting takes that matrix instead.
+//! the diagonal, and gives up when elimination has cancelled a pivot to less than a tenth
+//! of its own entry, so that [`DenseLu`] with partial pivoting takes that matrix instead.
 
 use nalgebra::SMatrix;
 

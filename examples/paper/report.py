@@ -97,9 +97,11 @@ EXPLANATIONS = {
         "reference (see the table below), ring 1 keeps its seat through compression and combustion, and "
         "most of the blow-by passes ring 1's end gap, which the mass does not change."),
     ("mod5", "blowby_mg"): (
-        "disagrees: no change (< 1 %)",
+        "direction disagrees",
         "Positive static twist (inner edge up; 0.005 rad on both compression rings, as the paper gives no "
-        "angle) leaves the blow-by where it is (+0.9 %, paper -7.3 %). Both rings now seal on the outer "
+        "angle) leaves the blow-by nearly where it is (+1.1 %, paper -7.3 %; the verdict reads a direction "
+        "into a change this small, and round-off in the settling moved it across the 1 % line between two "
+        "versions of the solver that agree elsewhere to 0.3 %). Both rings now seal on the outer "
         "edge of their lower flanks, but they seal there as well as flat rings do on the whole flank, "
         "and the second ring flutters after firing TDC as in the reference (its mean position over the "
         "first 90 degrees is 0.45 in both), so its venting of land 2, which sets our blow-by, is "
@@ -110,14 +112,13 @@ EXPLANATIONS = {
         "Negative twist (inner edge down) raises our blow-by by 3 %, the paper's by 16 %: same direction, "
         "a fifth of the size. Both rings now seal on the inner edge of their lower flanks and leave the "
         "outer edge open to the land below, the path the paper credits with its rise; the second ring "
-        "still flutters after firing TDC as in the reference (mean position 0.47 against 0.45 over the "
+        "still flutters after firing TDC as in the reference (mean position 0.46 against 0.45 over the "
         "first 90 degrees), so land 2 is vented as before and the open edges add only a little. This "
         "finding sits on a knife edge in our model: with the film blend of the previous version (2 % "
         "instead of 10 % of full-film squeeze on approach; APPROACH_SQUEEZE_SHARE in film.rs) the twisted "
         "second ring stopped fluttering and the blow-by fell by 36 %, and a version that took the flank "
         "squeeze films at the static sealing edge found +1200 %. Whether the twisted second ring "
-        "flutters decides the sign, and that depends on ring data the paper does not give. The case also "
-        "settles slowly (21 cycles against 8 for the others)."),
+        "flutters decides the sign, and that depends on ring data the paper does not give."),
 }
 
 VERDICT_MARK = {True: "yes", False: "no"}

@@ -67,7 +67,7 @@ pub trait OdeSystem<const NC: usize, const NQ: usize> {
 
     /// Pairs `(position, velocity)` of core states with `d position / dt = velocity`
     /// exactly. The solver eliminates each position from the linear systems (a Schur
-    /// complement that costs nothing): for the ring pack the 11 x 11 systems become 8 x 8.
+    /// complement that costs nothing): for the ring pack the 14 x 14 systems become 11 x 11.
     const KINEMATIC_PAIRS: &'static [(usize, usize)] = &[];
 
     /// Which entries of `d f_core / d core` may be non-zero, `[row][column]`. The solver

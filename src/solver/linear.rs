@@ -77,9 +77,7 @@ impl<const N: usize> EliminationPlan<N> {
         // The reduced matrix: d on the diagonal, J, and each position's column folded
         // into its velocity's.
         let reduced = |row: usize, column: usize| {
-            row == column
-                || declared[row][column]
-                || (folded_into[column] < N && declared[row][folded_into[column]])
+            row == column || declared[row][column] || (folded_into[column] < N && declared[row][folded_into[column]])
         };
         let active: Vec<usize> = (0..N).filter(|&index| !excluded[index]).collect();
         // Greedy minimum degree on the symmetrised pattern, ties to the lower index.
@@ -95,11 +93,8 @@ impl<const N: usize> EliminationPlan<N> {
         let mut order = [0usize; N];
         for slot in order.iter_mut().take(active.len()) {
             let degree = |node: usize| remaining.iter().filter(|&&other| adjacent[node][other]).count();
-            let (at, &node) = remaining
-                .iter()
-                .enumerate()
-                .min_by_key(|&(_, &node)| (degree(node), node))
-                .expect("a node remains");
+            let (at, &node) =
+                remaining.iter().enumerate().min_by_key(|&(_, &node)| (degree(node), node)).expect("a node remains");
             remaining.remove(at);
             for &a in &remaining {
                 for &b in &remaining {
@@ -479,7 +474,8 @@ mod tests {
             }
             // And the residual of the reduced system itself is round-off.
             for row in (0..8).filter(|&row| row != 6) {
-                let residual: f64 = (0..8).filter(|&c| c != 6).map(|c| matrix[(row, c)] * x_sparse[c]).sum::<f64>() - rhs[row];
+                let residual: f64 =
+                    (0..8).filter(|&c| c != 6).map(|c| matrix[(row, c)] * x_sparse[c]).sum::<f64>() - rhs[row];
                 let size: f64 = (0..8).filter(|&c| c != 6).map(|c| (matrix[(row, c)] * x_sparse[c]).abs()).sum::<f64>();
                 assert!(residual.abs() <= 1e-12 * size.max(rhs[row].abs()), "row {row}: residual {residual:e}");
             }

@@ -609,7 +609,8 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
             let time_coefficient = tableau.gamma_sum[i] * step;
             axpy(&mut rhs_core, time_coefficient, &self.cache.time_derivative_core.data.0[0]);
             axpy(&mut rhs_quad, time_coefficient, &self.cache.time_derivative_quadrature.data.0[0]);
-            let u_core = solve_reduced(lu, plan, *built_for * tableau.gamma, &self.cache.jacobian_core, pairs, rhs_core);
+            let u_core =
+                solve_reduced(lu, plan, *built_for * tableau.gamma, &self.cache.jacobian_core, pairs, rhs_core);
             for (column, &value) in u_core.iter().enumerate() {
                 axpy(&mut rhs_quad, value, &jacobian_quadrature[column]);
             }

@@ -751,80 +751,115 @@ impl<'a> PackSystem<'a> {
     }
 }
 
+/// The crank at one instant: its speed (rad/s) and the sine and cosine of its angle.
+struct CrankAt {
+    omega: f64,
+    sin: f64,
+    cos: f64,
+}
+
 impl PackSystem<'_> {
-    pub fn evaluate(&self, time: f64, core: &CoreState) -> PackEvaluation {
-        let constants = self.constants;
+    /// The crank and the boundary pressures at `time`, and the evaluation they start:
+    /// the gas pressures given, no ring evaluated yet.
+    fn evaluation_at(&self, time: f64, pressures: [f64; 5]) -> (PackEvaluation, CrankAt) {
         let inputs = &self.inputs;
         let tau = time - inputs.start_time;
-        let theta = inputs.theta_at(time);
         let omega = inputs.omega + inputs.omega_rate * tau;
         let (sin, cos) = inputs.sin_cos_at(time);
-        let motion = constants.crank.motion_from_sin_cos(sin, cos, omega, inputs.kinematic_omega_rate);
-        let cylinder_pressure = (inputs.cylinder_pressure + inputs.cylinder_pressure_rate * tau).max(0.0);
-        let crankcase_pressure = (inputs.crankcase_pressure + inputs.crankcase_pressure_rate * tau).max(0.0);
-        let pressures = constants.pressures(core);
-        let mut evaluation = PackEvaluation {
-            theta,
+        let motion = self.constants.crank.motion_from_sin_cos(sin, cos, omega, inputs.kinematic_omega_rate);
+        let evaluation = PackEvaluation {
+            theta: inputs.theta_at(time),
             piston_position: motion.position,
             piston_velocity: motion.velocity,
             piston_acceleration: motion.acceleration,
-            cylinder_pressure,
-            crankcase_pressure,
+            cylinder_pressure: (inputs.cylinder_pressure + inputs.cylinder_pressure_rate * tau).max(0.0),
+            crankcase_pressure: (inputs.crankcase_pressure + inputs.crankcase_pressure_rate * tau).max(0.0),
             pressures,
             rings: [RingEvaluation::default(); RING_COUNT],
         };
+        (evaluation, CrankAt { omega, sin, cos })
+    }
+
+    /// Ring `i`'s axial balance (MODEL.md 2.4-2.5) from its flows, film, friction and twist:
+    /// gas, inertia, flank contact and flank squeeze forces, and the acceleration.
+    #[allow(clippy::too_many_arguments)]
+    fn ring_evaluation(
+        &self,
+        i: usize,
+        core: &CoreState,
+        (above, below): (f64, f64),
+        piston_acceleration: f64,
+        [upper_flank_flow, lower_flank_flow, end_gap_flow]: [f64; 3],
+        (film, friction_force): (FaceResponse, f64),
+        twist: &RingTwist,
+    ) -> RingEvaluation {
+        let ring = &self.constants.rings[i];
+        let (lift, lift_rate) = (core[RING_LIFT[i]], core[RING_LIFT_RATE[i]]);
+        let viscosity = self.inputs.oil_viscosity;
+        // Mean pressure on each flank (groove pressure at the inner edge, land pressure
+        // at the outer): for a flat ring the groove pressure cancels, and is left out
+        // so that round-off does not make it appear.
+        let gas_force = 0.5 * ring.flank_area * (below - above);
+        let inertia_force = -ring.mass * piston_acceleration;
+        let contact_force = self.constants.circumference * (twist.lower.force - twist.upper.force);
+        // The flank squeeze films at the middle of each (tilted) flank: taken at the
+        // sealing edge they would make a twisted ring's whole flank as thin as its edge.
+        let (lower_mid, upper_mid) = mid_flank_gaps(lift, ring);
+        let squeeze = squeeze_force(lower_mid, lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer)
+            - squeeze_force(upper_mid, -lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer);
+        let total = gas_force + inertia_force + contact_force + squeeze + friction_force;
+        RingEvaluation {
+            upper_flank_flow,
+            lower_flank_flow,
+            end_gap_flow,
+            gas_force,
+            inertia_force,
+            contact_force,
+            squeeze_force: squeeze,
+            friction_force,
+            film,
+            twist: twist.twist,
+            twist_iterations: twist.iterations,
+            acceleration: total / ring.mass,
+        }
+    }
+
+    pub fn evaluate(&self, time: f64, core: &CoreState) -> PackEvaluation {
+        let constants = self.constants;
+        let inputs = &self.inputs;
+        let (mut evaluation, _) = self.evaluation_at(time, constants.pressures(core));
         for i in 0..RING_COUNT {
             let ring = &constants.rings[i];
             let above = evaluation.pressure_above(i);
             let below = evaluation.pressure_below(i);
             let groove = evaluation.groove_pressure(i);
             let lift = core[RING_LIFT[i]];
-            let lift_rate = core[RING_LIFT_RATE[i]];
-            let viscosity = inputs.oil_viscosity;
             let (film, friction_force) = constants.ring_film(
                 i,
                 core[FILM_GAP[i]],
-                motion.velocity,
+                evaluation.piston_velocity,
                 (above, groove, below),
-                (viscosity, inputs.oil_pressure_coefficient),
+                (inputs.oil_viscosity, inputs.oil_pressure_coefficient),
             );
             let twist = self.solve_twist(i, lift, (above, below), friction_force);
             let (lower_gap, upper_gap) = twisted_flank_gaps(lift, twist.twist, ring);
             let leak = constants.flank_leak_gap;
             let circumference = constants.circumference;
             let orifice = &constants.orifice;
-            let upper_flank_flow =
-                flank_flow(above, groove, upper_gap.max(leak), circumference, ring.laminar_coefficient, orifice);
-            let lower_flank_flow =
-                flank_flow(groove, below, lower_gap.max(leak), circumference, ring.laminar_coefficient, orifice);
-            let end_gap_flow = orifice.mass_flow(above, below, ring.end_gap_area);
-            // Mean pressure on each flank (groove pressure at the inner edge, land pressure
-            // at the outer): for a flat ring the groove pressure cancels, and is left out
-            // so that round-off does not make it appear.
-            let gas_force = 0.5 * ring.flank_area * (below - above);
-            let inertia_force = -ring.mass * motion.acceleration;
-            let contact_force = circumference * (twist.lower.force - twist.upper.force);
-            // The flank squeeze films at the middle of each (tilted) flank: taken at the
-            // sealing edge they would make a twisted ring's whole flank as thin as its edge.
-            let (lower_mid, upper_mid) = mid_flank_gaps(lift, ring);
-            let squeeze =
-                squeeze_force(lower_mid, lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer)
-                    - squeeze_force(upper_mid, -lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer);
-            let total = gas_force + inertia_force + contact_force + squeeze + friction_force;
-            evaluation.rings[i] = RingEvaluation {
-                upper_flank_flow,
-                lower_flank_flow,
-                end_gap_flow,
-                gas_force,
-                inertia_force,
-                contact_force,
-                squeeze_force: squeeze,
-                friction_force,
-                film,
-                twist: twist.twist,
-                twist_iterations: twist.iterations,
-                acceleration: total / ring.mass,
-            };
+            let flows = [
+                flank_flow(above, groove, upper_gap.max(leak), circumference, ring.laminar_coefficient, orifice),
+                flank_flow(groove, below, lower_gap.max(leak), circumference, ring.laminar_coefficient, orifice),
+                orifice.mass_flow(above, below, ring.end_gap_area),
+            ];
+            evaluation.rings[i] = self.ring_evaluation(
+                i,
+                core,
+                (above, below),
+                evaluation.piston_acceleration,
+                flows,
+                (film, friction_force),
+                &twist,
+            );
         }
         evaluation
     }
@@ -849,9 +884,6 @@ impl PackSystem<'_> {
     ) -> (PackEvaluation, Linearisation<CORE_STATES, QUADRATURES>) {
         let constants = self.constants;
         let inputs = &self.inputs;
-        let tau = time - inputs.start_time;
-        let cylinder_pressure = (inputs.cylinder_pressure + inputs.cylinder_pressure_rate * tau).max(0.0);
-        let crankcase_pressure = (inputs.crankcase_pressure + inputs.crankcase_pressure_rate * tau).max(0.0);
         // Pressure of a gas-mass state and d p / d m (GAS_MASSES is the identity map 0..5),
         // each computed once: a land is below one ring and above the next.
         let per_mass: [f64; 5] = std::array::from_fn(|k| constants.pressure_per_mass_now(k, core));
@@ -865,23 +897,12 @@ impl PackSystem<'_> {
         };
         let jacobian = &mut result.core_by_core;
         let quadrature = &mut result.quadrature_by_core;
-        let omega = inputs.omega + inputs.omega_rate * tau;
-        let (sin, cos) = inputs.sin_cos_at(time);
-        let motion = constants.crank.motion_from_sin_cos(sin, cos, omega, inputs.kinematic_omega_rate);
-        let jerk = constants.crank.jerk_from_sin_cos(sin, cos, omega, inputs.omega_rate);
-        let velocity = motion.velocity;
+        let (mut evaluation, crank) = self.evaluation_at(time, pressures);
+        let (cylinder_pressure, crankcase_pressure) = (evaluation.cylinder_pressure, evaluation.crankcase_pressure);
+        let jerk = constants.crank.jerk_from_sin_cos(crank.sin, crank.cos, crank.omega, inputs.omega_rate);
+        let (velocity, acceleration) = (evaluation.piston_velocity, evaluation.piston_acceleration);
         let viscosity = inputs.oil_viscosity;
         let mut total_friction = 0.0;
-        let mut evaluation = PackEvaluation {
-            theta: inputs.theta_at(time),
-            piston_position: motion.position,
-            piston_velocity: motion.velocity,
-            piston_acceleration: motion.acceleration,
-            cylinder_pressure,
-            crankcase_pressure,
-            pressures,
-            rings: [RingEvaluation::default(); RING_COUNT],
-        };
         for i in 0..RING_COUNT {
             let ring = &constants.rings[i];
             // Each of (p_above, p_groove, p_below): value, and its state column with
@@ -1005,28 +1026,15 @@ impl PackSystem<'_> {
                     + contact_by_twist * twist_partials[v]
                     + if v == 3 { lower_by_gap + upper_by_gap } else { 0.0 }
             });
-            // The evaluation, as `evaluate` makes it.
-            let gas_force = 0.5 * area * (below - above);
-            let inertia_force = -ring.mass * motion.acceleration;
-            let contact_force = circumference * (twist.lower.force - twist.upper.force);
-            let squeeze =
-                squeeze_force(lower_mid, lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer)
-                    - squeeze_force(upper_mid, -lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer);
-            let total = gas_force + inertia_force + contact_force + squeeze + film.friction;
-            evaluation.rings[i] = RingEvaluation {
-                upper_flank_flow: upper[0],
-                lower_flank_flow: lower[0],
-                end_gap_flow: gap[0],
-                gas_force,
-                inertia_force,
-                contact_force,
-                squeeze_force: squeeze,
-                friction_force: film.friction,
-                film: film.values,
-                twist: twist.twist,
-                twist_iterations: twist.iterations,
-                acceleration: total / ring.mass,
-            };
+            evaluation.rings[i] = self.ring_evaluation(
+                i,
+                core,
+                (above, below),
+                acceleration,
+                [upper[0], lower[0], gap[0]],
+                (film.values, film.friction),
+                &twist,
+            );
             let rate_row = RING_LIFT_RATE[i];
             let film_row = FILM_GAP[i];
             jacobian[(RING_LIFT[i], rate_row)] = 1.0;
@@ -1042,7 +1050,7 @@ impl PackSystem<'_> {
                 (below_column, below_rate, 2),
                 (Some((RING_LIFT[i], 1.0)), 0.0, 3),
                 (Some((film_row, 1.0)), 0.0, 4),
-                (None, motion.acceleration, 5),
+                (None, acceleration, 5),
             ];
             for &(column, time_rate, v) in variables.iter() {
                 let factor = column.map_or(time_rate, |(_, slope)| slope);
@@ -1090,7 +1098,7 @@ impl PackSystem<'_> {
             }
         }
         // Friction power -F v: the velocity's own rate.
-        result.quadrature_by_time[FRICTION_WORK] -= total_friction * motion.acceleration;
+        result.quadrature_by_time[FRICTION_WORK] -= total_friction * acceleration;
         (evaluation, result)
     }
 

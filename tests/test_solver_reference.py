@@ -6,6 +6,15 @@ binary (`ringpack_diagnostic_rhs`, the exact function the FMU integrates) over t
 reference cycle. The FMU, driven through fmpy at 0.1-degree steps with the same
 piecewise-linear cylinder pressure (value and derivative at each point), must agree:
 its own Rosenbrock integrator is the only difference.
+
+At the default tolerance the comparison allows each sample a time shift of up to
+SHIFT_DEGREES: the land pressures have steep fronts (land 3 rises by 0.12 bar a degree
+at 49-51 degrees, where ring 2 lifts), and there a phase error of 0.2-0.3 degree, which
+is what a tolerance of 1e-4 leaves in the timing of a ring's landing, is a 2 % difference
+sample by sample. Measured over tolerances from 5e-5 to 1.3e-4, with and without the
+solver's oil-layer step limit: 0.6 % to 1.96 % of the peak sample by sample, depending on
+the tolerance's last digit, and 0.10 % to 0.42 % within 0.3 degree. At 1e-7 the two agree
+sample by sample.
 """
 import ctypes
 import pathlib
@@ -30,6 +39,9 @@ BLOWBY_MASS = 1
 # Radau counts as stalled when STALL_WINDOW right-hand-side evaluations advance it by less
 # than STALL_DEGREES (healthy: about 460 evaluations a degree in the first 20 degrees).
 STALL_WINDOW, STALL_DEGREES = 20000, 0.5
+# Samples of the comparison: every FMU communication step (0.1 degree).
+SAMPLES = 7201
+SHIFT_DEGREES = 0.3
 
 
 def pressure_table():
@@ -86,7 +98,7 @@ def radau_solution(fmu_path, tmp_path_factory):
     assert (core_count, quadrature_count) == (CORE_STATES, QUADRATURES), (core_count, quadrature_count)
     scale = np.array([1e-7] * 5 + [1e-5, 1.0] * 3 + [1e-6] * 3 + [1e-7] * 4 + [1.0])
     start = np.concatenate([initial, np.zeros(quadrature_count)])
-    times = np.linspace(0.0, CYCLE, 721)
+    times = np.linspace(0.0, CYCLE, SAMPLES)
     solution = solve_ivp(rhs, (0.0, CYCLE), start, method="Radau", rtol=1e-6, atol=scale * 1e-8, t_eval=times)
     assert solution.status == 0, solution.message
     return solution
@@ -94,7 +106,7 @@ def radau_solution(fmu_path, tmp_path_factory):
 
 def run_fmu(fmu_path, tmp_path, relative_tolerance=None):
     """One cycle through fmpy at 0.1-degree steps, returning land pressures and blow-by
-    at every degree."""
+    after every step."""
     description = read_model_description(fmu_path)
     references = {v.name: v.valueReference for v in description.modelVariables}
     directory = extract(fmu_path, unzipdir=str(tmp_path / f"fmu{relative_tolerance}"))
@@ -116,8 +128,7 @@ def run_fmu(fmu_path, tmp_path, relative_tolerance=None):
         slave.setReal([references["p_cyl"]], [pressures[k]])
         slave.setRealInputDerivatives([references["p_cyl"]], [1], [(pressures[k + 1] - pressures[k]) / step])
         slave.doStep(k * step, step)
-        if (k + 1) % 10 == 0:
-            samples.append(slave.getReal(outputs))
+        samples.append(slave.getReal(outputs))
     slave.terminate()
     slave.freeInstance()
     return np.array(samples)
@@ -130,14 +141,36 @@ def radau_land_pressures(solution):
     return land2, land3, blowby
 
 
-# Measured: 0.7 % at the default tolerance (1e-4), 0.02 % at 1e-7: the FMU converges to
-# the Radau solution as its tolerance tightens.
-@pytest.mark.parametrize("relative_tolerance, allowed", [(None, 0.015), (1e-7, 0.001)])
-def test_fmu_integrator_agrees_with_scipy_radau(radau_solution, fmu_path, tmp_path, relative_tolerance, allowed):
+def shifted_deviation(ours, theirs, shift):
+    """Largest difference of `ours` from `theirs` (relative to the peak of `theirs`) when
+    each sample may be compared with any of `theirs` within `shift` samples."""
+    best = np.full(len(theirs), np.inf)
+    for offset in range(-shift, shift + 1):
+        index = np.clip(np.arange(len(theirs)) + offset, 0, len(theirs) - 1)
+        best = np.minimum(best, np.abs(ours - theirs[index]))
+    return np.max(best) / np.max(theirs)
+
+
+def test_shifted_deviation_by_hand():
+    ramp = np.array([0.0, 0.0, 1.0, 2.0, 2.0])
+    late = np.array([0.0, 0.0, 0.0, 1.0, 2.0])
+    assert shifted_deviation(late, ramp, 0) == pytest.approx(0.5)
+    assert shifted_deviation(late, ramp, 1) == 0.0
+    assert shifted_deviation(late + 0.1, ramp, 1) == pytest.approx(0.05)
+
+
+# Measured at the default tolerance (1e-4): 0.2 % (land 2) and 0.3 % (land 3) of the peak
+# within 0.3 degree; at 1e-7, 0.002 % sample by sample. The FMU converges to the Radau
+# solution as its tolerance tightens.
+@pytest.mark.parametrize("relative_tolerance, shift_degrees, allowed", [(None, SHIFT_DEGREES, 0.008), (1e-7, 0.0, 0.001)])
+def test_fmu_integrator_agrees_with_scipy_radau(radau_solution, fmu_path, tmp_path, relative_tolerance,
+                                                shift_degrees, allowed):
     land2, land3, blowby = radau_land_pressures(radau_solution)
     fmu = run_fmu(fmu_path, tmp_path, relative_tolerance)
+    assert fmu.shape[0] == SAMPLES == len(land2)
+    shift = round(shift_degrees / 0.1)
     for name, ours, theirs in (("land2.p", fmu[:, 0], land2), ("land3.p", fmu[:, 1], land3)):
-        deviation = np.max(np.abs(ours - theirs)) / np.max(theirs)
-        assert deviation < allowed, f"{name}: max deviation {deviation:.2e} of the peak"
+        deviation = shifted_deviation(ours, theirs, shift)
+        assert deviation < allowed, f"{name}: max deviation {deviation:.2e} of the peak within {shift_degrees} degree"
     assert fmu[-1, 2] == pytest.approx(blowby[-1], rel=allowed), "first-cycle blow-by"
     assert blowby[-1] > 1e-7, "gas must reach the crankcase"

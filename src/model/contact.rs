@@ -133,12 +133,16 @@ impl AsperityContact {
         } else {
             let start = F52_CUTOFF - TAIL_WIDTH;
             let l = lambda.min(start);
-            // Coefficients of F_5/2 from lambda^0 to lambda^5 (Eq. 23).
+            // Coefficients of F_5/2 from lambda^0 to lambda^5 (Eq. 23), divided by the
+            // powers of its first and second antiderivatives (n + 1 and n + 2) once, here:
+            // twelve divisions a call were a tenth of the twist's Newton iterations.
             const C: [f64; 6] = [0.6167, -1.0776, 0.7844, -0.2958, 0.0574, -0.0046];
+            const FIRST: [f64; 6] = [C[0], C[1] / 2.0, C[2] / 3.0, C[3] / 4.0, C[4] / 5.0, C[5] / 6.0];
+            const SECOND: [f64; 6] = [C[0] / 2.0, C[1] / 3.0, C[2] / 4.0, C[3] / 5.0, C[4] / 6.0, C[5] / 7.0];
             let (mut first, mut second, mut power) = (0.0, 0.0, l);
-            for (n, c) in C.iter().enumerate() {
-                first += c * power / (n + 1) as f64;
-                second += c * power * l / (n + 2) as f64;
+            for n in 0..6 {
+                first += FIRST[n] * power;
+                second += SECOND[n] * power * l;
                 power *= l;
             }
             let (mut first, mut second) = (first - residual * l, second - 0.5 * residual * l * l);
@@ -185,18 +189,23 @@ impl AsperityContact {
         }
         let (value_start, first_start, second_start) = self.law(start);
         let (value_end, first_end, second_end) = self.law(end);
-        let force = sigma / slope * (first_end - first_start);
-        let moment = sigma / (slope * slope) * (sigma * (second_end - second_start) - gap * (first_end - first_start));
+        let inverse_slope = 1.0 / slope;
+        let force = sigma * inverse_slope * (first_end - first_start);
+        let moment = sigma
+            * inverse_slope
+            * inverse_slope
+            * (sigma * (second_end - second_start) - gap * (first_end - first_start));
         // By parts: int G' r dr = (sigma/s)([G r] - F), int G' r^2 dr = (sigma/s)([G r^2] - 2 M).
         let edge_sum = half * (value_end + value_start);
         let edge_difference = half * half * (value_end - value_start);
+        let scale_by_slope = scale * inverse_slope;
         FlankIntegrals {
             force: scale * force,
             moment: scale * moment,
-            force_by_gap: scale * (value_end - value_start) / slope,
-            force_by_slope: scale * (edge_sum - force) / slope,
-            moment_by_gap: scale * (edge_sum - force) / slope,
-            moment_by_slope: scale * (edge_difference - 2.0 * moment) / slope,
+            force_by_gap: scale_by_slope * (value_end - value_start),
+            force_by_slope: scale_by_slope * (edge_sum - force),
+            moment_by_gap: scale_by_slope * (edge_sum - force),
+            moment_by_slope: scale_by_slope * (edge_difference - 2.0 * moment),
         }
     }
 }

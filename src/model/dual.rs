@@ -118,8 +118,12 @@ impl Mul for Dual {
 impl Div for Dual {
     type Output = Self;
     fn div(self, other: Self) -> Self {
+        // The value divided as plain numbers are (the two paths must agree bit for bit),
+        // the gradient multiplied by the inverse: five divisions in a row were a tenth of
+        // the film's derivative pass.
+        let inverse = 1.0 / other.value;
         let value = self.value / other.value;
-        Self { value, gradient: std::array::from_fn(|k| (self.gradient[k] - value * other.gradient[k]) / other.value) }
+        Self { value, gradient: std::array::from_fn(|k| (self.gradient[k] - value * other.gradient[k]) * inverse) }
     }
 }
 
@@ -154,7 +158,8 @@ impl Mul<f64> for Dual {
 impl Div<f64> for Dual {
     type Output = Self;
     fn div(self, other: f64) -> Self {
-        Self { value: self.value / other, gradient: self.gradient.map(|g| g / other) }
+        let inverse = 1.0 / other;
+        Self { value: self.value / other, gradient: self.gradient.map(|g| g * inverse) }
     }
 }
 

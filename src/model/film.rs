@@ -91,6 +91,8 @@ pub struct FaceTable {
     pub key: FaceKey,
     log_smallest: f64,
     log_spacing: f64,
+    /// `1 / width` (1/m).
+    inverse_width: f64,
     gaps: Vec<f64>,
     /// `w(h)`: share of the upper edge pressure in the gas-driven load.
     gas_weight: Vec<f64>,
@@ -248,6 +250,7 @@ impl FaceTable {
             key,
             log_smallest,
             log_spacing,
+            inverse_width: 1.0 / width,
             gaps,
             gas_weight,
             gas_shear,
@@ -347,7 +350,10 @@ impl FaceTable {
         let stop = if excess.value() > 0.0 { excess * excess * STOP_STIFFNESS } else { S::constant(0.0) };
         let required = applied_load + stop - gas_load - asperity;
         // Hydrodynamic part at the (clamped) tabulated gap.
-        let inverse_scale = if in_table { gap / width } else { S::constant(self.gaps[0] / width) };
+        let inverse_scale =
+            if in_table { gap * self.inverse_width } else { S::constant(self.gaps[0] * self.inverse_width) };
+        // `b / h`: divided once, off the chain that leads to rho.
+        let scale = S::constant(1.0) / inverse_scale;
         let target = required * inverse_scale * inverse_scale / eta;
         let speed = if sliding_velocity.value() < 0.0 { -sliding_velocity } else { sliding_velocity };
         let side = usize::from(sliding_velocity.value() < 0.0);
@@ -394,9 +400,9 @@ impl FaceTable {
         FilmValues {
             gap_rate: rho * sin * inverse_scale,
             gas_load: gas_load.value(),
-            hydrodynamic_load: (eta * rho * load_factor / (inverse_scale * inverse_scale)).value(),
+            hydrodynamic_load: (eta * rho * load_factor * scale * scale).value(),
             asperity_load: asperity,
-            viscous_friction: eta * rho * friction_factor / inverse_scale + gas_friction,
+            viscous_friction: eta * rho * friction_factor * scale + gas_friction,
             contact_area,
             gas_weight: share.value(),
             gas_shear_coefficient: gas_shear_coefficient.value(),

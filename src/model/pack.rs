@@ -181,6 +181,49 @@ struct NewtonOutcome {
 /// Twist below which the sealing edge is taken as smoothly in the middle (rad).
 pub const TWIST_SMOOTHING: f64 = 1e-5;
 
+/// Depth into a flank's oil layer, as a fraction of the layer, at which a step that carries
+/// a ring into the layer ends (1.5 nm of the default 5 um layer). The squeeze film switches
+/// on there with a kink (MODEL.md 2.5, `1/h^3 - 1/h_oil^3`): a step across it saw a jump in
+/// the force's slope, failed its error test and was cut, often several times over. Ending
+/// the step at the kink keeps the equation as it is. Measured on the reference case
+/// (`examples/benchmark.rs`): 1e-4 to 1e-3 take the fewest steps; 0.01 and 0.05 gain nothing
+/// (a step that reaches 50 nm into the layer already sees the squeeze rise).
+pub const OIL_LAYER_ENTRY_DEPTH: f64 = 3e-4;
+
+/// Share of its gap a ring inside a flank's oil layer may close in one step, at its closing
+/// speed. The squeeze film stiffens as `1/h^3`; the error control found the step on its own,
+/// but by rejections (a ring that had just entered tried the step it came in with). 0.02 and
+/// 0.03 take the fewest steps; 0.003 takes half as many again, 0.1 and 1 reject more.
+pub const SQUEEZE_CLOSING_SHARE: f64 = 0.02;
+
+/// Longest step (s) for a flank at `gap` (m) from its ring, closing at `closing_speed` (m/s)
+/// with `closing_acceleration` (m/s2): outside the oil layer `oil_layer`, the time at which
+/// the ring reaches [`OIL_LAYER_ENTRY_DEPTH`] into it at that speed and acceleration (none
+/// when it does not get there); inside, the time to close [`SQUEEZE_CLOSING_SHARE`] of the
+/// gap at its speed; unlimited while the ring moves away.
+pub fn oil_layer_step_limit(gap: f64, closing_speed: f64, closing_acceleration: f64, oil_layer: f64) -> f64 {
+    let distance = gap - oil_layer;
+    if distance <= 0.0 {
+        return if closing_speed > 0.0 && gap > 0.0 {
+            SQUEEZE_CLOSING_SHARE * gap / closing_speed
+        } else {
+            f64::INFINITY
+        };
+    }
+    // The first positive root of distance = s t + a t^2 / 2, in the form that has no
+    // cancellation: t = 2 d / (s + sqrt(s^2 + 2 a d)).
+    let distance = distance + OIL_LAYER_ENTRY_DEPTH * oil_layer;
+    let discriminant = closing_speed * closing_speed + 2.0 * closing_acceleration * distance;
+    if discriminant < 0.0 {
+        return f64::INFINITY;
+    }
+    let denominator = closing_speed + discriminant.sqrt();
+    if denominator <= 0.0 {
+        return f64::INFINITY;
+    }
+    2.0 * distance / denominator
+}
+
 /// A ring's film rate (m/s) and axial friction (N) with their partial derivatives by
 /// `(gap, piston velocity, p_above, p_groove, p_below)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -701,8 +744,8 @@ impl PackEvaluation {
 #[inline]
 fn friction_direction(piston_velocity: f64) -> (f64, f64) {
     let smoothing = FRICTION_SMOOTHING_SPEED * FRICTION_SMOOTHING_SPEED;
-    let speed_squared = piston_velocity * piston_velocity + smoothing;
-    (piston_velocity / speed_squared.sqrt(), smoothing / (speed_squared * speed_squared.sqrt()))
+    let inverse_speed = 1.0 / (piston_velocity * piston_velocity + smoothing).sqrt();
+    (piston_velocity * inverse_speed, smoothing * inverse_speed * inverse_speed * inverse_speed)
 }
 
 /// Axial gaps at the middle of each flank of a ring at lift `z`, whatever its twist:
@@ -1159,6 +1202,24 @@ impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
     /// Positive gas masses and films, and each ring within a quarter of its clearance of
     /// its groove: a trial state further into a flank is far beyond the hard stop, where
     /// the contact moments are round-off and the step is rejected anyway.
+    /// Steps that stop where a ring enters a flank's oil layer, and that let a ring inside
+    /// it close only a share of its gap: see [`oil_layer_step_limit`].
+    fn step_limit(&self, _time: f64, core: &CoreState, rates: &CoreState) -> f64 {
+        (0..RING_COUNT)
+            .map(|i| {
+                let ring = &self.constants.rings[i];
+                let (lower, upper) = mid_flank_gaps(core[RING_LIFT[i]], ring);
+                let (velocity, acceleration) = (rates[RING_LIFT[i]], rates[RING_LIFT_RATE[i]]);
+                oil_layer_step_limit(lower, -velocity, -acceleration, ring.flank_oil_layer).min(oil_layer_step_limit(
+                    upper,
+                    velocity,
+                    acceleration,
+                    ring.flank_oil_layer,
+                ))
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
     fn admissible(&self, core: &CoreState) -> bool {
         let in_groove = |i: usize| {
             let clearance = self.constants.rings[i].groove_clearance;
@@ -1174,6 +1235,28 @@ impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn oil_layer_step_limit_by_hand() {
+        let layer = 5e-6;
+        let entry = 5e-6 + OIL_LAYER_ENTRY_DEPTH * layer;
+        // 10 um from the flank at 0.5 m/s: the 5 um (and the entry depth) to the layer.
+        let steady = oil_layer_step_limit(10e-6, 0.5, 0.0, layer);
+        assert!((steady - entry / 0.5).abs() <= 1e-15 * steady, "{steady:e}");
+        // Accelerating at 1e4 m/s2: the root of d = s t + a t^2 / 2.
+        let (s, a) = (0.5, 1e4);
+        let t = oil_layer_step_limit(10e-6, s, a, layer);
+        let by_formula = (-s + (s * s + 2.0 * a * entry).sqrt()) / a;
+        assert!((t - by_formula).abs() <= 1e-9 * t && t < steady, "{t:e} against {by_formula:e}");
+        assert!((s * t + 0.5 * a * t * t - entry).abs() <= 1e-12 * entry);
+        // Decelerating to a stop short of the layer (s^2 / 2|a| = 2.5 um < 5 um), or moving away.
+        assert_eq!(oil_layer_step_limit(10e-6, 0.1, -2000.0, layer), f64::INFINITY);
+        assert_eq!(oil_layer_step_limit(10e-6, -0.5, 0.0, layer), f64::INFINITY);
+        // Inside the layer: a fiftieth of the 2 um gap at 0.5 m/s; nothing while separating.
+        let inside = oil_layer_step_limit(2e-6, 0.5, 0.0, layer);
+        assert!((inside - SQUEEZE_CLOSING_SHARE * 2e-6 / 0.5).abs() <= 1e-15 * inside, "{inside:e}");
+        assert_eq!(oil_layer_step_limit(2e-6, -0.5, 1e4, layer), f64::INFINITY);
+    }
 
     #[test]
     fn crank_angle_by_angle_addition_matches_direct_sine_and_cosine() {

@@ -87,6 +87,13 @@ pub trait OdeSystem<const NC: usize, const NQ: usize> {
     fn admissible(&self, _core: &SVector<f64, NC>) -> bool {
         true
     }
+
+    /// Longest step (s) from `(t, core)` with `rates` there that does not carry the
+    /// solution across a known kink of the right-hand side; the solver ends its step at
+    /// most there. Default: no limit.
+    fn step_limit(&self, _t: f64, _core: &SVector<f64, NC>, _rates: &SVector<f64, NC>) -> f64 {
+        f64::INFINITY
+    }
 }
 
 /// Partial derivatives of the rates: `d f / d core` and `d f / d t`, for the core and the
@@ -376,7 +383,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
             }
             let mut step = state.next_step.min(self.settings.max_step);
             // Land exactly on the target; stretch a step that would leave a sliver.
-            let hits_target = step >= remaining * 0.999_999;
+            let mut hits_target = step >= remaining * 0.999_999;
             if hits_target {
                 step = remaining;
             } else if step > 0.5 * remaining {
@@ -413,6 +420,11 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
                     (f0_core, f0_quad)
                 }
             };
+            let limit = system.step_limit(state.time, &state.core, &f0_core);
+            if limit < step && limit >= self.settings.min_step {
+                step = limit;
+                hits_target = false;
+            }
             match self.try_step(system, state, step, &f0_core, &f0_quad, &core_scale, &quadrature_scale)? {
                 StepOutcome::Accepted { error_norm } => {
                     state.time = if hits_target { target_time } else { state.time + step };

@@ -213,3 +213,57 @@ fn fixed_step_convergence_is_third_order() {
         assert!((2.7..3.5).contains(&order), "age {jacobian_max_age}: observed order {order}, errors {errors:?}");
     }
 }
+
+/// `y' = 1 + c max(0, y - 1)`, from y = 0: a kink in the rate's slope at y = 1, crossed at
+/// t = 1; after it `y = 1 + (exp(c (t - 1)) - 1) / c`. With `announce_kink` the system
+/// tells the solver where the kink is ([`OdeSystem::step_limit`]).
+struct Kink {
+    growth: f64,
+    announce_kink: bool,
+}
+
+impl OdeSystem<1, 0> for Kink {
+    fn rhs(&self, _t: f64, y: &SVector<f64, 1>) -> (SVector<f64, 1>, SVector<f64, 0>) {
+        (Vector1::new(1.0 + self.growth * (y[0] - 1.0).max(0.0)), SVector::zeros())
+    }
+    fn core_scale(&self) -> SVector<f64, 1> {
+        Vector1::new(1.0)
+    }
+    fn quadrature_scale(&self) -> SVector<f64, 0> {
+        SVector::zeros()
+    }
+    fn step_limit(&self, _t: f64, y: &SVector<f64, 1>, rates: &SVector<f64, 1>) -> f64 {
+        if self.announce_kink && y[0] < 1.0 {
+            (1.0 - y[0]) / rates[0]
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
+#[test]
+fn a_step_limit_at_a_kink_ends_the_step_there_and_saves_the_rejections() {
+    let growth = 20.0;
+    let exact = 1.0 + ((growth * 0.2f64).exp() - 1.0) / growth;
+    let mut outcomes = Vec::new();
+    for announce_kink in [false, true] {
+        let mut solver = Rosenbrock::<1, 0>::new(SolverSettings {
+            relative_tolerance: 1e-6,
+            absolute_tolerance_factor: 1e-6,
+            max_step: 1.0,
+            ..SolverSettings::default()
+        });
+        let mut state = SolverState::new(0.0, Vector1::new(0.0), SVector::zeros());
+        let system = Kink { growth, announce_kink };
+        solver.advance_to(&system, &mut state, 1.2).unwrap();
+        let error = (state.core[0] - exact).abs() / exact;
+        assert!(error < 1e-4, "announce {announce_kink}: {} against {exact}", state.core[0]);
+        outcomes.push((state.statistics.rejected_steps, state.statistics.accepted_steps, error));
+    }
+    let (without, with) = (outcomes[0], outcomes[1]);
+    // Measured: 7 rejected and 96 accepted steps without the limit, 3 and 87 with it. The
+    // three left are the controller finding the smaller steps of the growth after the
+    // kink, which the limit does not know about; the four saved were steps across it.
+    assert!(2 * with.0 < without.0, "rejections: {with:?} with the limit, {without:?} without");
+    assert!(with.1 <= without.1, "accepted steps: {with:?} with the limit, {without:?} without");
+}

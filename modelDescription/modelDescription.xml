@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{e4b782dd-856c-1a5a-0cd1-6361d78a8537}" description="Piston ring pack of a diesel engine: axial dynamics of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{090dd256-dc5b-71e0-227f-e75444d7090d}" description="Piston ring pack of a diesel engine: axial dynamics of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RingPack" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -637,8 +637,8 @@
       <Real unit="s" start="0.001" min="1e-9" max="1.0"/>
     </ScalarVariable>
     <!-- index 137 -->
-    <ScalarVariable name="solver.jacobian_reuse_error" valueReference="136" description="Keep the Jacobian for the next step only while the error norm is below this (0 = a fresh one every step)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="0.0" min="0.0" max="1000.0"/>
+    <ScalarVariable name="solver.jacobian_reuse_error" valueReference="136" description="Keep the Jacobian for the next step only while the error norm is below this and the regime (contacts, directions) is unchanged (0 = a fresh one every step)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.02" min="0.0" max="1000.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -902,7 +902,7 @@ fn build_table() -> Vec<Variable> {
         Dimensionless,
         None,
         (0.0, 1e3),
-        "Keep the Jacobian for the next step only while the error norm is below this (0 = a fresh one every step)",
+        "Keep the Jacobian for the next step only while the error norm is below this and the regime (contacts, directions) is unchanged (0 = a fresh one every step)",
         |p| &mut p.solver.jacobian_reuse_error,
     );
     t.variables

@@ -422,3 +422,38 @@ fn the_flank_squeeze_films_sit_at_mid_flank_whatever_the_static_twist() {
         assert_eq!(twisted, untwisted, "static twist {static_twist}");
     }
 }
+
+#[test]
+fn the_regime_changes_where_a_ring_enters_its_oil_layer_a_film_touches_or_the_piston_turns() {
+    use ringpack::solver::OdeSystem;
+    let parameters = Parameters::default();
+    let constants = PackConstants::new(&parameters);
+    let system = PackSystem::new(&constants, tdc_at_rest(), [0.0; 3]);
+    let mut core = constants.initial_state(1.013e5, 0.0, 0.004);
+    let layer = constants.rings[1].flank_oil_layer;
+    let clearance = constants.rings[1].groove_clearance;
+    assert!(clearance > 3.0 * layer, "ring 2 has room between its two oil layers: {clearance:e}");
+    // Ring 2 mid-groove, moving up; 5 um into the step after TDC (the piston moving down).
+    let time = 1e-5;
+    core[RING_LIFT[1]] = 0.5 * clearance;
+    core[RING_LIFT_RATE[1]] = 0.1;
+    let sigma = parameters.contact.roughness;
+    core[FILM_GAP[0]] = 3.0 * sigma;
+    let here = system.regime(time, &core);
+    let with = |change: &dyn Fn(&mut CoreState)| {
+        let mut moved = core;
+        change(&mut moved);
+        system.regime(time, &moved)
+    };
+    // Changes inside one regime keep the signature.
+    assert_eq!(with(&|c| c[RING_LIFT[1]] = 0.4 * clearance), here);
+    assert_eq!(with(&|c| c[RING_LIFT_RATE[1]] = 0.3), here);
+    assert_eq!(with(&|c| c[FILM_GAP[0]] *= 1.1), here);
+    // Crossings change it: into either oil layer, a reversal, a film into asperity contact
+    // (below 2.224 sigma), the piston's turn at TDC.
+    assert_ne!(with(&|c| c[RING_LIFT[1]] = 0.9 * layer), here);
+    assert_ne!(with(&|c| c[RING_LIFT[1]] = clearance - 0.9 * layer), here);
+    assert_ne!(with(&|c| c[RING_LIFT_RATE[1]] = -0.1), here);
+    assert_ne!(with(&|c| c[FILM_GAP[0]] = 2.0 * sigma), here);
+    assert_ne!(system.regime(-time, &core), here);
+}

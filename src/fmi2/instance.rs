@@ -459,7 +459,7 @@ fn set_input_field(inputs: &mut Inputs, input: Input, value: f64) {
 /// belongs to, then every field in a fixed order (little-endian). Pointer-free: it can be
 /// written to disk and read by another process.
 const MAGIC: &[u8; 8] = b"RPKSTATE";
-const FORMAT_VERSION: u32 = 3;
+const FORMAT_VERSION: u32 = 4;
 
 struct Writer(Vec<u8>);
 

@@ -304,6 +304,11 @@ impl FaceTable {
         (extend(&self.log_asperity, 1.0), extend(&self.log_contact, 0.0))
     }
 
+    /// The smallest tabulated gap (m): below it the asperity load is a power law.
+    pub fn smallest_gap(&self) -> f64 {
+        self.gaps[0]
+    }
+
     /// The film's rate and loads for `inputs`: the radial balance solved for `dh/dt`.
     pub fn respond(&self, inputs: &FaceInputs) -> FaceResponse {
         self.evaluate(

@@ -1202,6 +1202,34 @@ impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
     /// Positive gas masses and films, and each ring within a quarter of its clearance of
     /// its groove: a trial state further into a flank is far beyond the hard stop, where
     /// the contact moments are round-off and the step is rejected anyway.
+    /// Bits of the pack's discrete regime, where the Jacobian changes faster than the
+    /// error estimate of a step that reuses it can see: per ring, which flanks' oil layers
+    /// and contact zones it is in and which way it moves; per film, whether it is in
+    /// asperity contact and below the tabulated gaps; and which way the piston moves (the
+    /// friction's direction and the film table's side).
+    fn regime(&self, time: f64, core: &CoreState) -> u64 {
+        let constants = self.constants;
+        let onset = constants.contact.onset_gap();
+        let mut bits = 0u64;
+        let mut flag = |condition: bool| bits = (bits << 1) | u64::from(condition);
+        for i in 0..RING_COUNT {
+            let ring = &constants.rings[i];
+            let (lower, upper) = mid_flank_gaps(core[RING_LIFT[i]], ring);
+            let contact_zone = onset + ring.twist_edge_offset.abs();
+            flag(lower < ring.flank_oil_layer);
+            flag(upper < ring.flank_oil_layer);
+            flag(lower < contact_zone);
+            flag(upper < contact_zone);
+            flag(core[RING_LIFT_RATE[i]] >= 0.0);
+            let film = core[FILM_GAP[i]];
+            flag(film < onset);
+            flag(film < ring.face.smallest_gap());
+        }
+        let (evaluation, _) = self.evaluation_at(time, [0.0; 5]);
+        flag(evaluation.piston_velocity >= 0.0);
+        bits
+    }
+
     /// Steps that stop where a ring enters a flank's oil layer, and that let a ring inside
     /// it close only a share of its gap: see [`oil_layer_step_limit`].
     fn step_limit(&self, _time: f64, core: &CoreState, rates: &CoreState) -> f64 {

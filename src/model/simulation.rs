@@ -565,6 +565,7 @@ pub fn visit_jacobian(jacobian: &mut PackJacobian, v: &mut impl FieldVisitor) {
     let mut age = jacobian.jacobian_age as u64;
     v.count(&mut age);
     jacobian.jacobian_age = age.min(u32::MAX as u64) as u32;
+    v.count(&mut jacobian.regime);
     v.real(&mut jacobian.lu_step);
 }
 

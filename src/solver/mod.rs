@@ -11,10 +11,13 @@
 //! Why a W-method: its order conditions hold for any approximation of the Jacobian, so the
 //! solver may keep a Jacobian (and its LU) for several steps. Consequence: when kept
 //! (`jacobian_reuse_error > 0`), a Jacobian is re-evaluated only after a rejected step or a
-//! step with a larger error, when it is `jacobian_max_age` steps old, or on request
-//! ([`Rosenbrock::invalidate_jacobian`], e.g. after the inputs jump); the LU is refactored
-//! only when the step size moves by more than `lu_reuse_ratio`. The default re-evaluates it
-//! every step (see [`SolverSettings::jacobian_reuse_error`] for why).
+//! step with a larger error, when it is `jacobian_max_age` steps old, when the system's
+//! discrete regime ([`OdeSystem::regime`]) has changed since it was evaluated, or on
+//! request ([`Rosenbrock::invalidate_jacobian`], e.g. after the inputs jump); the LU is
+//! refactored only when the step size moves by more than `lu_reuse_ratio`.
+//!
+//! A system may also announce kinks of its right-hand side ([`OdeSystem::step_limit`]): a
+//! step then ends on the kink instead of failing its error test across it.
 //!
 //! The linear systems are factorised over the system's declared Jacobian pattern
 //! ([`OdeSystem::JACOBIAN_PATTERN`], `linear.rs`): for the ring pack 80 multiply-adds where
@@ -88,6 +91,13 @@ pub trait OdeSystem<const NC: usize, const NQ: usize> {
         true
     }
 
+    /// A signature of the system's discrete regime at `(t, core)` (which contacts are
+    /// closed, which way things move): the solver keeps a Jacobian for later steps only
+    /// while the signature stays the one it was evaluated at. Default: a single regime.
+    fn regime(&self, _t: f64, _core: &SVector<f64, NC>) -> u64 {
+        0
+    }
+
     /// Longest step (s) from `(t, core)` with `rates` there that does not carry the
     /// solution across a known kink of the right-hand side; the solver ends its step at
     /// most there. Default: no limit.
@@ -122,12 +132,15 @@ pub struct SolverSettings {
     /// Accepted steps a Jacobian may serve before it is re-evaluated. 1 = every step.
     pub jacobian_max_age: u32,
     /// A Jacobian is kept for the next step only while the last accepted step's error norm
-    /// stays below this (and `jacobian_max_age` allows it). The default is a fresh Jacobian
-    /// every step: with the ring-face films, keeping it through quiet phases (0.3 with age
-    /// 16, the earlier default, 1.17x faster) settles the reference case on a periodic
-    /// orbit with 29 % more blow-by than every tolerance from 1e-4 to 1e-7 with a fresh
-    /// Jacobian, which agree within 0.1 % (`examples/orbit_check.rs`): the W-method's error
-    /// estimate does not see what the stale Jacobian does to the films' coupling.
+    /// stays below this, `jacobian_max_age` allows it and the system's regime is the one it
+    /// was evaluated in (0 = a fresh Jacobian every step). The default keeps it through
+    /// quiet steps: for the ring pack at 1-degree steps about half the steps keep it (5 %
+    /// faster), at 0.25 degree four in five (1.2x). Without the regime test, keeping it
+    /// (0.3 with age 16, an earlier default) settled the reference case on a periodic orbit
+    /// with 29 % more blow-by than every tolerance from 1e-4 to 1e-7 with a fresh Jacobian,
+    /// which agree within 0.1 % (`examples/orbit_check.rs`): the W-method's error estimate
+    /// does not see what a Jacobian from before a ring landed or a film touched does. With
+    /// it, 0.02 to 0.1 settle on that orbit (1.167 mg).
     pub jacobian_reuse_error: f64,
     /// The LU is kept while the step stays within this ratio of the step it was built for.
     /// Reuse across different steps is valid for a W-method but measured worse here: the
@@ -145,7 +158,7 @@ impl Default for SolverSettings {
             min_step: 1e-14,
             max_step: 1e-3,
             jacobian_max_age: 16,
-            jacobian_reuse_error: 0.0,
+            jacobian_reuse_error: 0.02,
             lu_reuse_ratio: 1.0 + 1e-7,
             max_steps_per_call: 200_000,
         }
@@ -224,6 +237,8 @@ pub struct JacobianCache<const NC: usize, const NQ: usize> {
     pub time_derivative_quadrature: SVector<f64, NQ>,
     /// Accepted steps since the Jacobian was evaluated; `u32::MAX` = no valid Jacobian.
     pub jacobian_age: u32,
+    /// The system's [`OdeSystem::regime`] where the Jacobian was evaluated.
+    pub regime: u64,
     /// Step the kept LU was built for (0 = none). The LU itself is not kept (it is
     /// rebuilt after a restore), but its step is: a rebuilt LU must be the same matrix,
     /// or a restored run would part from the original in the last bits where a step
@@ -239,6 +254,7 @@ impl<const NC: usize, const NQ: usize> Default for JacobianCache<NC, NQ> {
             time_derivative_core: SVector::zeros(),
             time_derivative_quadrature: SVector::zeros(),
             jacobian_age: u32::MAX,
+            regime: 0,
             lu_step: 0.0,
         }
     }
@@ -399,7 +415,9 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
             let (f0_core, f0_quad) = match rates_here.take() {
                 Some(rates) => rates,
                 None => {
-                    let fresh_jacobian = self.cache.jacobian_age >= self.settings.jacobian_max_age;
+                    let regime = system.regime(state.time, &state.core);
+                    let fresh_jacobian =
+                        self.cache.jacobian_age >= self.settings.jacobian_max_age || regime != self.cache.regime;
                     let combined =
                         if fresh_jacobian { system.rhs_and_linearisation(state.time, &state.core) } else { None };
                     let (f0_core, f0_quad) = match &combined {
@@ -416,6 +434,9 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
                             self.evaluate_jacobian(system, state, &f0_core, &f0_quad, &core_scale, step)
                         }
                         None => {}
+                    }
+                    if fresh_jacobian {
+                        self.cache.regime = regime;
                     }
                     (f0_core, f0_quad)
                 }

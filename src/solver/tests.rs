@@ -267,3 +267,47 @@ fn a_step_limit_at_a_kink_ends_the_step_there_and_saves_the_rejections() {
     assert!(2 * with.0 < without.0, "rejections: {with:?} with the limit, {without:?} without");
     assert!(with.1 <= without.1, "accepted steps: {with:?} with the limit, {without:?} without");
 }
+
+/// `y' = -y`, whose regime ([`OdeSystem::regime`]) changes at `t = switch` when
+/// `report_regime`: the Jacobian itself does not change, so only the regime decides.
+struct Regimes {
+    switch: f64,
+    report_regime: bool,
+}
+
+impl OdeSystem<1, 0> for Regimes {
+    fn rhs(&self, _t: f64, y: &SVector<f64, 1>) -> (SVector<f64, 1>, SVector<f64, 0>) {
+        (-y, SVector::zeros())
+    }
+    fn core_scale(&self) -> SVector<f64, 1> {
+        Vector1::new(1.0)
+    }
+    fn quadrature_scale(&self) -> SVector<f64, 0> {
+        SVector::zeros()
+    }
+    fn regime(&self, t: f64, _y: &SVector<f64, 1>) -> u64 {
+        u64::from(self.report_regime && t >= self.switch)
+    }
+}
+
+#[test]
+fn a_kept_jacobian_is_renewed_when_the_regime_changes() {
+    let mut evaluations = Vec::new();
+    for report_regime in [false, true] {
+        let mut solver = Rosenbrock::<1, 0>::new(SolverSettings {
+            relative_tolerance: 1e-6,
+            absolute_tolerance_factor: 1e-6,
+            max_step: 1.0,
+            jacobian_max_age: 1000,
+            jacobian_reuse_error: 1.0,
+            ..SolverSettings::default()
+        });
+        let mut state = SolverState::new(0.0, Vector1::new(1.0), SVector::zeros());
+        solver.advance_to(&Regimes { switch: 0.5, report_regime }, &mut state, 1.0).unwrap();
+        assert!((state.core[0] - (-1.0f64).exp()).abs() < 1e-6, "{}", state.core[0]);
+        assert!(state.statistics.accepted_steps > 10, "{:?}", state.statistics);
+        evaluations.push(state.statistics.jacobian_evaluations);
+    }
+    // One Jacobian serves the whole run; the regime change asks for one more.
+    assert_eq!(evaluations, [1, 2]);
+}

@@ -457,3 +457,26 @@ fn the_regime_changes_where_a_ring_enters_its_oil_layer_a_film_touches_or_the_pi
     assert_ne!(with(&|c| c[FILM_GAP[0]] = 2.0 * sigma), here);
     assert_ne!(system.regime(-time, &core), here);
 }
+
+#[test]
+fn coarse_communication_steps_take_no_more_solver_steps_than_fine_ones() {
+    // A ring lifting slowly off its flank inside the oil layer turns back towards it again
+    // and again; each turn is a step end (pack::TURN_OVERSHOOT). Without that, a Jacobian
+    // from the separating side (no squeeze damping) met trial stages on the approaching
+    // side (overdamped): the first two cycles at 5 degrees took 6600 solver steps a cycle.
+    // Measured with the turn: 825, 811 and 772 at 5, 8 and 12 degrees. Step counts, not
+    // times: they do not depend on the machine.
+    let trace = PressureTrace::reference().expect("reference trace");
+    for degrees in [5.0f64, 8.0, 12.0] {
+        let step = degrees.to_radians() / OMEGA;
+        let mut simulation =
+            Simulation::new(Parameters::default(), Inputs { crank_speed: OMEGA, ..Inputs::default() }, 0.0).unwrap();
+        for _ in 0..2 * (720.0 / degrees) as usize {
+            trace.set_ramp(&mut simulation, degrees.to_radians(), step).unwrap();
+            simulation.do_step(simulation.time(), step).unwrap();
+        }
+        let statistics = simulation.statistics();
+        let per_cycle = (statistics.accepted_steps + statistics.rejected_steps) / 2;
+        assert!(per_cycle < 1500, "{degrees} degrees: {per_cycle} steps a cycle ({statistics:?})");
+    }
+}

@@ -196,16 +196,35 @@ pub const OIL_LAYER_ENTRY_DEPTH: f64 = 3e-4;
 /// 0.03 take the fewest steps; 0.003 takes half as many again, 0.1 and 1 reject more.
 pub const SQUEEZE_CLOSING_SHARE: f64 = 0.02;
 
+/// Share of the time to its turn by which a step that ends where a ring inside a flank's
+/// oil layer turns towards that flank overshoots the turn, so that the next step starts
+/// with the ring approaching (and its Jacobian holding the squeeze film's damping).
+///
+/// Why the turn: the squeeze film damps only an approach (MODEL.md 2.5), with a coefficient
+/// that makes the approach side of the velocity overdamped (1e9 1/s at a 1 um gap), and
+/// nothing on the other side. A Jacobian taken while the ring separates has no damping, and
+/// a step whose trial stages cross into the approach treats that damping explicitly: the
+/// stages flung the ring at tens of m/s, the step was rejected, and so on, thousands of
+/// times over, where a ring lifted slowly off its flank through the contact zone. Whether
+/// a run met such a lift-off depended on the communication step: over 6 cycles of the
+/// reference case, 750-1100 steps a cycle at most steps, but 2064-3660 at 1.5, 5, 8, 9, 10
+/// and 12 degrees (and 3706 at 0.5 degree before this round). With the turn a step end,
+/// 751-1100 at every step from 1.5 to 12 degrees, 1730 at 0.5. 0 to 0.1 measure the same.
+pub const TURN_OVERSHOOT: f64 = 0.01;
+
 /// Longest step (s) for a flank at `gap` (m) from its ring, closing at `closing_speed` (m/s)
 /// with `closing_acceleration` (m/s2): outside the oil layer `oil_layer`, the time at which
 /// the ring reaches [`OIL_LAYER_ENTRY_DEPTH`] into it at that speed and acceleration (none
-/// when it does not get there); inside, the time to close [`SQUEEZE_CLOSING_SHARE`] of the
-/// gap at its speed; unlimited while the ring moves away.
+/// when it does not get there); inside, while it closes, the time to close
+/// [`SQUEEZE_CLOSING_SHARE`] of the gap at its speed, and while it moves away but turns
+/// back, the time to the turn and [`TURN_OVERSHOOT`] of it; otherwise unlimited.
 pub fn oil_layer_step_limit(gap: f64, closing_speed: f64, closing_acceleration: f64, oil_layer: f64) -> f64 {
     let distance = gap - oil_layer;
     if distance <= 0.0 {
         return if closing_speed > 0.0 && gap > 0.0 {
             SQUEEZE_CLOSING_SHARE * gap / closing_speed
+        } else if closing_acceleration > 0.0 && gap > 0.0 {
+            (1.0 + TURN_OVERSHOOT) * (-closing_speed) / closing_acceleration
         } else {
             f64::INFINITY
         };
@@ -1280,10 +1299,14 @@ mod tests {
         // Decelerating to a stop short of the layer (s^2 / 2|a| = 2.5 um < 5 um), or moving away.
         assert_eq!(oil_layer_step_limit(10e-6, 0.1, -2000.0, layer), f64::INFINITY);
         assert_eq!(oil_layer_step_limit(10e-6, -0.5, 0.0, layer), f64::INFINITY);
-        // Inside the layer: a fiftieth of the 2 um gap at 0.5 m/s; nothing while separating.
+        // Inside the layer: a fiftieth of the 2 um gap at 0.5 m/s; while separating, the
+        // turn back towards the flank (0.5 m/s against 1e4 m/s2: 50 us) and 1 % more, and
+        // nothing while the ring moves away for good.
         let inside = oil_layer_step_limit(2e-6, 0.5, 0.0, layer);
         assert!((inside - SQUEEZE_CLOSING_SHARE * 2e-6 / 0.5).abs() <= 1e-15 * inside, "{inside:e}");
-        assert_eq!(oil_layer_step_limit(2e-6, -0.5, 1e4, layer), f64::INFINITY);
+        let turn = oil_layer_step_limit(2e-6, -0.5, 1e4, layer);
+        assert!((turn - (1.0 + TURN_OVERSHOOT) * 50e-6).abs() <= 1e-15 * turn, "{turn:e}");
+        assert_eq!(oil_layer_step_limit(2e-6, -0.5, -1e4, layer), f64::INFINITY);
     }
 
     #[test]

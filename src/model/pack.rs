@@ -263,6 +263,8 @@ pub struct PackConstants {
     pub orifice: OrificeLaw,
     /// `R T / V` of each gas-mass state (Pa/kg), grooves at zero film.
     pub pressure_per_mass: [f64; 5],
+    /// The volumes `V` of the gas-mass states at zero film (m3).
+    pub reference_volume: [f64; 5],
     /// `R T` of the land gas (J/kg).
     pub gas_constant_temperature: f64,
     pub rings: [RingConstants; RING_COUNT],
@@ -375,6 +377,7 @@ impl PackConstants {
             circumference,
             orifice: OrificeLaw::new(gas.gas_constant, engine.land_temperature, gas.heat_capacity_ratio),
             pressure_per_mass: std::array::from_fn(|k| rt / volumes[k]),
+            reference_volume: volumes,
             gas_constant_temperature: rt,
             rings,
             contact: asperity_contact,
@@ -396,8 +399,7 @@ impl PackConstants {
     pub fn pressure_per_mass_now(&self, k: usize, core: &CoreState) -> f64 {
         if k.is_multiple_of(2) {
             let ring = &self.rings[k / 2];
-            let reference_volume = self.gas_constant_temperature / self.pressure_per_mass[k];
-            self.gas_constant_temperature / (reference_volume - ring.back_area * core[FILM_GAP[k / 2]])
+            self.gas_constant_temperature / (self.reference_volume[k] - ring.back_area * core[FILM_GAP[k / 2]])
         } else {
             self.pressure_per_mass[k]
         }
@@ -1244,8 +1246,11 @@ impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
             flag(film < onset);
             flag(film < ring.face.smallest_gap());
         }
-        let (evaluation, _) = self.evaluation_at(time, [0.0; 5]);
-        flag(evaluation.piston_velocity >= 0.0);
+        let inputs = &self.inputs;
+        let (sin, cos) = inputs.sin_cos_at(time);
+        let omega = inputs.omega + inputs.omega_rate * (time - inputs.start_time);
+        let motion = constants.crank.motion_from_sin_cos(sin, cos, omega, inputs.kinematic_omega_rate);
+        flag(motion.velocity >= 0.0);
         bits
     }
 

@@ -4,7 +4,7 @@
 //! cycle, and the cost of a bare `fmi2DoStep` through the C boundary.
 //!
 //! Run: `cargo run --release --example benchmark [-- --cycles N --runs N --rtol X
-//! --jacobian-age N --reuse-error X --lu-ratio R --step-degrees D]` (`--step-degrees`: the
+//! --order 2|3 --jacobian-age N --reuse-error X --lu-ratio R --step-degrees D]` (`--step-degrees`: the
 //! communication step in crank degrees, 1 by default; 720 / D steps a cycle). A benchmark, not a test: the figures
 //! depend on the machine and its load.
 
@@ -136,6 +136,7 @@ fn main() {
                 solver.relative_tolerance = value.parse().expect("--rtol X");
                 solver.absolute_tolerance_factor = solver.relative_tolerance;
             }
+            "--order" => solver.order = value.parse().expect("--order 2|3"),
             "--jacobian-age" => solver.jacobian_max_age = value.parse().expect("--jacobian-age N"),
             "--reuse-error" => solver.jacobian_reuse_error = value.parse().expect("--reuse-error X"),
             "--lu-ratio" => solver.lu_reuse_ratio = value.parse().expect("--lu-ratio R"),
@@ -196,6 +197,9 @@ fn main() {
     // 1e-7, not 1e-8: at 1e-8 the tabulated film (continuous, with kinks at its knots)
     // stalls the step size where ring 2's film runs into its asperity barrier.
     let mut tight = Parameters::default();
+    // ROS34PW2, whose third order makes a tight reference cheaper, and independent of the
+    // default ROS2S.
+    tight.solver.order = 3.0;
     tight.solver.relative_tolerance = 1e-7;
     tight.solver.absolute_tolerance_factor = 1e-7;
     tight.solver.jacobian_max_age = 1;

@@ -1,6 +1,7 @@
 //! Per-cycle blow-by of the reference case for solver settings given on the command line
-//! (`rtol reuse_error cycles`): which periodic orbit a setting settles on.
-//! Run: `cargo run --release --example orbit_check -- 1e-4 0.3 12`.
+//! (`rtol reuse_error cycles [order]`, order 2 = ROS2S by default, 3 = ROS34PW2): which
+//! periodic orbit a setting settles on.
+//! Run: `cargo run --release --example orbit_check -- 1e-3 0.02 12`.
 
 use ringpack::model::simulation::{Inputs, Simulation};
 use ringpack::model::Parameters;
@@ -16,6 +17,7 @@ fn main() {
     parameters.solver.relative_tolerance = rtol;
     parameters.solver.absolute_tolerance_factor = rtol;
     parameters.solver.jacobian_reuse_error = reuse;
+    parameters.solver.order = args.get(3).copied().unwrap_or(2.0);
     if reuse == 0.0 {
         parameters.solver.jacobian_max_age = 1;
     }
@@ -29,5 +31,5 @@ fn main() {
         let blowby = simulation.state.last_cycle.map_or(0.0, |c| c.blowby);
         line += &format!(" {:.3}", blowby * 1e6);
     }
-    println!("rtol {rtol:e} reuse {reuse}: blow-by per cycle [mg]{line}");
+    println!("order {} rtol {rtol:e} reuse {reuse}: blow-by per cycle [mg]{line}", parameters.solver.order);
 }

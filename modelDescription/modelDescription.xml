@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{090dd256-dc5b-71e0-227f-e75444d7090d}" description="Piston ring pack of a diesel engine: axial dynamics of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{714f6937-ed30-8535-e493-6cdc72d87d38}" description="Piston ring pack of a diesel engine: axial dynamics of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RingPack" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -625,19 +625,23 @@
       <Real unit="1" start="0.17" min="0.0" max="1.0"/>
     </ScalarVariable>
     <!-- index 134 -->
-    <ScalarVariable name="solver.relative_tolerance" valueReference="133" description="Relative tolerance of the integrator&apos;s local error" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="0.0001" min="1e-10" max="0.1"/>
+    <ScalarVariable name="solver.order" valueReference="133" description="Integration method by its order: 2 = two-stage Rosenbrock (ROS2S, the default), 3 = ROS34PW2 (for tight tolerances)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="2.0" min="2.0" max="3.0"/>
     </ScalarVariable>
     <!-- index 135 -->
-    <ScalarVariable name="solver.absolute_tolerance_factor" valueReference="134" description="Absolute tolerance as a fraction of each state&apos;s typical size" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="0.0001" min="1e-12" max="0.1"/>
+    <ScalarVariable name="solver.relative_tolerance" valueReference="134" description="Relative tolerance of the integrator&apos;s local error" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.001" min="1e-10" max="0.1"/>
     </ScalarVariable>
     <!-- index 136 -->
-    <ScalarVariable name="solver.max_step" valueReference="135" description="Largest internal step" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.001" min="1e-9" max="1.0"/>
+    <ScalarVariable name="solver.absolute_tolerance_factor" valueReference="135" description="Absolute tolerance as a fraction of each state&apos;s typical size" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.001" min="1e-12" max="0.1"/>
     </ScalarVariable>
     <!-- index 137 -->
-    <ScalarVariable name="solver.jacobian_reuse_error" valueReference="136" description="Keep the Jacobian for the next step only while the error norm is below this and the regime (contacts, directions) is unchanged (0 = a fresh one every step)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="solver.max_step" valueReference="136" description="Largest internal step" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.001" min="1e-9" max="1.0"/>
+    </ScalarVariable>
+    <!-- index 138 -->
+    <ScalarVariable name="solver.jacobian_reuse_error" valueReference="137" description="Keep the Jacobian for the next step only while the error norm is below this and the regime (contacts, directions) is unchanged (0 = a fresh one every step)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.02" min="0.0" max="1000.0"/>
     </ScalarVariable>
   </ModelVariables>

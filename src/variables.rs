@@ -881,6 +881,14 @@ fn build_table() -> Vec<Variable> {
         &mut p.contact.asperity_friction_coefficient
     });
     t.parameter(
+        "solver.order",
+        Dimensionless,
+        None,
+        (2.0, 3.0),
+        "Integration method by its order: 2 = two-stage Rosenbrock (ROS2S, the default), 3 = ROS34PW2 (for tight tolerances)",
+        |p| &mut p.solver.order,
+    );
+    t.parameter(
         "solver.relative_tolerance",
         Dimensionless,
         None,

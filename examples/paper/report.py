@@ -99,7 +99,7 @@ EXPLANATIONS = {
     ("mod5", "blowby_mg"): (
         "direction disagrees",
         "Positive static twist (inner edge up; 0.005 rad on both compression rings, as the paper gives no "
-        "angle) leaves the blow-by nearly where it is (+1.3 %, paper -7.3 %; the verdict reads a direction "
+        "angle) leaves the blow-by nearly where it is (+1.1 %, paper -7.3 %; the verdict reads a direction "
         "into a change this small, and round-off in the settling has moved it across the 1 % line and back "
         "between versions of the solver that agree elsewhere to 0.3 %). Both rings now seal on the outer "
         "edge of their lower flanks, but they seal there as well as flat rings do on the whole flank, "
@@ -109,8 +109,8 @@ EXPLANATIONS = {
         "(its Fig. 18a); ours stays seated."),
     ("mod6", "blowby_mg"): (
         "direction agrees",
-        "Negative twist (inner edge down) raises our blow-by by 1.9 %, the paper's by 16 %: same direction, "
-        "an eighth of the size. Both rings now seal on the inner edge of their lower flanks and leave the "
+        "Negative twist (inner edge down) raises our blow-by by 1.8 %, the paper's by 16 %: same direction, "
+        "a ninth of the size. Both rings now seal on the inner edge of their lower flanks and leave the "
         "outer edge open to the land below, the path the paper credits with its rise; the second ring "
         "still flutters after firing TDC as in the reference (mean position 0.46 against 0.45 over the "
         "first 90 degrees), so land 2 is vented as before and the open edges add only a little. This "
@@ -178,8 +178,9 @@ def render(results):
         "",
         "## Numerical check",
         "",
-        f"Every case was run a second time with the solver's tolerance tightened from its default to "
-        f"{study.TIGHT_TOLERANCE:g} (`solver.relative_tolerance` and `solver.absolute_tolerance_factor`). "
+        f"Every case was run a second time with the other integrator, of order {study.TIGHT_ORDER} "
+        f"(`solver.order`), and the tolerance tightened from its default to {study.TIGHT_TOLERANCE:g} "
+        "(`solver.relative_tolerance` and `solver.absolute_tolerance_factor`). "
         "The settled values move by:",
         "",
         "| case | blow-by (mg/cycle), default -> tight | peak p loc. 1 | peak p loc. 2 |",

@@ -81,7 +81,10 @@ PAPER = [
 ]
 
 POSITION_WINDOW = 90   # degrees (samples) per window of the ring-position summary
-TIGHT_TOLERANCE = 1e-5  # the numerical check: every case again at this solver tolerance
+# The numerical check: every case again with the other integrator (ROS34PW2, order 3) at
+# this tolerance, against the default ROS2S at its default tolerance.
+TIGHT_TOLERANCE = 1e-5
+TIGHT_ORDER = 3
 
 QUANTITIES = {  # key: (column header, unit)
     "peak_land2_bar": ("peak p location 1 (land 2)", "bar"),
@@ -184,7 +187,8 @@ def run_study(base, fmu_path=runner.DEFAULT_FMU, max_cycles=30, min_cycles=8, wo
     context = multiprocessing.get_context("spawn")
     manager = context.Manager()
     queue = manager.Queue()
-    tight = {"solver.relative_tolerance": TIGHT_TOLERANCE, "solver.absolute_tolerance_factor": TIGHT_TOLERANCE}
+    tight = {"solver.order": TIGHT_ORDER, "solver.relative_tolerance": TIGHT_TOLERANCE,
+             "solver.absolute_tolerance_factor": TIGHT_TOLERANCE}
     jobs = []
     for key in CASES:
         parameters = case_parameters(key, base, defaults)

@@ -288,6 +288,11 @@ impl Parameters {
     /// Checks between parameters that a per-variable range cannot express. Ranges of
     /// single values are checked from the variable table (`crate::variables`).
     pub fn check_consistency(&self) -> Result<(), ParameterError> {
+        if self.solver.order != 2.0 && self.solver.order != 3.0 {
+            return Err(ParameterError::Inconsistent {
+                message: format!("solver.order = {} must be 2 (ROS2S) or 3 (ROS34PW2)", self.solver.order),
+            });
+        }
         let engine = &self.engine;
         let crank_radius = 0.5 * engine.stroke;
         if engine.rod_length <= crank_radius + engine.pin_offset.abs() {

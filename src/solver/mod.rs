@@ -1,5 +1,11 @@
-//! Adaptive, L-stable, linearly implicit one-step integrator (Rosenbrock-Wanner W-method
-//! ROS34PW2, Rang & Angermann 2005: 4 stages, order 3, embedded order 2, stiffly accurate).
+//! Adaptive, L-stable, linearly implicit one-step integrators of Rosenbrock type, both
+//! stiffly accurate ([`Method`]): ROS2S (2 stages, order 2, embedded linearly implicit
+//! Euler; the default) and the W-method ROS34PW2 (Rang & Angermann 2005: 4 stages, order 3,
+//! embedded order 2). The ring pack's right-hand side is what a step costs, and ROS2S takes
+//! two of them where ROS34PW2 takes four: at 1e-3 it is as accurate on the ring pack as
+//! ROS34PW2 at 1e-4, in 1.6 times less time. Once the squeeze film's kinks became step ends
+//! ([`OdeSystem::step_limit`]) its lower order stopped costing steps: before them it took
+//! four times ROS34PW2's.
 //!
 //! Knows nothing of rings or FMI. It works on [`OdeSystem`]: a stiff *core* of `NC` states
 //! that feed back into the right-hand side, plus `NQ` *quadratures* (running integrals such
@@ -8,8 +14,12 @@
 //! stages, so linear invariants such as mass conservation (core masses + integrated
 //! boundary flows) hold to round-off, not just to tolerance.
 //!
-//! Why a W-method: its order conditions hold for any approximation of the Jacobian, so the
-//! solver may keep a Jacobian (and its LU) for several steps. Consequence: when kept
+//! Keeping a Jacobian: ROS34PW2's order conditions hold for any approximation of the
+//! Jacobian (a W-method). ROS2S's do not: with a kept Jacobian its local error gains a
+//! term of order h^2 times the Jacobian's change since it was taken, which the error
+//! estimate sees. Kept only while the error norm stays small and the regime unchanged, it
+//! costs the ring pack no accuracy that the benchmark or the periodic orbit shows, and saves
+//! a tenth of the time. When kept
 //! (`jacobian_reuse_error > 0`), a Jacobian is re-evaluated only after a rejected step or a
 //! step with a larger error, when it is `jacobian_max_age` steps old, when the system's
 //! discrete regime ([`OdeSystem::regime`]) has changed since it was evaluated, or on
@@ -116,12 +126,28 @@ pub struct Linearisation<const NC: usize, const NQ: usize> {
     pub quadrature_by_time: SVector<f64, NQ>,
 }
 
+/// The Rosenbrock method of a [`Rosenbrock`] integrator.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// Two stages, order 2, embedded order 1, stiffly accurate, L-stable: two right-hand
+    /// sides a step. The default: at engineering tolerances (1e-3) it is as accurate as
+    /// ROS34PW2 at 1e-4 on the ring pack and takes half the right-hand sides.
+    Ros2s,
+    /// ROS34PW2 (Rang & Angermann 2005): four stages, order 3, embedded order 2, stiffly
+    /// accurate, a W-method. For tight tolerances, where its order pays.
+    Ros34pw2,
+}
+
 /// Numerical knobs, one `Copy` struct. Defaults are chosen for the ring-pack model at
 /// 1-degree communication steps; each says what it costs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SolverSettings {
-    /// Relative tolerance of the local error. Halving it costs about 26 % more steps
-    /// (third-order method: steps scale as tol^(-1/3)).
+    /// The method by its order: 2 = [`Method::Ros2s`], 3 = [`Method::Ros34pw2`] (a number,
+    /// so that it is an FMU parameter like the others; anything else is refused by the
+    /// parameter check).
+    pub order: f64,
+    /// Relative tolerance of the local error. Steps scale as tol^(-1/2) with ROS2S (halving
+    /// it costs about 40 % more steps where accuracy sets them) and tol^(-1/3) with ROS34PW2.
     pub relative_tolerance: f64,
     /// Absolute tolerance as a fraction of each state's typical magnitude.
     pub absolute_tolerance_factor: f64,
@@ -153,8 +179,9 @@ pub struct SolverSettings {
 impl Default for SolverSettings {
     fn default() -> Self {
         Self {
-            relative_tolerance: 1e-4,
-            absolute_tolerance_factor: 1e-4,
+            order: 2.0,
+            relative_tolerance: 1e-3,
+            absolute_tolerance_factor: 1e-3,
             min_step: 1e-14,
             max_step: 1e-3,
             jacobian_max_age: 16,
@@ -162,6 +189,22 @@ impl Default for SolverSettings {
             lu_reuse_ratio: 1.0 + 1e-7,
             max_steps_per_call: 200_000,
         }
+    }
+}
+
+impl SolverSettings {
+    /// The method [`Self::order`] names (3: ROS34PW2, otherwise ROS2S).
+    pub fn method(&self) -> Method {
+        if self.order == 3.0 {
+            Method::Ros34pw2
+        } else {
+            Method::Ros2s
+        }
+    }
+
+    /// ROS34PW2 with the tolerances it was tuned for (1e-4).
+    pub fn ros34pw2() -> Self {
+        Self { order: 3.0, relative_tolerance: 1e-4, absolute_tolerance_factor: 1e-4, ..Self::default() }
     }
 }
 
@@ -272,9 +315,13 @@ struct Tableau {
     e: [f64; 4],
     alpha_sum: [f64; 4],
     gamma_sum: [f64; 4],
+    /// Stages used (at most 4) and the embedded solution's order (the controller's exponent
+    /// is one over one more than it).
+    stages: usize,
+    embedded_order: u32,
 }
 
-const STAGES: usize = 4;
+const MAX_STAGES: usize = 4;
 
 impl Tableau {
     /// Rang & Angermann (2005), BIT 45, 761-787, method ROS34PW2.
@@ -295,7 +342,30 @@ impl Tableau {
         let b =
             [2.421_238_070_609_534_6e-1, -1.223_250_583_904_514_7, 1.545_260_255_335_102_0, 4.358_665_215_084_590_0e-1];
         let b_embedded = [3.781_090_314_581_936_9e-1, -9.604_229_221_242_317_8e-2, 0.5, 2.179_332_607_542_295_0e-1];
-        Self::transform(gamma, &alpha, &gamma_full, &b, &b_embedded)
+        Self::transform(gamma, &alpha, &gamma_full, &b, &b_embedded, 4, 2)
+    }
+
+    /// The two-stage, stiffly accurate, L-stable Rosenbrock method of order 2 with
+    /// `gamma = 1 - 1/sqrt(2)` and the linearly implicit Euler step as its embedded
+    /// solution: stage 2 at `t + h` from `x + k1`, `x_new = x + (1 - gamma) k1 + gamma k2`
+    /// (Hairer & Wanner's notation; `b` is the last row of `alpha + Gamma`, hence stiffly
+    /// accurate, and with `gamma >= 1/4` A-stable, so L-stable).
+    fn ros2s() -> Self {
+        let gamma = 1.0 - std::f64::consts::FRAC_1_SQRT_2;
+        let alpha = [[0.0; 4], [1.0, 0.0, 0.0, 0.0], [0.0; 4], [0.0; 4]];
+        // The unused stages keep a unit diagonal so that Gamma stays invertible.
+        let gamma_full =
+            [[gamma, 0.0, 0.0, 0.0], [-gamma, gamma, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
+        let b = [1.0 - gamma, gamma, 0.0, 0.0];
+        let b_embedded = [1.0, 0.0, 0.0, 0.0];
+        Self::transform(gamma, &alpha, &gamma_full, &b, &b_embedded, 2, 1)
+    }
+
+    fn of(method: Method) -> Self {
+        match method {
+            Method::Ros2s => Self::ros2s(),
+            Method::Ros34pw2 => Self::ros34pw2(),
+        }
     }
 
     fn transform(
@@ -304,11 +374,13 @@ impl Tableau {
         gamma_full: &[[f64; 4]; 4],
         b: &[f64; 4],
         b_embedded: &[f64; 4],
+        stages: usize,
+        embedded_order: u32,
     ) -> Self {
         // Inverse of the lower-triangular Gamma by forward substitution.
         let mut inverse = [[0.0; 4]; 4];
-        for column in 0..STAGES {
-            for row in 0..STAGES {
+        for column in 0..MAX_STAGES {
+            for row in 0..MAX_STAGES {
                 let mut sum = if row == column { 1.0 } else { 0.0 };
                 for k in 0..row {
                     sum -= gamma_full[row][k] * inverse[k][column];
@@ -320,18 +392,18 @@ impl Tableau {
         let mut c = [[0.0; 4]; 4];
         let mut m = [0.0; 4];
         let mut e = [0.0; 4];
-        for i in 0..STAGES {
-            for j in 0..STAGES {
-                a[i][j] = (0..STAGES).map(|k| alpha[i][k] * inverse[k][j]).sum();
+        for i in 0..MAX_STAGES {
+            for j in 0..MAX_STAGES {
+                a[i][j] = (0..MAX_STAGES).map(|k| alpha[i][k] * inverse[k][j]).sum();
                 c[i][j] = if i == j { 1.0 / gamma } else { 0.0 } - inverse[i][j];
             }
-            m[i] = (0..STAGES).map(|k| b[k] * inverse[k][i]).sum();
-            let m_embedded: f64 = (0..STAGES).map(|k| b_embedded[k] * inverse[k][i]).sum();
+            m[i] = (0..MAX_STAGES).map(|k| b[k] * inverse[k][i]).sum();
+            let m_embedded: f64 = (0..MAX_STAGES).map(|k| b_embedded[k] * inverse[k][i]).sum();
             e[i] = m[i] - m_embedded;
         }
         let alpha_sum = std::array::from_fn(|i| alpha[i].iter().sum());
         let gamma_sum = std::array::from_fn(|i| gamma_full[i].iter().sum());
-        Self { gamma, a, c, m, e, alpha_sum, gamma_sum }
+        Self { gamma, a, c, m, e, alpha_sum, gamma_sum, stages, embedded_order }
     }
 }
 
@@ -339,7 +411,9 @@ impl Tableau {
 /// deterministically from [`SolverState`] when missing, so it is not part of the state.
 pub struct Rosenbrock<const NC: usize, const NQ: usize> {
     pub settings: SolverSettings,
+    /// The tableau of `settings.method()`, and that method (rebuilt if the setting changes).
     tableau: Tableau,
+    method: Method,
     /// The Jacobian kept between steps (part of an FMU state).
     pub cache: JacobianCache<NC, NQ>,
     /// LU of the iteration matrix: derived from `cache` and the step, never saved.
@@ -350,7 +424,8 @@ pub struct Rosenbrock<const NC: usize, const NQ: usize> {
 
 impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
     pub fn new(settings: SolverSettings) -> Self {
-        Self { settings, tableau: Tableau::ros34pw2(), cache: JacobianCache::default(), lu: None, plan: None }
+        let method = settings.method();
+        Self { settings, tableau: Tableau::of(method), method, cache: JacobianCache::default(), lu: None, plan: None }
     }
 
     /// Forget the Jacobian and LU: the next step evaluates a fresh one. Call after the
@@ -375,6 +450,11 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         state: &mut SolverState<NC, NQ>,
         target_time: f64,
     ) -> Result<(), SolverError> {
+        if self.settings.method() != self.method {
+            self.method = self.settings.method();
+            self.tableau = Tableau::of(self.method);
+            self.lu = None;
+        }
         let core_scale = system.core_scale();
         let quadrature_scale = system.quadrature_scale();
         if !self.plan.as_ref().is_some_and(|plan| plan.fits(&S::JACOBIAN_PATTERN, S::KINEMATIC_PAIRS)) {
@@ -455,7 +535,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
                     } else {
                         u32::MAX
                     };
-                    let mut factor = step_factor(error_norm);
+                    let mut factor = step_factor(error_norm, self.tableau.embedded_order);
                     if after_rejection {
                         factor = factor.min(1.0);
                     }
@@ -469,7 +549,11 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
                 StepOutcome::Rejected { error_norm } => {
                     state.statistics.rejected_steps += 1;
                     after_rejection = true;
-                    let factor = if error_norm.is_finite() { step_factor(error_norm).min(0.9) } else { 0.25 };
+                    let factor = if error_norm.is_finite() {
+                        step_factor(error_norm, self.tableau.embedded_order).min(0.9)
+                    } else {
+                        0.25
+                    };
                     state.next_step = step * factor;
                     if self.cache.jacobian_age > 0 {
                         // A stale Jacobian is the first suspect.
@@ -616,9 +700,9 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         // cost twice as much (measured with callgrind).
         let core0 = state.core.data.0[0];
         let jacobian_quadrature = &self.cache.jacobian_quadrature.data.0;
-        let mut stages_core = [[0.0; NC]; STAGES];
-        let mut stages_quad = [[0.0; NQ]; STAGES];
-        for i in 0..STAGES {
+        let mut stages_core = [[0.0; NC]; MAX_STAGES];
+        let mut stages_quad = [[0.0; NQ]; MAX_STAGES];
+        for i in 0..tableau.stages {
             let (mut rhs_core, mut rhs_quad) = if i == 0 {
                 (f0_core.data.0[0], f0_quad.data.0[0])
             } else {
@@ -655,7 +739,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         let mut new_quad = state.quadrature.data.0[0];
         let mut error_core = [0.0; NC];
         let mut error_quad = [0.0; NQ];
-        for i in 0..STAGES {
+        for i in 0..tableau.stages {
             axpy(&mut new_core, tableau.m[i], &stages_core[i]);
             axpy(&mut new_quad, tableau.m[i], &stages_quad[i]);
             axpy(&mut error_core, tableau.e[i], &stages_core[i]);
@@ -694,13 +778,15 @@ enum StepOutcome {
     Rejected { error_norm: f64 },
 }
 
-/// Step-size factor from the error norm (embedded order 2: exponent 1/3), with a safety
-/// factor and limits that keep the controller from oscillating.
-fn step_factor(error_norm: f64) -> f64 {
+/// Step-size factor from the error norm (exponent one over the embedded order plus one:
+/// 1/2 for ROS2S, 1/3 for ROS34PW2), with a safety factor and limits that keep the
+/// controller from oscillating.
+fn step_factor(error_norm: f64, embedded_order: u32) -> f64 {
     if error_norm <= 1e-10 {
         return 3.0;
     }
-    (0.9 * inverse_cube_root(error_norm)).clamp(0.2, 3.0)
+    let factor = if embedded_order == 1 { 1.0 / error_norm.sqrt() } else { inverse_cube_root(error_norm) };
+    (0.9 * factor).clamp(0.2, 3.0)
 }
 
 /// Solve `(d I - J) u = r` with the LU of the matrix whose kinematic pairs were

@@ -3,6 +3,22 @@
 use super::*;
 use nalgebra::{SVector, Vector1, Vector3};
 
+const METHODS: [Method; 2] = [Method::Ros2s, Method::Ros34pw2];
+/// Second order takes more steps at these tight tolerances (measured: 845 for Robertson
+/// against ROS34PW2's 125, 4228 for Prothero-Robinson against 231; the Prothero-Robinson
+/// error 5e-10 against 1e-10, no order collapse).
+const STEP_BOUND_ROBERTSON_ROS2S: u64 = 1200;
+const STEP_BOUND_PR_ROS2S: u64 = 6000;
+
+/// Default settings with `method`.
+fn with(method: Method) -> SolverSettings {
+    let order = match method {
+        Method::Ros2s => 2.0,
+        Method::Ros34pw2 => 3.0,
+    };
+    SolverSettings { order, ..SolverSettings::default() }
+}
+
 /// Robertson's chemical kinetics (Hairer & Wanner, Solving ODEs II, p. 144): stiffness
 /// ratio about 1e11. Reference at t = 40 from the IVP test set (Radau5, tol 1e-12).
 struct Robertson;
@@ -24,13 +40,13 @@ impl OdeSystem<3, 0> for Robertson {
 
 #[test]
 fn robertson_matches_reference_at_t40() {
-    for jacobian_max_age in [1, 8] {
+    for (method, jacobian_max_age) in METHODS.into_iter().flat_map(|m| [(m, 1), (m, 8)]) {
         let mut solver = Rosenbrock::<3, 0>::new(SolverSettings {
             relative_tolerance: 1e-6,
             absolute_tolerance_factor: 1e-6,
             max_step: 10.0,
             jacobian_max_age,
-            ..SolverSettings::default()
+            ..with(method)
         });
         let mut state = SolverState::new(0.0, Vector3::new(1.0, 0.0, 0.0), SVector::zeros());
         solver.advance_to(&Robertson, &mut state, 40.0).unwrap();
@@ -41,7 +57,8 @@ fn robertson_matches_reference_at_t40() {
         }
         // Linear invariant y1 + y2 + y3 = 1 holds to round-off for a Rosenbrock method.
         assert!((state.core.sum() - 1.0).abs() < 1e-13);
-        assert!(state.statistics.accepted_steps < 400, "{:?}", state.statistics);
+        let most = if method == Method::Ros2s { STEP_BOUND_ROBERTSON_ROS2S } else { 400 };
+        assert!(state.statistics.accepted_steps < most, "{method:?}: {:?}", state.statistics);
     }
 }
 
@@ -66,23 +83,24 @@ impl OdeSystem<1, 1> for ProtheroRobinson {
 
 #[test]
 fn prothero_robinson_follows_smooth_solution_without_order_collapse() {
-    for jacobian_max_age in [1, 8] {
+    for (method, jacobian_max_age) in METHODS.into_iter().flat_map(|m| [(m, 1), (m, 8)]) {
         let mut solver = Rosenbrock::<1, 1>::new(SolverSettings {
             relative_tolerance: 1e-6,
             absolute_tolerance_factor: 1e-6,
             max_step: 1.0,
             jacobian_max_age,
-            ..SolverSettings::default()
+            ..with(method)
         });
         let system = ProtheroRobinson { lambda: -1e6 };
         let mut state = SolverState::new(0.0, Vector1::new(0.0), Vector1::new(0.0));
         for k in 1..=10 {
             solver.advance_to(&system, &mut state, k as f64).unwrap();
         }
-        assert!((state.core[0] - 10f64.sin()).abs() < 1e-5, "{}", state.core[0]);
+        assert!((state.core[0] - 10f64.sin()).abs() < 1e-5, "{method:?}: {}", state.core[0]);
         assert!((state.quadrature[0] - (1.0 - 10f64.cos())).abs() < 1e-4);
         // A stiff solver should take steps set by sin t, not by lambda.
-        assert!(state.statistics.accepted_steps < 2000, "{:?}", state.statistics);
+        let most = if method == Method::Ros2s { STEP_BOUND_PR_ROS2S } else { 2000 };
+        assert!(state.statistics.accepted_steps < most, "{method:?}: {:?}", state.statistics);
     }
 }
 
@@ -103,23 +121,25 @@ impl OdeSystem<1, 1> for Decay {
 
 #[test]
 fn decay_matches_exponential_and_conserves_the_invariant() {
-    let mut solver = Rosenbrock::<1, 1>::new(SolverSettings {
-        relative_tolerance: 1e-8,
-        absolute_tolerance_factor: 1e-10,
-        max_step: 1.0,
-        ..SolverSettings::default()
-    });
-    let mut state = SolverState::new(0.0, Vector1::new(1.0), Vector1::new(0.0));
-    solver.advance_to(&Decay, &mut state, 0.1).unwrap();
-    let exact = (-5.0f64).exp();
-    assert!((state.core[0] - exact).abs() < 1e-7, "{} vs {exact}", state.core[0]);
-    assert!((state.core[0] + state.quadrature[0] - 1.0).abs() < 1e-14);
+    for method in METHODS {
+        let mut solver = Rosenbrock::<1, 1>::new(SolverSettings {
+            relative_tolerance: 1e-8,
+            absolute_tolerance_factor: 1e-10,
+            max_step: 1.0,
+            ..with(method)
+        });
+        let mut state = SolverState::new(0.0, Vector1::new(1.0), Vector1::new(0.0));
+        solver.advance_to(&Decay, &mut state, 0.1).unwrap();
+        let exact = (-5.0f64).exp();
+        assert!((state.core[0] - exact).abs() < 1e-7, "{method:?}: {} vs {exact}", state.core[0]);
+        assert!((state.core[0] + state.quadrature[0] - 1.0).abs() < 1e-14);
+    }
 }
 
 #[test]
-fn tighter_tolerance_reduces_error_at_third_order_rate() {
+fn tighter_tolerance_reduces_the_error_with_it() {
     // Error ~ tol: the global error should fall roughly with the tolerance.
-    for jacobian_max_age in [1, 8] {
+    for (method, jacobian_max_age) in METHODS.into_iter().flat_map(|m| [(m, 1), (m, 8)]) {
         let mut errors = Vec::new();
         for tolerance in [1e-4, 1e-6, 1e-8] {
             let mut solver = Rosenbrock::<1, 1>::new(SolverSettings {
@@ -127,14 +147,14 @@ fn tighter_tolerance_reduces_error_at_third_order_rate() {
                 absolute_tolerance_factor: tolerance,
                 max_step: 1.0,
                 jacobian_max_age,
-                ..SolverSettings::default()
+                ..with(method)
             });
             let mut state = SolverState::new(0.0, Vector1::new(1.0), Vector1::new(0.0));
             solver.advance_to(&Decay, &mut state, 0.1).unwrap();
             errors.push((state.core[0] - (-5.0f64).exp()).abs());
         }
-        assert!(errors[1] < errors[0] / 10.0, "{errors:?}");
-        assert!(errors[2] < errors[1] / 10.0, "{errors:?}");
+        assert!(errors[1] < errors[0] / 10.0, "{method:?}: {errors:?}");
+        assert!(errors[2] < errors[1] / 10.0, "{method:?}: {errors:?}");
     }
 }
 
@@ -175,7 +195,8 @@ fn transformed_tableau_satisfies_order_conditions() {
 
 /// Fixed-step convergence on a smooth non-autonomous linear problem
 /// y' = -2 y + cos t + 2 sin t (exact y = sin t + C e^(-2t)): halving the step must cut the
-/// error by about 2^3 for both third-order schemes.
+/// error by about 2^p, p the method's order (3 for ROS34PW2, with a fresh Jacobian and
+/// kept as a W-method, 2 for ROS2S).
 struct Forced;
 
 impl OdeSystem<1, 0> for Forced {
@@ -191,16 +212,17 @@ impl OdeSystem<1, 0> for Forced {
 }
 
 #[test]
-fn fixed_step_convergence_is_third_order() {
-    for jacobian_max_age in [1, 8] {
+fn fixed_step_convergence_has_the_methods_order() {
+    for (method, jacobian_max_age) in METHODS.into_iter().flat_map(|m| [(m, 1), (m, 8)]) {
         let mut errors = Vec::new();
         for steps in [20, 40, 80] {
             let mut solver = Rosenbrock::<1, 0>::new(SolverSettings {
                 relative_tolerance: 1e3,
                 absolute_tolerance_factor: 1e3,
                 max_step: 1.0 / steps as f64,
-                jacobian_max_age: 1,
-                ..SolverSettings::default()
+                jacobian_max_age,
+                jacobian_reuse_error: if jacobian_max_age > 1 { 1e6 } else { 0.0 },
+                ..with(method)
             });
             let mut state = SolverState::new(0.0, Vector1::new(1.0), SVector::zeros());
             for k in 1..=steps {
@@ -210,7 +232,11 @@ fn fixed_step_convergence_is_third_order() {
             errors.push((state.core[0] - exact).abs());
         }
         let order = (errors[1] / errors[2]).log2();
-        assert!((2.7..3.5).contains(&order), "age {jacobian_max_age}: observed order {order}, errors {errors:?}");
+        let expected = if method == Method::Ros2s { 1.8..2.3 } else { 2.7..3.5 };
+        assert!(
+            expected.contains(&order),
+            "{method:?}, age {jacobian_max_age}: observed order {order}, errors {errors:?}"
+        );
     }
 }
 
@@ -246,12 +272,12 @@ fn a_step_limit_at_a_kink_ends_the_step_there_and_saves_the_rejections() {
     let growth = 20.0;
     let exact = 1.0 + ((growth * 0.2f64).exp() - 1.0) / growth;
     let mut outcomes = Vec::new();
-    for announce_kink in [false, true] {
+    for (method, announce_kink) in METHODS.into_iter().flat_map(|m| [(m, false), (m, true)]) {
         let mut solver = Rosenbrock::<1, 0>::new(SolverSettings {
             relative_tolerance: 1e-6,
             absolute_tolerance_factor: 1e-6,
             max_step: 1.0,
-            ..SolverSettings::default()
+            ..with(method)
         });
         let mut state = SolverState::new(0.0, Vector1::new(0.0), SVector::zeros());
         let system = Kink { growth, announce_kink };
@@ -260,12 +286,15 @@ fn a_step_limit_at_a_kink_ends_the_step_there_and_saves_the_rejections() {
         assert!(error < 1e-4, "announce {announce_kink}: {} against {exact}", state.core[0]);
         outcomes.push((state.statistics.rejected_steps, state.statistics.accepted_steps, error));
     }
-    let (without, with) = (outcomes[0], outcomes[1]);
-    // Measured: 7 rejected and 96 accepted steps without the limit, 3 and 87 with it. The
-    // three left are the controller finding the smaller steps of the growth after the
-    // kink, which the limit does not know about; the four saved were steps across it.
-    assert!(2 * with.0 < without.0, "rejections: {with:?} with the limit, {without:?} without");
-    assert!(with.1 <= without.1, "accepted steps: {with:?} with the limit, {without:?} without");
+    // Measured, ROS34PW2: 7 rejected and 96 accepted steps without the limit, 3 and 87
+    // with it; ROS2S: 8 and 866, 4 and 857. Those left are the controller finding the
+    // smaller steps of the growth after the kink, which the limit does not know about; the
+    // four saved were steps across it.
+    for pair in outcomes.chunks(2) {
+        let (without, with) = (pair[0], pair[1]);
+        assert!(with.0 + 4 <= without.0, "rejections: {with:?} with the limit, {without:?} without");
+        assert!(with.1 <= without.1, "accepted steps: {with:?} with the limit, {without:?} without");
+    }
 }
 
 /// `y' = -y`, whose regime ([`OdeSystem::regime`]) changes at `t = switch` when
@@ -310,4 +339,38 @@ fn a_kept_jacobian_is_renewed_when_the_regime_changes() {
     }
     // One Jacobian serves the whole run; the regime change asks for one more.
     assert_eq!(evaluations, [1, 2]);
+}
+
+/// `y' = lambda y` with `lambda = -1e12`.
+struct Stiff;
+
+impl OdeSystem<1, 0> for Stiff {
+    fn rhs(&self, _t: f64, y: &SVector<f64, 1>) -> (SVector<f64, 1>, SVector<f64, 0>) {
+        (-1e12 * y, SVector::zeros())
+    }
+    fn core_scale(&self) -> SVector<f64, 1> {
+        Vector1::new(1.0)
+    }
+    fn quadrature_scale(&self) -> SVector<f64, 0> {
+        SVector::zeros()
+    }
+}
+
+#[test]
+fn both_methods_are_l_stable() {
+    // A few steps (the first a hundredth of a time unit) with h lambda below -1e10: an
+    // L-stable method (R(-inf) = 0) leaves nothing, where an A-stable one that is not (the
+    // trapezoidal rule, R = -1) would keep the whole amplitude.
+    for method in METHODS {
+        let mut solver = Rosenbrock::<1, 0>::new(SolverSettings {
+            relative_tolerance: 1e3,
+            absolute_tolerance_factor: 1e3,
+            max_step: 0.1,
+            ..with(method)
+        });
+        let mut state = SolverState::new(0.0, Vector1::new(1.0), SVector::zeros());
+        solver.advance_to(&Stiff, &mut state, 0.1).unwrap();
+        assert!(state.statistics.accepted_steps <= 5, "{method:?}: {:?}", state.statistics);
+        assert!(state.core[0].abs() < 1e-9, "{method:?}: {}", state.core[0]);
+    }
 }

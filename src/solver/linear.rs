@@ -62,12 +62,24 @@ pub(super) struct EliminationPlan<const N: usize> {
     below_count: [u8; N],
     right: [[u8; N]; N],
     right_count: [u8; N],
+    /// The substitutions as flat lists of `(target, source)` updates
+    /// `b[target] -= values[target][source] * b[source]`: forward by columns of L in
+    /// order, backward by columns of the unit-diagonal `D^-1 U` in reverse order. One loop
+    /// each instead of a short loop per pivot.
+    forward: [(u8, u8); MAX_UPDATES],
+    forward_count: usize,
+    backward: [(u8, u8); MAX_UPDATES],
+    backward_count: usize,
 }
+
+/// Capacity of the flat substitution lists (`N * N` at most; `N` is at most 16).
+const MAX_UPDATES: usize = 256;
 
 impl<const N: usize> EliminationPlan<N> {
     /// The plan for a Jacobian pattern (`declared[row][column]`) with the kinematic pairs
     /// `(position, velocity)` eliminated.
     pub(super) fn new(declared: &[[bool; N]; N], pairs: &[(usize, usize)]) -> Self {
+        assert!(N * N <= MAX_UPDATES, "at most 16 states");
         let mut excluded = [false; N];
         let mut folded_into = [N; N];
         for &(position, velocity) in pairs {
@@ -127,6 +139,10 @@ impl<const N: usize> EliminationPlan<N> {
             below_count: [0; N],
             right: [[0; N]; N],
             right_count: [0; N],
+            forward: [(0, 0); MAX_UPDATES],
+            forward_count: 0,
+            backward: [(0, 0); MAX_UPDATES],
+            backward_count: 0,
         };
         for &(position, _) in pairs {
             for row in (0..N).filter(|&row| row != position && declared[row][position]) {
@@ -163,6 +179,20 @@ impl<const N: usize> EliminationPlan<N> {
                 }
             }
         }
+        for k in 0..size {
+            for n in 0..plan.below_count[k] as usize {
+                plan.forward[plan.forward_count] = (plan.below[k][n], k as u8);
+                plan.forward_count += 1;
+            }
+        }
+        for k in (0..size).rev() {
+            for i in 0..k {
+                if plan.right(i).contains(&(k as u8)) {
+                    plan.backward[plan.backward_count] = (i as u8, k as u8);
+                    plan.backward_count += 1;
+                }
+            }
+        }
         plan
     }
 
@@ -193,7 +223,8 @@ impl<const N: usize> EliminationPlan<N> {
 }
 
 /// LU of the reduced matrix in the plan's order with diagonal pivots: `values[k][m]`
-/// holds L below the diagonal (unit diagonal implied) and U on and above, in order.
+/// holds L below the diagonal (unit diagonal implied) and U above it divided by its
+/// pivot (`D^-1 U`, unit diagonal), in order; `inverse_diagonal` the pivots' inverses.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct SparseLu<const N: usize> {
     values: [[f64; N]; N],
@@ -206,6 +237,7 @@ impl<const N: usize> SparseLu<N> {
     pub(super) fn factorise(plan: &EliminationPlan<N>, jacobian: &SMatrix<f64, N, N>, diagonal: f64) -> Option<Self> {
         let size = plan.size;
         let j = &jacobian.data.0; // j[column][row]
+        let inverse_d = 1.0 / diagonal;
         let mut values = [[0.0; N]; N];
         for k in 0..size {
             let row = plan.order[k];
@@ -217,7 +249,7 @@ impl<const N: usize> SparseLu<N> {
                 }
                 let position = plan.folded_into[column];
                 if position < N {
-                    value -= j[position][row] / diagonal;
+                    value -= j[position][row] * inverse_d;
                 }
                 values[k][m as usize] = value;
             }
@@ -243,6 +275,13 @@ impl<const N: usize> SparseLu<N> {
                 }
             }
         }
+        // U's rows over their pivots: the back substitution runs on the unit-diagonal
+        // D^-1 U after scaling the right-hand side by D^-1.
+        for k in 0..size {
+            for &m in plan.right(k) {
+                values[k][m as usize] *= inverse_diagonal[k];
+            }
+        }
         Some(Self { values, inverse_diagonal })
     }
 
@@ -252,19 +291,16 @@ impl<const N: usize> SparseLu<N> {
         for k in 0..size {
             b[k] = rhs[plan.order[k]];
         }
-        for k in 0..size {
-            let value = b[k];
-            for &i in plan.below(k) {
-                b[i as usize] -= self.values[i as usize][k] * value;
-            }
+        for &(target, source) in &plan.forward[..plan.forward_count] {
+            let (target, source) = (target as usize, source as usize);
+            b[target] -= self.values[target][source] * b[source];
         }
-        for k in (0..size).rev() {
-            let row = &self.values[k];
-            let mut value = b[k];
-            for &m in plan.right(k) {
-                value -= row[m as usize] * b[m as usize];
-            }
-            b[k] = value * self.inverse_diagonal[k];
+        for k in 0..size {
+            b[k] *= self.inverse_diagonal[k];
+        }
+        for &(target, source) in &plan.backward[..plan.backward_count] {
+            let (target, source) = (target as usize, source as usize);
+            b[target] -= self.values[target][source] * b[source];
         }
         let mut solution = [0.0; N];
         for k in 0..size {

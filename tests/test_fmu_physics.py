@@ -44,7 +44,7 @@ def test_blowby_per_cycle(reference_run):
     # Periodic by cycle 11: within 1 % from cycle to cycle.
     assert np.all(np.abs(settled / mean - 1.0) < 0.01), settled / MG
     # While the pack settles (cycles 4-10) it overshoots by about 17 % in odd cycles at
-    # every tolerance (rtol 1e-6 included); at the default rtol 1e-4 integration error,
+    # every tolerance (rtol 1e-6 included); at the default rtol 1e-3 integration error,
     # amplified by ring 2's flutter between its flanks, moves single cycles by up to 15 %
     # more or less, and shifts the overshoots by a cycle. Within 25 %, not more.
     assert np.all(np.abs(per_cycle[SETTLING] / mean - 1.0) < 0.25), per_cycle / MG
@@ -542,7 +542,8 @@ def test_input_derivatives_interpolate_inside_the_step(fmu):
     assert p_after == pytest.approx(p1, rel=1e-12), "the input stands at the end of its ramp"
     assert p_held == p0
     # Pressures and mass to 0.2 %; ring 1 sits on its flank, where its lift is only
-    # controlled to the lift tolerance, 1e-4 of the clearance: within 1e-3 of it.
+    # controlled to the lift tolerance, 1e-3 of the clearance (the default absolute
+    # tolerance factor): within that.
     gases = [0, 1, 3]
     np.testing.assert_allclose(one_step[gases], ten_steps[gases], rtol=2e-3)
     clearance = VARIABLES["ring1.groove_clearance"].start

@@ -35,7 +35,7 @@ use super::contact::{equivalent_modulus, squeeze_force, squeeze_force_derivative
 use super::dual::Dual;
 use super::film::{FaceInputs, FaceKey, FaceResponse, FaceTable};
 use super::gas::{flank_flow, flank_flow_with_derivatives, sutherland_viscosity, OrificeLaw};
-use super::kinematics::CrankGeometry;
+use super::kinematics::{CrankGeometry, PistonMotion};
 use super::lubrication::elastic_pressure_from_free_gap;
 use super::parameters::{Parameters, RING_COUNT};
 use super::twist::{flat_ring_gas_moment, twist_stiffness};
@@ -363,8 +363,9 @@ impl PackConstants {
             // c / (0.3 deg at 3600 rpm). Tighter (3 deg) triples the rejected steps and
             // changes blow-by by 0.1 %; looser (0.03 deg) lets it drift by 20 %.
             core_scale[RING_LIFT_RATE[i]] = parameters.rings[i].groove_clearance * nominal_speed / 0.3f64.to_radians();
-            // Film error tolerance 1e-4 x 15 um = 1.5 nm: loads and friction hardly depend
-            // on the film to that precision. 0.5 um (1e-4 sigma) took 40 % more steps.
+            // Film error tolerance: the absolute tolerance factor (1e-3 by default) x 15 um,
+            // 15 nm; loads and friction hardly depend on the film to that precision. With
+            // ROS34PW2 at 1e-4, 0.5 um (1e-4 sigma) took 40 % more steps.
             core_scale[FILM_GAP[i]] = 30.0 * contact.roughness;
         }
         let land_mass = reference_pressure * engine.land2_volume / rt;
@@ -796,11 +797,30 @@ pub struct PackSystem<'a> {
     /// Each ring's last twist solved in contact: the next Newton's start. It starts from
     /// the simulation state, so a restored run repeats its iterations bit for bit.
     pub twist_start: Cell<[f64; RING_COUNT]>,
+    /// The crank at the last time asked for: a step's last stage and the next step's first
+    /// (and its regime) fall on the same time.
+    crank: Cell<Option<(f64, CrankAt, PistonMotion)>>,
 }
 
 impl<'a> PackSystem<'a> {
     pub fn new(constants: &'a PackConstants, inputs: InputRamp, twist_start: [f64; RING_COUNT]) -> Self {
-        Self { constants, inputs, twist_start: Cell::new(twist_start) }
+        Self { constants, inputs, twist_start: Cell::new(twist_start), crank: Cell::new(None) }
+    }
+
+    /// The crank and the piston's motion at `time`.
+    fn crank_at(&self, time: f64) -> (CrankAt, PistonMotion) {
+        if let Some((cached, crank, motion)) = self.crank.get() {
+            if cached == time {
+                return (crank, motion);
+            }
+        }
+        let inputs = &self.inputs;
+        let omega = inputs.omega + inputs.omega_rate * (time - inputs.start_time);
+        let (sin, cos) = inputs.sin_cos_at(time);
+        let motion = self.constants.crank.motion_from_sin_cos(sin, cos, omega, inputs.kinematic_omega_rate);
+        let crank = CrankAt { omega, sin, cos };
+        self.crank.set(Some((time, crank, motion)));
+        (crank, motion)
     }
 
     /// Twist of ring `i` from the last seated twist, which it then replaces.
@@ -816,6 +836,7 @@ impl<'a> PackSystem<'a> {
 }
 
 /// The crank at one instant: its speed (rad/s) and the sine and cosine of its angle.
+#[derive(Clone, Copy)]
 struct CrankAt {
     omega: f64,
     sin: f64,
@@ -828,9 +849,7 @@ impl PackSystem<'_> {
     fn evaluation_at(&self, time: f64, pressures: [f64; 5]) -> (PackEvaluation, CrankAt) {
         let inputs = &self.inputs;
         let tau = time - inputs.start_time;
-        let omega = inputs.omega + inputs.omega_rate * tau;
-        let (sin, cos) = inputs.sin_cos_at(time);
-        let motion = self.constants.crank.motion_from_sin_cos(sin, cos, omega, inputs.kinematic_omega_rate);
+        let (crank, motion) = self.crank_at(time);
         let evaluation = PackEvaluation {
             theta: inputs.theta_at(time),
             piston_position: motion.position,
@@ -841,7 +860,7 @@ impl PackSystem<'_> {
             pressures,
             rings: [RingEvaluation::default(); RING_COUNT],
         };
-        (evaluation, CrankAt { omega, sin, cos })
+        (evaluation, crank)
     }
 
     /// Ring `i`'s axial balance (MODEL.md 2.4-2.5) from its flows, film, friction and twist:
@@ -1246,10 +1265,7 @@ impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
             flag(film < onset);
             flag(film < ring.face.smallest_gap());
         }
-        let inputs = &self.inputs;
-        let (sin, cos) = inputs.sin_cos_at(time);
-        let omega = inputs.omega + inputs.omega_rate * (time - inputs.start_time);
-        let motion = constants.crank.motion_from_sin_cos(sin, cos, omega, inputs.kinematic_omega_rate);
+        let (_, motion) = self.crank_at(time);
         flag(motion.velocity >= 0.0);
         bits
     }

@@ -129,8 +129,13 @@ fn analytic_linearisation_matches_finite_differences_along_a_run() {
             // agree with the separate right-hand side and linearisation.
             use ringpack::solver::OdeSystem;
             let fresh = || PackSystem::new(&s.constants, ramp, s.state.twist_start);
-            let ((rates, quadrature_rates), combined) =
-                fresh().rhs_and_linearisation(evaluation_time, &core).expect("analytic");
+            // Written over a Jacobian that holds something else: every entry is replaced.
+            let mut combined = ringpack::solver::Linearisation {
+                core_by_core: CoreJacobian::repeat(7.0),
+                ..ringpack::solver::Linearisation::zeros()
+            };
+            let (rates, quadrature_rates) =
+                fresh().rhs_and_linearisation(evaluation_time, &core, &mut combined).expect("analytic");
             let (separate, separate_quadrature) = fresh().rhs(evaluation_time, &core);
             for (a, b) in
                 rates.iter().zip(separate.iter()).chain(quadrature_rates.iter().zip(separate_quadrature.iter()))

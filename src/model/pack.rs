@@ -965,6 +965,19 @@ impl PackSystem<'_> {
         time: f64,
         core: &CoreState,
     ) -> (PackEvaluation, Linearisation<CORE_STATES, QUADRATURES>) {
+        let mut linearisation = Linearisation::zeros();
+        let evaluation = self.evaluate_with_linearisation_into(time, core, &mut linearisation);
+        (evaluation, linearisation)
+    }
+
+    /// [`Self::evaluate_with_linearisation`] with the linearisation written into `result`
+    /// (whatever it held is replaced).
+    pub fn evaluate_with_linearisation_into(
+        &self,
+        time: f64,
+        core: &CoreState,
+        result: &mut Linearisation<CORE_STATES, QUADRATURES>,
+    ) -> PackEvaluation {
         let constants = self.constants;
         let inputs = &self.inputs;
         // Pressure of a gas-mass state and d p / d m (GAS_MASSES is the identity map 0..5),
@@ -972,12 +985,7 @@ impl PackSystem<'_> {
         let per_mass: [f64; 5] = std::array::from_fn(|k| constants.pressure_per_mass_now(k, core));
         let pressures: [f64; 5] = std::array::from_fn(|k| core[k].max(0.0) * per_mass[k]);
         let pressure = |state: usize| (pressures[state], if core[state] > 0.0 { per_mass[state] } else { 0.0 });
-        let mut result = Linearisation {
-            core_by_core: CoreJacobian::zeros(),
-            quadrature_by_core: QuadratureJacobian::zeros(),
-            core_by_time: CoreState::zeros(),
-            quadrature_by_time: QuadratureState::zeros(),
-        };
+        *result = Linearisation::zeros();
         let jacobian = &mut result.core_by_core;
         let quadrature = &mut result.quadrature_by_core;
         let (mut evaluation, crank) = self.evaluation_at(time, pressures);
@@ -1182,7 +1190,7 @@ impl PackSystem<'_> {
         }
         // Friction power -F v: the velocity's own rate.
         result.quadrature_by_time[FRICTION_WORK] -= total_friction * acceleration;
-        (evaluation, result)
+        evaluation
     }
 
     /// The rates of the core and the quadratures from an evaluation at `core`.
@@ -1222,9 +1230,10 @@ impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
         &self,
         time: f64,
         core: &CoreState,
-    ) -> Option<((CoreState, QuadratureState), Linearisation<CORE_STATES, QUADRATURES>)> {
-        let (evaluation, linearisation) = self.evaluate_with_linearisation(time, core);
-        Some((Self::rates(&evaluation, core), linearisation))
+        out: &mut Linearisation<CORE_STATES, QUADRATURES>,
+    ) -> Option<(CoreState, QuadratureState)> {
+        let evaluation = self.evaluate_with_linearisation_into(time, core, out);
+        Some(Self::rates(&evaluation, core))
     }
 
     fn rhs(&self, time: f64, core: &CoreState) -> (CoreState, QuadratureState) {

@@ -558,10 +558,11 @@ impl SimulationState {
 
 /// Visits the kept Jacobian in a fixed order (the serialized FMU state's second part).
 pub fn visit_jacobian(jacobian: &mut PackJacobian, v: &mut impl FieldVisitor) {
-    jacobian.jacobian_core.iter_mut().for_each(|x| v.real(x));
-    jacobian.jacobian_quadrature.iter_mut().for_each(|x| v.real(x));
-    jacobian.time_derivative_core.iter_mut().for_each(|x| v.real(x));
-    jacobian.time_derivative_quadrature.iter_mut().for_each(|x| v.real(x));
+    let linearisation = &mut jacobian.linearisation;
+    linearisation.core_by_core.iter_mut().for_each(|x| v.real(x));
+    linearisation.quadrature_by_core.iter_mut().for_each(|x| v.real(x));
+    linearisation.core_by_time.iter_mut().for_each(|x| v.real(x));
+    linearisation.quadrature_by_time.iter_mut().for_each(|x| v.real(x));
     let mut age = jacobian.jacobian_age as u64;
     v.count(&mut age);
     jacobian.jacobian_age = age.min(u32::MAX as u64) as u32;

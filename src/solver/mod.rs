@@ -68,13 +68,15 @@ pub trait OdeSystem<const NC: usize, const NQ: usize> {
     }
 
     /// The rates and the analytic linearisation at one point in one pass, for systems that
-    /// compute the one from the other's parts; `None` (the default): `rhs` then `linearise`.
-    #[allow(clippy::type_complexity)]
+    /// compute the one from the other's parts: the linearisation written into `out` (the
+    /// solver's kept one, so that it is not copied), the rates returned. `None` (the
+    /// default, `out` untouched): `rhs` then `linearise`.
     fn rhs_and_linearisation(
         &self,
         _t: f64,
         _core: &SVector<f64, NC>,
-    ) -> Option<((SVector<f64, NC>, SVector<f64, NQ>), Linearisation<NC, NQ>)> {
+        _out: &mut Linearisation<NC, NQ>,
+    ) -> Option<(SVector<f64, NC>, SVector<f64, NQ>)> {
         None
     }
 
@@ -124,6 +126,17 @@ pub struct Linearisation<const NC: usize, const NQ: usize> {
     pub quadrature_by_core: SMatrix<f64, NQ, NC>,
     pub core_by_time: SVector<f64, NC>,
     pub quadrature_by_time: SVector<f64, NQ>,
+}
+
+impl<const NC: usize, const NQ: usize> Linearisation<NC, NQ> {
+    pub fn zeros() -> Self {
+        Self {
+            core_by_core: SMatrix::zeros(),
+            quadrature_by_core: SMatrix::zeros(),
+            core_by_time: SVector::zeros(),
+            quadrature_by_time: SVector::zeros(),
+        }
+    }
 }
 
 /// The Rosenbrock method of a [`Rosenbrock`] integrator.
@@ -271,13 +284,10 @@ impl<const NC: usize, const NQ: usize> SolverState<NC, NQ> {
 /// while an FMU state copy takes both, so that a restored run repeats bit for bit.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct JacobianCache<const NC: usize, const NQ: usize> {
-    /// Core Jacobian `d f_core / d core`.
-    pub jacobian_core: SMatrix<f64, NC, NC>,
-    /// Quadrature Jacobian `d f_quad / d core`.
-    pub jacobian_quadrature: SMatrix<f64, NQ, NC>,
-    /// Time derivative of the rates at the Jacobian's point.
-    pub time_derivative_core: SVector<f64, NC>,
-    pub time_derivative_quadrature: SVector<f64, NQ>,
+    /// The Jacobian (core and quadratures by core) and the rates' time derivatives at the
+    /// Jacobian's point. A system with [`OdeSystem::rhs_and_linearisation`] writes it in
+    /// place.
+    pub linearisation: Linearisation<NC, NQ>,
     /// Accepted steps since the Jacobian was evaluated; `u32::MAX` = no valid Jacobian.
     pub jacobian_age: u32,
     /// The system's [`OdeSystem::regime`] where the Jacobian was evaluated.
@@ -291,15 +301,7 @@ pub struct JacobianCache<const NC: usize, const NQ: usize> {
 
 impl<const NC: usize, const NQ: usize> Default for JacobianCache<NC, NQ> {
     fn default() -> Self {
-        Self {
-            jacobian_core: SMatrix::zeros(),
-            jacobian_quadrature: SMatrix::zeros(),
-            time_derivative_core: SVector::zeros(),
-            time_derivative_quadrature: SVector::zeros(),
-            jacobian_age: u32::MAX,
-            regime: 0,
-            lu_step: 0.0,
-        }
+        Self { linearisation: Linearisation::zeros(), jacobian_age: u32::MAX, regime: 0, lu_step: 0.0 }
     }
 }
 
@@ -498,10 +500,15 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
                     let regime = system.regime(state.time, &state.core);
                     let fresh_jacobian =
                         self.cache.jacobian_age >= self.settings.jacobian_max_age || regime != self.cache.regime;
-                    let combined =
-                        if fresh_jacobian { system.rhs_and_linearisation(state.time, &state.core) } else { None };
-                    let (f0_core, f0_quad) = match &combined {
-                        Some((rates, _)) => *rates,
+                    // A fresh Jacobian from the system's combined pass is written into the
+                    // cache in place (a failed step invalidates the cache anyway).
+                    let combined = if fresh_jacobian {
+                        system.rhs_and_linearisation(state.time, &state.core, &mut self.cache.linearisation)
+                    } else {
+                        None
+                    };
+                    let (f0_core, f0_quad) = match combined {
+                        Some(rates) => rates,
                         None => system.rhs(state.time, &state.core),
                     };
                     state.statistics.rhs_evaluations += 1;
@@ -509,7 +516,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
                         return Err(SolverError::NonFiniteRhs { time: state.time });
                     }
                     match combined {
-                        Some((_, linearisation)) => self.keep_jacobian(state, linearisation),
+                        Some(_) => self.jacobian_renewed(state),
                         None if fresh_jacobian => {
                             self.evaluate_jacobian(system, state, &f0_core, &f0_quad, &core_scale, step)
                         }
@@ -584,17 +591,14 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         self.finite_difference_jacobian(system, state, f0_core, f0_quad, core_scale);
         let time_increment = f64::EPSILON.sqrt() * state.time.abs().max(step);
         let (f_core, f_quad) = system.rhs(state.time + time_increment, &state.core);
-        self.cache.time_derivative_core = (f_core - f0_core) / time_increment;
-        self.cache.time_derivative_quadrature = (f_quad - f0_quad) / time_increment;
+        self.cache.linearisation.core_by_time = (f_core - f0_core) / time_increment;
+        self.cache.linearisation.quadrature_by_time = (f_quad - f0_quad) / time_increment;
         state.statistics.rhs_evaluations += 1;
         self.jacobian_renewed(state);
     }
 
     fn keep_jacobian(&mut self, state: &mut SolverState<NC, NQ>, linearisation: Linearisation<NC, NQ>) {
-        self.cache.jacobian_core = linearisation.core_by_core;
-        self.cache.jacobian_quadrature = linearisation.quadrature_by_core;
-        self.cache.time_derivative_core = linearisation.core_by_time;
-        self.cache.time_derivative_quadrature = linearisation.quadrature_by_time;
+        self.cache.linearisation = linearisation;
         self.jacobian_renewed(state);
     }
 
@@ -623,8 +627,8 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
             let actual = perturbed[column] - original;
             let (f_core, f_quad) = system.rhs(state.time, &perturbed);
             perturbed[column] = original;
-            self.cache.jacobian_core.set_column(column, &((f_core - f0_core) / actual));
-            self.cache.jacobian_quadrature.set_column(column, &((f_quad - f0_quad) / actual));
+            self.cache.linearisation.core_by_core.set_column(column, &((f_core - f0_core) / actual));
+            self.cache.linearisation.quadrature_by_core.set_column(column, &((f_quad - f0_quad) / actual));
         }
         state.statistics.rhs_evaluations += NC as u64;
     }
@@ -648,14 +652,15 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         if !reusable {
             let diagonal = 1.0 / (step * self.tableau.gamma);
             let plan = self.plan.as_ref().expect("built at the start of advance_to");
-            if let Some(lu) = SparseLu::factorise(plan, &self.cache.jacobian_core, diagonal) {
+            if let Some(lu) = SparseLu::factorise(plan, &self.cache.linearisation.core_by_core, diagonal) {
                 self.lu = Some((Factorisation::Sparse(lu), step));
                 self.cache.lu_step = step;
                 state.statistics.lu_factorisations += 1;
                 return Ok(());
             }
             // A small diagonal pivot: partial pivoting over the dense matrix.
-            let mut matrix = SMatrix::<f64, NC, NC>::from_diagonal_element(diagonal) - self.cache.jacobian_core;
+            let mut matrix =
+                SMatrix::<f64, NC, NC>::from_diagonal_element(diagonal) - self.cache.linearisation.core_by_core;
             // Row `position` of the matrix is `d e_position - e_velocity`: substitute
             // u_position = (r_position + u_velocity) / d into the other rows and factorise
             // only the rest (see `solve_reduced`).
@@ -699,7 +704,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         // Plain arrays and explicit loops: at these sizes nalgebra's generic operators
         // cost twice as much (measured with callgrind).
         let core0 = state.core.data.0[0];
-        let jacobian_quadrature = &self.cache.jacobian_quadrature.data.0;
+        let jacobian_quadrature = &self.cache.linearisation.quadrature_by_core.data.0;
         let mut stages_core = [[0.0; NC]; MAX_STAGES];
         let mut stages_quad = [[0.0; NQ]; MAX_STAGES];
         for i in 0..tableau.stages {
@@ -724,10 +729,16 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
                 axpy(&mut rhs_quad, coefficient, &stages_quad[j]);
             }
             let time_coefficient = tableau.gamma_sum[i] * step;
-            axpy(&mut rhs_core, time_coefficient, &self.cache.time_derivative_core.data.0[0]);
-            axpy(&mut rhs_quad, time_coefficient, &self.cache.time_derivative_quadrature.data.0[0]);
-            let u_core =
-                solve_reduced(lu, plan, *built_for * tableau.gamma, &self.cache.jacobian_core, pairs, rhs_core);
+            axpy(&mut rhs_core, time_coefficient, &self.cache.linearisation.core_by_time.data.0[0]);
+            axpy(&mut rhs_quad, time_coefficient, &self.cache.linearisation.quadrature_by_time.data.0[0]);
+            let u_core = solve_reduced(
+                lu,
+                plan,
+                *built_for * tableau.gamma,
+                &self.cache.linearisation.core_by_core,
+                pairs,
+                rhs_core,
+            );
             for (column, &value) in u_core.iter().enumerate() {
                 axpy(&mut rhs_quad, value, &jacobian_quadrature[column]);
             }

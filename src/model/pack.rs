@@ -229,6 +229,10 @@ pub fn oil_layer_step_limit(gap: f64, closing_speed: f64, closing_acceleration: 
             f64::INFINITY
         };
     }
+    if closing_speed <= 0.0 && closing_acceleration <= 0.0 {
+        // Moving away and not turning back (the root below would not exist).
+        return f64::INFINITY;
+    }
     // The first positive root of distance = s t + a t^2 / 2, in the form that has no
     // cancellation: t = 2 d / (s + sqrt(s^2 + 2 a d)).
     let distance = distance + OIL_LAYER_ENTRY_DEPTH * oil_layer;

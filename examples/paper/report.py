@@ -109,10 +109,10 @@ EXPLANATIONS = {
         "(its Fig. 18a); ours stays seated."),
     ("mod6", "blowby_mg"): (
         "direction agrees",
-        "Negative twist (inner edge down) raises our blow-by by 1.8 %, the paper's by 16 %: same direction, "
-        "a ninth of the size. Both rings now seal on the inner edge of their lower flanks and leave the "
+        "Negative twist (inner edge down) raises our blow-by by 2 %, the paper's by 16 %: same direction, "
+        "an eighth of the size. Both rings now seal on the inner edge of their lower flanks and leave the "
         "outer edge open to the land below, the path the paper credits with its rise; the second ring "
-        "still flutters after firing TDC as in the reference (mean position 0.46 against 0.45 over the "
+        "still flutters after firing TDC as in the reference (mean position 0.45 in both over the "
         "first 90 degrees), so land 2 is vented as before and the open edges add only a little. This "
         "finding sits on a knife edge in our model: with the film blend of the previous version (2 % "
         "instead of 10 % of full-film squeeze on approach; APPROACH_SQUEEZE_SHARE in film.rs) the twisted "

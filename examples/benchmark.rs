@@ -199,7 +199,7 @@ fn main() {
     let mut tight = Parameters::default();
     // ROS34PW2, whose third order makes a tight reference cheaper, and independent of the
     // default ROS2S.
-    tight.solver.order = 3.0;
+    tight.solver.order = ringpack::solver::Method::Ros34pw2.order();
     tight.solver.relative_tolerance = 1e-7;
     tight.solver.absolute_tolerance_factor = 1e-7;
     tight.solver.jacobian_max_age = 1;

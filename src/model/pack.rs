@@ -221,9 +221,11 @@ pub const TURN_OVERSHOOT: f64 = 0.01;
 pub fn oil_layer_step_limit(gap: f64, closing_speed: f64, closing_acceleration: f64, oil_layer: f64) -> f64 {
     let distance = gap - oil_layer;
     if distance <= 0.0 {
-        return if closing_speed > 0.0 && gap > 0.0 {
+        return if gap <= 0.0 {
+            f64::INFINITY
+        } else if closing_speed > 0.0 {
             SQUEEZE_CLOSING_SHARE * gap / closing_speed
-        } else if closing_acceleration > 0.0 && gap > 0.0 {
+        } else if closing_acceleration > 0.0 {
             (1.0 + TURN_OVERSHOOT) * (-closing_speed) / closing_acceleration
         } else {
             f64::INFINITY
@@ -1252,9 +1254,6 @@ impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
         self.constants.quadrature_scale
     }
 
-    /// Positive gas masses and films, and each ring within a quarter of its clearance of
-    /// its groove: a trial state further into a flank is far beyond the hard stop, where
-    /// the contact moments are round-off and the step is rejected anyway.
     /// Bits of the pack's discrete regime, where the Jacobian changes faster than the
     /// error estimate of a step that reuses it can see: per ring, which flanks' oil layers
     /// and contact zones it is in and which way it moves; per film, whether it is in
@@ -1283,8 +1282,9 @@ impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
         bits
     }
 
-    /// Steps that stop where a ring enters a flank's oil layer, and that let a ring inside
-    /// it close only a share of its gap: see [`oil_layer_step_limit`].
+    /// Steps that end where a ring enters a flank's oil layer or turns back towards the
+    /// flank inside it, and that let a ring inside it close only a share of its gap: see
+    /// [`oil_layer_step_limit`].
     fn step_limit(&self, _time: f64, core: &CoreState, rates: &CoreState) -> f64 {
         (0..RING_COUNT)
             .map(|i| {
@@ -1301,6 +1301,9 @@ impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
             .fold(f64::INFINITY, f64::min)
     }
 
+    /// Positive gas masses and films, and each ring within a quarter of its clearance of
+    /// its groove: a trial state further into a flank is far beyond the hard stop, where
+    /// the contact moments are round-off and the step is rejected anyway.
     fn admissible(&self, core: &CoreState) -> bool {
         let in_groove = |i: usize| {
             let clearance = self.constants.rings[i].groove_clearance;

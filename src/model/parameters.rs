@@ -288,7 +288,7 @@ impl Parameters {
     /// Checks between parameters that a per-variable range cannot express. Ranges of
     /// single values are checked from the variable table (`crate::variables`).
     pub fn check_consistency(&self) -> Result<(), ParameterError> {
-        if self.solver.order != 2.0 && self.solver.order != 3.0 {
+        if crate::solver::Method::of_order(self.solver.order).is_none() {
             return Err(ParameterError::Inconsistent {
                 message: format!("solver.order = {} must be 2 (ROS2S) or 3 (ROS34PW2)", self.solver.order),
             });

@@ -151,6 +151,25 @@ pub enum Method {
     Ros34pw2,
 }
 
+impl Method {
+    /// The method of order `order` (the FMU parameter `solver.order`), if there is one.
+    pub fn of_order(order: f64) -> Option<Self> {
+        match order {
+            2.0 => Some(Method::Ros2s),
+            3.0 => Some(Method::Ros34pw2),
+            _ => None,
+        }
+    }
+
+    /// Its order, as `solver.order` names it.
+    pub fn order(self) -> f64 {
+        match self {
+            Method::Ros2s => 2.0,
+            Method::Ros34pw2 => 3.0,
+        }
+    }
+}
+
 /// Numerical knobs, one `Copy` struct. Defaults are chosen for the ring-pack model at
 /// 1-degree communication steps; each says what it costs.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -206,18 +225,9 @@ impl Default for SolverSettings {
 }
 
 impl SolverSettings {
-    /// The method [`Self::order`] names (3: ROS34PW2, otherwise ROS2S).
+    /// The method [`Self::order`] names (ROS2S for an order the parameter check refuses).
     pub fn method(&self) -> Method {
-        if self.order == 3.0 {
-            Method::Ros34pw2
-        } else {
-            Method::Ros2s
-        }
-    }
-
-    /// ROS34PW2 with the tolerances it was tuned for (1e-4).
-    pub fn ros34pw2() -> Self {
-        Self { order: 3.0, relative_tolerance: 1e-4, absolute_tolerance_factor: 1e-4, ..Self::default() }
+        Method::of_order(self.order).unwrap_or(Method::Ros2s)
     }
 }
 

@@ -12,11 +12,7 @@ const STEP_BOUND_PR_ROS2S: u64 = 6000;
 
 /// Default settings with `method`.
 fn with(method: Method) -> SolverSettings {
-    let order = match method {
-        Method::Ros2s => 2.0,
-        Method::Ros34pw2 => 3.0,
-    };
-    SolverSettings { order, ..SolverSettings::default() }
+    SolverSettings { order: method.order(), ..SolverSettings::default() }
 }
 
 /// Robertson's chemical kinetics (Hairer & Wanner, Solving ODEs II, p. 144): stiffness

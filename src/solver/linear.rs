@@ -18,19 +18,28 @@ use nalgebra::SMatrix;
 /// rest of the column does.
 const PIVOT_THRESHOLD: f64 = 0.1;
 
-/// A factorised iteration matrix.
+/// The factorised iteration matrix, in place: the sparse LU, or the dense one where a
+/// diagonal pivot failed. Both buffers live here and are overwritten by each
+/// factorisation, so that a factorisation neither allocates nor moves 2 kB of results.
 #[derive(Clone, Copy, Debug)]
-pub(super) enum Factorisation<const N: usize> {
-    Sparse(SparseLu<N>),
-    Dense(DenseLu<N>),
+pub(super) struct Factorisation<const N: usize> {
+    pub(super) sparse: SparseLu<N>,
+    pub(super) dense: DenseLu<N>,
+    /// Which of the two holds the current factorisation.
+    pub(super) dense_in_use: bool,
 }
 
 impl<const N: usize> Factorisation<N> {
+    pub(super) fn new() -> Self {
+        Self { sparse: SparseLu::new(), dense: DenseLu::new(), dense_in_use: false }
+    }
+
     /// Solve for the active indices; excluded ones come back as 0.
     pub(super) fn solve(&self, plan: &EliminationPlan<N>, rhs: &[f64; N]) -> [f64; N] {
-        match self {
-            Factorisation::Sparse(lu) => lu.solve(plan, rhs),
-            Factorisation::Dense(lu) => lu.solve(rhs),
+        if self.dense_in_use {
+            self.dense.solve(rhs)
+        } else {
+            self.sparse.solve(plan, rhs)
         }
     }
 }
@@ -53,33 +62,40 @@ pub(super) struct EliminationPlan<const N: usize> {
     /// be non-zero (where its right-hand side is folded in).
     fold_rows: [[u8; N]; N],
     fold_row_count: [u8; N],
-    /// Per row (in order): the columns (in order) of the assembled matrix's entries.
-    entries: [[u8; N]; N],
-    entry_count: [u8; N],
+    /// The assembly of the reduced matrix as flat lists over its structural off-diagonal
+    /// entries, in order: `values[k][m] = -J[row][column]` (`plain`: `(k, m, row,
+    /// column)`), with the folded position's column subtracted over `d` where there is
+    /// one (`folded`: `(k, m, row, column, position)`), and the entries that only
+    /// elimination fills in set to zero (`fills`: `(k, m)`). Nothing else of the buffer is
+    /// ever read. `diagonal_fold[k]`: the position folded into pivot `k`'s column (`N` =
+    /// none).
+    plain: [(u8, u8, u8, u8); MAX_ENTRIES],
+    plain_count: usize,
+    folded: [(u8, u8, u8, u8, u8); MAX_ENTRIES],
+    folded_count: usize,
+    fills: [(u8, u8); MAX_ENTRIES],
+    fills_count: usize,
+    diagonal_fold: [usize; N],
     /// Per pivot `k`: rows `i > k` with `L[i][k]` possibly non-zero, columns `j > k` with
     /// `U[k][j]` possibly non-zero.
     below: [[u8; N]; N],
     below_count: [u8; N],
     right: [[u8; N]; N],
     right_count: [u8; N],
-    /// The substitutions as flat lists of `(target, source)` updates
-    /// `b[target] -= values[target][source] * b[source]`: forward by columns of L in
-    /// order, backward by columns of the unit-diagonal `D^-1 U` in reverse order. One loop
-    /// each instead of a short loop per pivot.
-    forward: [(u8, u8); MAX_UPDATES],
-    forward_count: usize,
-    backward: [(u8, u8); MAX_UPDATES],
-    backward_count: usize,
+    /// Per row `k`: columns `s < k` with `L[k][s]` possibly non-zero (the forward
+    /// substitution runs by rows, each row's sum in a register).
+    lower: [[u8; N]; N],
+    lower_count: [u8; N],
 }
 
-/// Capacity of the flat substitution lists (`N * N` at most; `N` is at most 16).
-const MAX_UPDATES: usize = 256;
+/// Capacity of the flat assembly lists (`N * N` at most; `N` is at most 16).
+const MAX_ENTRIES: usize = 256;
 
 impl<const N: usize> EliminationPlan<N> {
     /// The plan for a Jacobian pattern (`declared[row][column]`) with the kinematic pairs
     /// `(position, velocity)` eliminated.
     pub(super) fn new(declared: &[[bool; N]; N], pairs: &[(usize, usize)]) -> Self {
-        assert!(N * N <= MAX_UPDATES, "at most 16 states");
+        assert!(N * N <= MAX_ENTRIES, "at most 16 states");
         let mut excluded = [false; N];
         let mut folded_into = [N; N];
         for &(position, velocity) in pairs {
@@ -133,16 +149,19 @@ impl<const N: usize> EliminationPlan<N> {
             folded_into,
             fold_rows: [[0; N]; N],
             fold_row_count: [0; N],
-            entries: [[0; N]; N],
-            entry_count: [0; N],
+            plain: [(0, 0, 0, 0); MAX_ENTRIES],
+            plain_count: 0,
+            folded: [(0, 0, 0, 0, 0); MAX_ENTRIES],
+            folded_count: 0,
+            fills: [(0, 0); MAX_ENTRIES],
+            fills_count: 0,
+            diagonal_fold: [N; N],
             below: [[0; N]; N],
             below_count: [0; N],
             right: [[0; N]; N],
             right_count: [0; N],
-            forward: [(0, 0); MAX_UPDATES],
-            forward_count: 0,
-            backward: [(0, 0); MAX_UPDATES],
-            backward_count: 0,
+            lower: [[0; N]; N],
+            lower_count: [0; N],
         };
         for &(position, _) in pairs {
             for row in (0..N).filter(|&row| row != position && declared[row][position]) {
@@ -150,14 +169,7 @@ impl<const N: usize> EliminationPlan<N> {
                 plan.fold_row_count[position] += 1;
             }
         }
-        for k in 0..size {
-            for m in 0..size {
-                if filled[k][m] {
-                    plan.entries[k][plan.entry_count[k] as usize] = m as u8;
-                    plan.entry_count[k] += 1;
-                }
-            }
-        }
+        let structural = filled;
         for k in 0..size {
             for i in (k + 1)..size {
                 if filled[i][k] {
@@ -180,16 +192,29 @@ impl<const N: usize> EliminationPlan<N> {
             }
         }
         for k in 0..size {
-            for n in 0..plan.below_count[k] as usize {
-                plan.forward[plan.forward_count] = (plan.below[k][n], k as u8);
-                plan.forward_count += 1;
-            }
-        }
-        for k in (0..size).rev() {
-            for i in 0..k {
-                if plan.right(i).contains(&(k as u8)) {
-                    plan.backward[plan.backward_count] = (i as u8, k as u8);
-                    plan.backward_count += 1;
+            for m in 0..size {
+                let (row, column) = (order[k], order[m]);
+                let position = folded_into[column];
+                let folds = position < N && declared[row][position];
+                if k == m {
+                    if folds {
+                        plan.diagonal_fold[k] = position;
+                    }
+                } else if structural[k][m] {
+                    if folds {
+                        plan.folded[plan.folded_count] = (k as u8, m as u8, row as u8, column as u8, position as u8);
+                        plan.folded_count += 1;
+                    } else {
+                        plan.plain[plan.plain_count] = (k as u8, m as u8, row as u8, column as u8);
+                        plan.plain_count += 1;
+                    }
+                } else if filled[k][m] {
+                    plan.fills[plan.fills_count] = (k as u8, m as u8);
+                    plan.fills_count += 1;
+                }
+                if m < k && filled[k][m] {
+                    plan.lower[k][plan.lower_count[k] as usize] = m as u8;
+                    plan.lower_count[k] += 1;
                 }
             }
         }
@@ -220,11 +245,16 @@ impl<const N: usize> EliminationPlan<N> {
     fn right(&self, k: usize) -> &[u8] {
         &self.right[k][..self.right_count[k] as usize]
     }
+
+    fn lower(&self, k: usize) -> &[u8] {
+        &self.lower[k][..self.lower_count[k] as usize]
+    }
 }
 
 /// LU of the reduced matrix in the plan's order with diagonal pivots: `values[k][m]`
 /// holds L below the diagonal (unit diagonal implied) and U above it divided by its
-/// pivot (`D^-1 U`, unit diagonal), in order; `inverse_diagonal` the pivots' inverses.
+/// pivot (`D^-1 U`, unit diagonal), in order, on the plan's entries only;
+/// `inverse_diagonal` the pivots' inverses.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct SparseLu<const N: usize> {
     values: [[f64; N]; N],
@@ -232,40 +262,50 @@ pub(super) struct SparseLu<const N: usize> {
 }
 
 impl<const N: usize> SparseLu<N> {
+    pub(super) fn new() -> Self {
+        Self { values: [[0.0; N]; N], inverse_diagonal: [0.0; N] }
+    }
+
     /// Factorise `d I - J` (`jacobian[(row, column)]`, positions folded into their
-    /// velocities with `1/d`), or `None` when a pivot fails the threshold test.
-    pub(super) fn factorise(plan: &EliminationPlan<N>, jacobian: &SMatrix<f64, N, N>, diagonal: f64) -> Option<Self> {
+    /// velocities with `1/d`) in place; `false` when a pivot fails the threshold test
+    /// (the buffer then holds nothing usable).
+    pub(super) fn factorise(&mut self, plan: &EliminationPlan<N>, jacobian: &SMatrix<f64, N, N>, diagonal: f64) -> bool {
         let size = plan.size;
         let j = &jacobian.data.0; // j[column][row]
         let inverse_d = 1.0 / diagonal;
-        let mut values = [[0.0; N]; N];
-        for k in 0..size {
-            let row = plan.order[k];
-            for &m in &plan.entries[k][..plan.entry_count[k] as usize] {
-                let column = plan.order[m as usize];
-                let mut value = -j[column][row];
-                if row == column {
-                    value += diagonal;
-                }
-                let position = plan.folded_into[column];
-                if position < N {
-                    value -= j[position][row] * inverse_d;
-                }
-                values[k][m as usize] = value;
-            }
+        let values = &mut self.values;
+        for &(k, m, row, column) in &plan.plain[..plan.plain_count] {
+            values[k as usize][m as usize] = -j[column as usize][row as usize];
         }
-        let original_diagonal: [f64; N] = std::array::from_fn(|k| values[k][k].abs());
-        let mut inverse_diagonal = [0.0; N];
+        for &(k, m, row, column, position) in &plan.folded[..plan.folded_count] {
+            values[k as usize][m as usize] =
+                -j[column as usize][row as usize] - j[position as usize][row as usize] * inverse_d;
+        }
+        for &(k, m) in &plan.fills[..plan.fills_count] {
+            values[k as usize][m as usize] = 0.0;
+        }
+        let mut original_diagonal = [0.0; N];
+        for k in 0..size {
+            let index = plan.order[k];
+            let mut value = -j[index][index] + diagonal;
+            let position = plan.diagonal_fold[k];
+            if position < N {
+                value -= j[position][index] * inverse_d;
+            }
+            values[k][k] = value;
+            original_diagonal[k] = value.abs();
+        }
         for k in 0..size {
             let pivot = values[k][k];
             if !(pivot.abs() >= PIVOT_THRESHOLD * original_diagonal[k]) || !pivot.is_finite() {
-                return None;
+                return false;
             }
             let inverse = 1.0 / pivot;
-            inverse_diagonal[k] = inverse;
-            let pivot_row = values[k];
+            self.inverse_diagonal[k] = inverse;
             for &i in plan.below(k) {
-                let row = &mut values[i as usize];
+                // Rows below the pivot's: split the borrow of the pivot row and row i.
+                let (upper, lower) = values.split_at_mut(i as usize);
+                let (pivot_row, row) = (&upper[k], &mut lower[0]);
                 let multiplier = row[k] * inverse;
                 row[k] = multiplier;
                 if multiplier != 0.0 {
@@ -279,32 +319,36 @@ impl<const N: usize> SparseLu<N> {
         // D^-1 U after scaling the right-hand side by D^-1.
         for k in 0..size {
             for &m in plan.right(k) {
-                values[k][m as usize] *= inverse_diagonal[k];
+                values[k][m as usize] *= self.inverse_diagonal[k];
             }
         }
-        Some(Self { values, inverse_diagonal })
+        true
     }
 
+    /// Forward by rows of L, backward by rows of the unit-diagonal `D^-1 U`, each row's
+    /// sum in a register (the same operations in the same order as by columns).
     fn solve(&self, plan: &EliminationPlan<N>, rhs: &[f64; N]) -> [f64; N] {
         let size = plan.size;
-        let mut b = [0.0; N];
+        let mut x = [0.0; N];
         for k in 0..size {
-            b[k] = rhs[plan.order[k]];
+            let row = &self.values[k];
+            let mut sum = rhs[plan.order[k]];
+            for &s in plan.lower(k) {
+                sum -= row[s as usize] * x[s as usize];
+            }
+            x[k] = sum;
         }
-        for &(target, source) in &plan.forward[..plan.forward_count] {
-            let (target, source) = (target as usize, source as usize);
-            b[target] -= self.values[target][source] * b[source];
-        }
-        for k in 0..size {
-            b[k] *= self.inverse_diagonal[k];
-        }
-        for &(target, source) in &plan.backward[..plan.backward_count] {
-            let (target, source) = (target as usize, source as usize);
-            b[target] -= self.values[target][source] * b[source];
+        for k in (0..size).rev() {
+            let row = &self.values[k];
+            let mut sum = x[k] * self.inverse_diagonal[k];
+            for &m in plan.right(k).iter().rev() {
+                sum -= row[m as usize] * x[m as usize];
+            }
+            x[k] = sum;
         }
         let mut solution = [0.0; N];
         for k in 0..size {
-            solution[plan.order[k]] = b[k];
+            solution[plan.order[k]] = x[k];
         }
         solution
     }
@@ -331,6 +375,10 @@ pub(super) struct DenseLu<const N: usize> {
 }
 
 impl<const N: usize> DenseLu<N> {
+    pub(super) fn new() -> Self {
+        Self { columns: [[0.0; N]; N], pivots: [0; N], inverse_diagonal: [0.0; N], active: [0; N], size: 0 }
+    }
+
     pub(super) fn factorise(matrix: SMatrix<f64, N, N>, excluded: impl Iterator<Item = usize> + Clone) -> Option<Self> {
         let mut active = [0usize; N];
         let mut size = 0;
@@ -494,7 +542,8 @@ mod tests {
         for seed in 0..20 {
             let diagonal = 10f64.powi(seed as i32 % 5);
             let jacobian = jacobian(&pattern(), &units, seed);
-            let sparse = SparseLu::factorise(&plan, &jacobian, diagonal).expect("diagonal pivots hold");
+            let mut sparse = SparseLu::new();
+            assert!(sparse.factorise(&plan, &jacobian, diagonal), "diagonal pivots hold");
             let matrix = reduced(&jacobian, diagonal, &pairs);
             let dense = DenseLu::factorise(matrix, pairs.iter().map(|pair| pair.0)).expect("regular");
             let mut random = stream(100 + seed);
@@ -550,8 +599,9 @@ mod tests {
         // and the dense one with partial pivoting takes it.
         let plan = EliminationPlan::new(&[[true; 2]; 2], &[]);
         let jacobian = SMatrix::<f64, 2, 2>::new(0.0, -1.0, -1.0, -1e-3);
-        assert!(SparseLu::factorise(&plan, &jacobian, 1.0).is_none());
+        let mut lu = SparseLu::new();
+        assert!(!lu.factorise(&plan, &jacobian, 1.0));
         let healthy = SMatrix::<f64, 2, 2>::new(-5.0, -1.0, -1.0, -5.0);
-        assert!(SparseLu::factorise(&plan, &healthy, 1.0).is_some());
+        assert!(lu.factorise(&plan, &healthy, 1.0));
     }
 }

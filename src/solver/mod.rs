@@ -42,7 +42,7 @@ mod linear;
 #[cfg(test)]
 mod tests;
 
-use linear::{DenseLu, EliminationPlan, Factorisation, SparseLu};
+use linear::{DenseLu, EliminationPlan, Factorisation};
 
 #[cfg(test)]
 mod controller_tests {
@@ -428,8 +428,11 @@ pub struct Rosenbrock<const NC: usize, const NQ: usize> {
     method: Method,
     /// The Jacobian kept between steps (part of an FMU state).
     pub cache: JacobianCache<NC, NQ>,
-    /// LU of the iteration matrix: derived from `cache` and the step, never saved.
-    lu: Option<(Factorisation<NC>, f64)>,
+    /// LU of the iteration matrix: derived from `cache` and the step, never saved. Its
+    /// buffers are overwritten in place; `lu_built_for` is the step it holds (`None`: it
+    /// holds nothing valid).
+    lu: Box<Factorisation<NC>>,
+    lu_built_for: Option<f64>,
     /// Elimination order for the system's Jacobian pattern, built at the first step.
     plan: Option<Box<EliminationPlan<NC>>>,
 }
@@ -437,7 +440,11 @@ pub struct Rosenbrock<const NC: usize, const NQ: usize> {
 impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
     pub fn new(settings: SolverSettings) -> Self {
         let method = settings.method();
-        Self { settings, tableau: Tableau::of(method), method, cache: JacobianCache::default(), lu: None, plan: None }
+        Self { settings, tableau: Tableau::of(method), method, cache: JacobianCache::default(),
+            lu: Box::new(Factorisation::new()),
+            lu_built_for: None,
+            plan: None,
+        }
     }
 
     /// Forget the Jacobian and LU: the next step evaluates a fresh one. Call after the
@@ -445,14 +452,14 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
     pub fn invalidate_jacobian(&mut self) {
         self.cache.jacobian_age = u32::MAX;
         self.cache.lu_step = 0.0;
-        self.lu = None;
+        self.lu_built_for = None;
     }
 
     /// Take a saved Jacobian back (FMU state restore); the LU is rebuilt from it for the
     /// step it was built for, so the continuation repeats bit for bit.
     pub fn restore_cache(&mut self, cache: JacobianCache<NC, NQ>) {
         self.cache = cache;
-        self.lu = None;
+        self.lu_built_for = None;
     }
 
     /// Advance `state` to `target_time` exactly, sub-stepping with error control.
@@ -465,13 +472,13 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         if self.settings.method() != self.method {
             self.method = self.settings.method();
             self.tableau = Tableau::of(self.method);
-            self.lu = None;
+            self.lu_built_for = None;
         }
         let core_scale = system.core_scale();
         let quadrature_scale = system.quadrature_scale();
         if !self.plan.as_ref().is_some_and(|plan| plan.fits(&S::JACOBIAN_PATTERN, S::KINEMATIC_PAIRS)) {
             self.plan = Some(Box::new(EliminationPlan::new(&S::JACOBIAN_PATTERN, S::KINEMATIC_PAIRS)));
-            self.lu = None;
+            self.lu_built_for = None;
         }
         let mut steps = 0u32;
         // No growth right after a rejection (Hairer & Wanner IV.8): 27 % fewer rejections.
@@ -617,7 +624,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         state.statistics.jacobian_evaluations += 1;
         self.cache.jacobian_age = 0;
         self.cache.lu_step = 0.0;
-        self.lu = None;
+        self.lu_built_for = None;
     }
 
     fn finite_difference_jacobian<S: OdeSystem<NC, NQ>>(
@@ -653,8 +660,8 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
             let ratio = step / built_for;
             ratio <= self.settings.lu_reuse_ratio && ratio >= 1.0 / self.settings.lu_reuse_ratio
         };
-        let (reusable, step) = match &self.lu {
-            Some((_, built_for)) => (within(*built_for), step),
+        let (reusable, step) = match self.lu_built_for {
+            Some(built_for) => (within(built_for), step),
             // After a restore: rebuild for the step the original run's LU was built for.
             None if self.cache.lu_step > 0.0 && within(self.cache.lu_step) => (false, self.cache.lu_step),
             None => (false, step),
@@ -662,8 +669,10 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         if !reusable {
             let diagonal = 1.0 / (step * self.tableau.gamma);
             let plan = self.plan.as_ref().expect("built at the start of advance_to");
-            if let Some(lu) = SparseLu::factorise(plan, &self.cache.linearisation.core_by_core, diagonal) {
-                self.lu = Some((Factorisation::Sparse(lu), step));
+            self.lu_built_for = None;
+            if self.lu.sparse.factorise(plan, &self.cache.linearisation.core_by_core, diagonal) {
+                self.lu.dense_in_use = false;
+                self.lu_built_for = Some(step);
                 self.cache.lu_step = step;
                 state.statistics.lu_factorisations += 1;
                 return Ok(());
@@ -682,9 +691,10 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
                     }
                 }
             }
-            let lu = DenseLu::factorise(matrix, pairs.iter().map(|pair| pair.0))
+            self.lu.dense = DenseLu::factorise(matrix, pairs.iter().map(|pair| pair.0))
                 .ok_or(SolverError::SingularMatrix { time: state.time })?;
-            self.lu = Some((Factorisation::Dense(lu), step));
+            self.lu.dense_in_use = true;
+            self.lu_built_for = Some(step);
             self.cache.lu_step = step;
             state.statistics.lu_factorisations += 1;
         }
@@ -705,7 +715,8 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         let pairs = S::KINEMATIC_PAIRS;
         self.factorise(state, step, pairs)?;
         let tableau = &self.tableau;
-        let (lu, built_for) = self.lu.as_ref().expect("factorised above");
+        let built_for = self.lu_built_for.expect("factorised above");
+        let lu = &*self.lu;
         let plan = self.plan.as_ref().expect("built with the factorisation");
         // The quadrature block of the iteration matrix is diagonal, 1/(h gamma), taken
         // with the same step the core LU was built for so that the whole matrix is one
@@ -744,7 +755,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
             let u_core = solve_reduced(
                 lu,
                 plan,
-                *built_for * tableau.gamma,
+                built_for * tableau.gamma,
                 &self.cache.linearisation.core_by_core,
                 pairs,
                 rhs_core,

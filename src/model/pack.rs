@@ -137,12 +137,21 @@ pub struct RingConstants {
     /// Static twist `psi0` (rad) and radial width `a` (m).
     pub static_twist: f64,
     pub radial_width: f64,
-    /// Torsional stiffness per unit circumference (N/rad, Eq. 32).
+    /// Torsional stiffness per unit circumference (N/rad, Eq. 32), and its inverse.
     pub twist_stiffness: f64,
+    pub inverse_twist_stiffness: f64,
+    /// Twisting moment per unit circumference of the gas pressure difference across a flat
+    /// ring, `(a^2 - h^2) / 12` (m2, [`flat_ring_gas_moment`]), and of the axial friction
+    /// force on its face, `a / (2 pi D)` (m per m of circumference): the right-hand side
+    /// multiplies where it divided (the division's latency sat on the twist's path).
+    pub gas_moment_factor: f64,
+    pub friction_moment_arm: f64,
     /// Running-face tables (shared between instances).
     pub face: &'static FaceTable,
-    /// Elastic load on the liner per unit circumference (N/m), `P_k h_ax`.
+    /// Elastic load on the liner per unit circumference (N/m), `P_k h_ax`, and the elastic
+    /// pressure `P_k` (Pa).
     pub elastic_load: f64,
+    pub elastic_pressure: f64,
     /// Axial height: the face width, and the back face the groove pressure acts on (m).
     pub axial_height: f64,
     /// Ring back area `pi (D - 2a) h_ax` (m2): groove volume taken per m of film.
@@ -323,6 +332,8 @@ impl PackConstants {
             } else {
                 elastic_pressure_from_free_gap(ring.free_gap, ring.radial_width, engine.bore, contact.ring_modulus)
             };
+            let stiffness =
+                twist_stiffness(ring.axial_height, engine.bore, engine.bore - 2.0 * ring.radial_width, contact.ring_modulus);
             let geometric_mass = contact.ring_density
                 * std::f64::consts::PI
                 * (engine.bore - ring.radial_width)
@@ -339,18 +350,17 @@ impl PackConstants {
                 twist_edge_offset: 0.5 * ring.radial_width * ring.static_twist,
                 static_twist: ring.static_twist,
                 radial_width: ring.radial_width,
-                twist_stiffness: twist_stiffness(
-                    ring.axial_height,
-                    engine.bore,
-                    engine.bore - 2.0 * ring.radial_width,
-                    contact.ring_modulus,
-                ),
+                twist_stiffness: stiffness,
+                inverse_twist_stiffness: 1.0 / stiffness,
+                gas_moment_factor: flat_ring_gas_moment(1.0, 0.0, ring.radial_width, ring.axial_height),
+                friction_moment_arm: 0.5 * ring.radial_width / circumference,
                 face: FaceTable::shared(FaceKey {
                     width: ring.axial_height,
                     profile: ring.face_profile(),
                     contact: asperity_contact,
                 }),
                 elastic_load: elastic_pressure * ring.axial_height,
+                elastic_pressure,
                 axial_height: ring.axial_height,
                 back_area: std::f64::consts::PI * (engine.bore - 2.0 * ring.radial_width) * ring.axial_height,
                 boundary_shear: contact.limiting_shear_stress
@@ -425,7 +435,7 @@ impl PackConstants {
     ) -> (FaceInputs, f64) {
         let ring = &self.rings[i];
         let applied_load = ring.elastic_load + ring.axial_height * groove;
-        let mean_gauge = applied_load / ring.axial_height - AMBIENT_PRESSURE;
+        let mean_gauge = ring.elastic_pressure + groove - AMBIENT_PRESSURE;
         let viscosity = viscosity_at_zero_pressure * (pressure_coefficient * mean_gauge.max(0.0)).exp();
         let viscosity_by_groove = if mean_gauge > 0.0 { viscosity * pressure_coefficient } else { 0.0 };
         // The liner moves past the ring at -v: along +x (downward) when the piston rises.
@@ -479,8 +489,7 @@ impl PackConstants {
     /// External twisting moment on ring `i` (N m/m): gas and friction.
     pub fn twist_moment(&self, i: usize, above: f64, below: f64, friction_force: f64) -> f64 {
         let ring = &self.rings[i];
-        flat_ring_gas_moment(above, below, ring.radial_width, ring.axial_height)
-            - 0.5 * ring.radial_width * friction_force / self.circumference
+        (above - below) * ring.gas_moment_factor - ring.friction_moment_arm * friction_force
     }
 
     /// Quasi-static twist of ring `i` at `lift` (MODEL.md 2.6, Eqs. 31-32), by Newton from
@@ -497,7 +506,7 @@ impl PackConstants {
         let ring = &self.rings[i];
         let external = self.twist_moment(i, above, below, friction_force);
         // A ring clear of both flanks at its free twist needs no contact at all.
-        let free = ring.static_twist + external / ring.twist_stiffness;
+        let free = ring.static_twist + external * ring.inverse_twist_stiffness;
         let free_edge = 0.5 * ring.radial_width * free.abs();
         let onset = self.contact.onset_gap();
         if lift - free_edge > onset && ring.groove_clearance - lift - free_edge > onset {
@@ -519,6 +528,7 @@ impl PackConstants {
         let mut twist = start;
         let mut result = RingTwist::default();
         let mut previous_residual = f64::INFINITY;
+        let mut previous_step = f64::INFINITY;
         for iteration in 0..limit {
             let (residual, evaluation) = self.twist_residual(i, lift, twist, external);
             result = RingTwist { iterations: iteration + 1, ..evaluation };
@@ -526,9 +536,28 @@ impl PackConstants {
             // Converge to round-off, so that the twist does not depend on where Newton
             // started (a warm start must not show in finite differences of the flows, which
             // go with the cube of the edge gap): a step of 1e-13 of the twist.
-            if step.abs() <= 1e-13 * twist.abs() + 1e-18 {
+            let tolerance = 1e-13 * twist.abs() + 1e-18;
+            if step.abs() <= tolerance {
                 return NewtonOutcome { twist: result, converged: true };
             }
+            // Newton converges quadratically, `e' = C e^2` with `C` estimated from the last
+            // two steps: where the step after this one would already be within the
+            // tolerance, this step is the last. Take it, and carry the flank integrals to the
+            // new twist to first order (their error is of the order of that next step),
+            // instead of evaluating them once more only to confirm.
+            let next_step = step.abs() * (step / previous_step).powi(2);
+            if previous_step.is_finite() && next_step <= tolerance {
+                let (lower_slope, upper_slope) = (step, -step);
+                let carry = |flank: &mut FlankIntegrals, change: f64| {
+                    flank.force += flank.force_by_slope * change;
+                    flank.moment += flank.moment_by_slope * change;
+                };
+                carry(&mut result.lower, lower_slope);
+                carry(&mut result.upper, upper_slope);
+                result.twist = twist - step;
+                return NewtonOutcome { twist: result, converged: true };
+            }
+            previous_step = step;
             // A ring pressed far into a flank (a rejected step's trial state) carries
             // moments 1e6 times the gas moment, and round-off in the contact integrals stalls
             // Newton: past the first overshoots, a growing residual at a small step is that
@@ -676,8 +705,11 @@ impl InputRamp {
         let (sin_delta, cos_delta) = if delta.abs() < 0.05 {
             // Taylor series to the ninth order: error below 1e-17 for |delta| < 0.05.
             let d2 = delta * delta;
-            let sin = delta * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
-            let cos = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+            // Multiplied by the reciprocals, not divided: eight divisions sat on the path of
+            // every new crank angle (with the twist's reciprocals, 3.6 % of the benchmark).
+            let term = |k: f64| d2 * (1.0 / k);
+            let sin = delta * (1.0 - term(6.0) * (1.0 - term(20.0) * (1.0 - term(42.0) * (1.0 - term(72.0)))));
+            let cos = 1.0 - term(2.0) * (1.0 - term(12.0) * (1.0 - term(30.0) * (1.0 - term(56.0))));
             (sin, cos)
         } else {
             delta.sin_cos()
@@ -1046,8 +1078,8 @@ impl PackSystem<'_> {
             // d psi / d z = -(d R / d z) / R'.
             let twist = self.solve_twist(i, lift, (above, below), film.friction);
             let balance = twist.balance_slope;
-            let section = (ring.radial_width.powi(2) - ring.axial_height.powi(2)) / 12.0;
-            let twist_by_friction = -0.5 * ring.radial_width / (constants.circumference * balance);
+            let section = ring.gas_moment_factor;
+            let twist_by_friction = -ring.friction_moment_arm / balance;
             let twist_by_lift = -(twist.upper.moment_by_gap + twist.lower.moment_by_gap) / balance;
             let twist_partials = [
                 section / balance + twist_by_friction * friction_partials[0],

@@ -311,13 +311,22 @@ impl FaceTable {
 
     /// The film's rate and loads for `inputs`: the radial balance solved for `dh/dt`.
     pub fn respond(&self, inputs: &FaceInputs) -> FaceResponse {
-        self.evaluate(
-            inputs.gap,
-            inputs.sliding_velocity,
-            inputs.applied_load,
-            inputs.viscosity,
-            inputs.pressure_upper,
-            inputs.pressure_lower,
+        Self::respond_each([self], [*inputs])[0]
+    }
+
+    /// [`Self::respond`] of several faces at once (the rings of a pack), computed side by
+    /// side: each face's result is the one `respond` gives, bit for bit, but the faces'
+    /// chains of dependent operations (a table search, three divisions, two
+    /// exponentials) interleave instead of running one after the other.
+    pub fn respond_each<const R: usize>(tables: [&FaceTable; R], inputs: [FaceInputs; R]) -> [FaceResponse; R] {
+        Self::evaluate_each(
+            tables,
+            inputs.map(|i| i.gap),
+            inputs.map(|i| i.sliding_velocity),
+            inputs.map(|i| i.applied_load),
+            inputs.map(|i| i.viscosity),
+            inputs.map(|i| i.pressure_upper),
+            inputs.map(|i| i.pressure_lower),
         )
     }
 
@@ -325,93 +334,134 @@ impl FaceTable {
     /// `(gap, sliding velocity, applied load, viscosity)` (exact for the interpolated
     /// tables, away from their knots).
     pub fn respond_with_derivatives(&self, inputs: &FaceInputs) -> FilmValues<Dual> {
-        self.evaluate(
-            Dual::variable(inputs.gap, 0),
-            Dual::variable(inputs.sliding_velocity, 1),
-            Dual::variable(inputs.applied_load, 2),
-            Dual::variable(inputs.viscosity, 3),
-            inputs.pressure_upper,
-            inputs.pressure_lower,
+        Self::respond_each_with_derivatives([self], [*inputs])[0]
+    }
+
+    /// [`Self::respond_with_derivatives`] of several faces side by side (see
+    /// [`Self::respond_each`]).
+    pub fn respond_each_with_derivatives<const R: usize>(
+        tables: [&FaceTable; R],
+        inputs: [FaceInputs; R],
+    ) -> [FilmValues<Dual>; R] {
+        Self::evaluate_each(
+            tables,
+            inputs.map(|i| Dual::variable(i.gap, 0)),
+            inputs.map(|i| Dual::variable(i.sliding_velocity, 1)),
+            inputs.map(|i| Dual::variable(i.applied_load, 2)),
+            inputs.map(|i| Dual::variable(i.viscosity, 3)),
+            inputs.map(|i| i.pressure_upper),
+            inputs.map(|i| i.pressure_lower),
         )
     }
 
-    fn evaluate<S: Scalar>(
-        &self,
-        gap: S,
-        sliding_velocity: S,
-        applied_load: S,
-        eta: S,
-        pressure_upper: f64,
-        pressure_lower: f64,
-    ) -> FilmValues<S> {
-        let width = self.key.width;
-        let (index, weight, in_table) = self.locate(gap);
-        let share = Self::lerp(&self.gas_weight, index, weight);
-        let gas_load = (share * (pressure_upper - pressure_lower) + pressure_lower) * width;
-        let gas_shear_coefficient = Self::lerp(&self.gas_shear, index, weight);
-        let gas_friction = gas_shear_coefficient * (pressure_upper - pressure_lower);
-        let (asperity, contact_area) = self.contact_terms(gap, index, weight, in_table);
-        let excess = gap - FILM_STOP;
-        let stop = if excess.value() > 0.0 { excess * excess * STOP_STIFFNESS } else { S::constant(0.0) };
-        let required = applied_load + stop - gas_load - asperity;
+    /// The radial balance of each face `r`, phase by phase across the faces.
+    fn evaluate_each<S: Scalar, const R: usize>(
+        tables: [&FaceTable; R],
+        gap: [S; R],
+        sliding_velocity: [S; R],
+        applied_load: [S; R],
+        eta: [S; R],
+        pressure_upper: [f64; R],
+        pressure_lower: [f64; R],
+    ) -> [FilmValues<S>; R] {
+        use std::array::from_fn;
+        let located: [(usize, S, bool); R] = from_fn(|r| tables[r].locate(gap[r]));
+        let index: [usize; R] = from_fn(|r| located[r].0);
+        let weight: [S; R] = from_fn(|r| located[r].1);
+        let in_table: [bool; R] = from_fn(|r| located[r].2);
+        let pressure_difference: [f64; R] = from_fn(|r| pressure_upper[r] - pressure_lower[r]);
+        let share: [S; R] = from_fn(|r| Self::lerp(&tables[r].gas_weight, index[r], weight[r]));
+        let gas_load: [S; R] =
+            from_fn(|r| (share[r] * pressure_difference[r] + pressure_lower[r]) * tables[r].key.width);
+        let gas_shear_coefficient: [S; R] = from_fn(|r| Self::lerp(&tables[r].gas_shear, index[r], weight[r]));
+        let contact: [(S, S); R] = from_fn(|r| tables[r].contact_terms(gap[r], index[r], weight[r], in_table[r]));
+        let required: [S; R] = from_fn(|r| {
+            let excess = gap[r] - FILM_STOP;
+            let stop = if excess.value() > 0.0 { excess * excess * STOP_STIFFNESS } else { S::constant(0.0) };
+            applied_load[r] + stop - gas_load[r] - contact[r].0
+        });
         // Hydrodynamic part at the (clamped) tabulated gap.
-        let inverse_scale =
-            if in_table { gap * self.inverse_width } else { S::constant(self.gaps[0] * self.inverse_width) };
-        // `b / h`: divided once, off the chain that leads to rho.
-        let scale = S::constant(1.0) / inverse_scale;
-        let target = required * inverse_scale * inverse_scale / eta;
-        let speed = if sliding_velocity.value() < 0.0 { -sliding_velocity } else { sliding_velocity };
-        let side = usize::from(sliding_velocity.value() < 0.0);
-        let row0 = (side * GAP_KNOTS + index) * ANGLE_KNOTS;
-        let row1 = row0 + ANGLE_KNOTS;
-        let weight_value = weight.value();
-        let g = |j: usize| self.load[row0 + j] + weight_value * (self.load[row1 + j] - self.load[row0 + j]);
+        let inverse_scale: [S; R] = from_fn(|r| {
+            let table = tables[r];
+            if in_table[r] {
+                gap[r] * table.inverse_width
+            } else {
+                S::constant(table.gaps[0] * table.inverse_width)
+            }
+        });
+        let target: [S; R] = from_fn(|r| required[r] * inverse_scale[r] * inverse_scale[r] / eta[r]);
+        let negative: [bool; R] = from_fn(|r| sliding_velocity[r].value() < 0.0);
+        let speed: [S; R] = from_fn(|r| if negative[r] { -sliding_velocity[r] } else { sliding_velocity[r] });
+        let row0: [usize; R] = from_fn(|r| (usize::from(negative[r]) * GAP_KNOTS + index[r]) * ANGLE_KNOTS);
         // F(j) = target cos - speed G rises with the angle: find its sign change.
-        let (target_value, speed_value) = (target.value(), speed.value());
-        let residual = |j: usize| target_value * self.angle_cos[j] - speed_value * g(j);
-        let (mut low, mut high) = (0, ANGLE_KNOTS - 1);
-        while high - low > 1 {
-            let middle = (low + high) / 2;
-            if residual(middle) <= 0.0 {
-                low = middle;
-            } else {
-                high = middle;
-            }
-        }
-        let at = |table: &[f64], j: usize| weight * (table[row1 + j] - table[row0 + j]) + table[row0 + j];
-        let (load_low, load_high) = (at(&self.load, low), at(&self.load, high));
-        let r0 = target * self.angle_cos[low] - speed * load_low;
-        let r1 = target * self.angle_cos[high] - speed * load_high;
-        let t = if r1.value() > r0.value() {
-            let t = -r0 / (r1 - r0);
-            if t.value() < 0.0 {
-                S::constant(0.0)
-            } else if t.value() > 1.0 {
-                S::constant(1.0)
-            } else {
-                t
-            }
-        } else {
-            S::constant(0.0)
+        let residual = |r: usize, j: usize| {
+            let (table, row0) = (tables[r], row0[r]);
+            let g = table.load[row0 + j] + weight[r].value() * (table.load[row0 + ANGLE_KNOTS + j] - table.load[row0 + j]);
+            target[r].value() * table.angle_cos[j] - speed[r].value() * g
         };
-        let mix = |a: S, b: S| t * (b - a) + a;
-        let mix_constant = |a: f64, b: f64| t * (b - a) + a;
-        let load_factor = mix(load_low, load_high);
-        let friction_factor = mix(at(&self.friction, low), at(&self.friction, high));
-        let cos = mix_constant(self.angle_cos[low], self.angle_cos[high]);
-        let sin = mix_constant(self.angle_sin[low], self.angle_sin[high]);
-        // Least squares of rho cos = |U| and rho G = target: exact at the ends of the table.
-        let rho = (speed * cos + target * load_factor) / (cos * cos + load_factor * load_factor);
-        FilmValues {
-            gap_rate: rho * sin * inverse_scale,
-            gas_load: gas_load.value(),
-            hydrodynamic_load: (eta * rho * load_factor * scale * scale).value(),
-            asperity_load: asperity,
-            viscous_friction: eta * rho * friction_factor * scale + gas_friction,
-            contact_area,
-            gas_weight: share.value(),
-            gas_shear_coefficient: gas_shear_coefficient.value(),
+        let (mut low, mut high) = ([0; R], [ANGLE_KNOTS - 1; R]);
+        while (0..R).any(|r| high[r] - low[r] > 1) {
+            for r in 0..R {
+                if high[r] - low[r] > 1 {
+                    let middle = (low[r] + high[r]) / 2;
+                    if residual(r, middle) <= 0.0 {
+                        low[r] = middle;
+                    } else {
+                        high[r] = middle;
+                    }
+                }
+            }
         }
+        let at = |r: usize, table: &[f64], j: usize| {
+            let row0 = row0[r];
+            weight[r] * (table[row0 + ANGLE_KNOTS + j] - table[row0 + j]) + table[row0 + j]
+        };
+        let load_low: [S; R] = from_fn(|r| at(r, &tables[r].load, low[r]));
+        let load_high: [S; R] = from_fn(|r| at(r, &tables[r].load, high[r]));
+        let t: [S; R] = from_fn(|r| {
+            let table = tables[r];
+            let r0 = target[r] * table.angle_cos[low[r]] - speed[r] * load_low[r];
+            let r1 = target[r] * table.angle_cos[high[r]] - speed[r] * load_high[r];
+            if r1.value() > r0.value() {
+                let t = -r0 / (r1 - r0);
+                if t.value() < 0.0 {
+                    S::constant(0.0)
+                } else if t.value() > 1.0 {
+                    S::constant(1.0)
+                } else {
+                    t
+                }
+            } else {
+                S::constant(0.0)
+            }
+        });
+        from_fn(|r| {
+            let table = tables[r];
+            let t = t[r];
+            let mix = |a: S, b: S| t * (b - a) + a;
+            let mix_constant = |a: f64, b: f64| t * (b - a) + a;
+            let (low, high) = (low[r], high[r]);
+            // `b / h`: divided once, off the chain that leads to rho.
+            let scale = S::constant(1.0) / inverse_scale[r];
+            let load_factor = mix(load_low[r], load_high[r]);
+            let friction_factor = mix(at(r, &table.friction, low), at(r, &table.friction, high));
+            let cos = mix_constant(table.angle_cos[low], table.angle_cos[high]);
+            let sin = mix_constant(table.angle_sin[low], table.angle_sin[high]);
+            // Least squares of rho cos = |U| and rho G = target: exact at the ends of the
+            // table.
+            let rho = (speed[r] * cos + target[r] * load_factor) / (cos * cos + load_factor * load_factor);
+            let eta = eta[r];
+            FilmValues {
+                gap_rate: rho * sin * inverse_scale[r],
+                gas_load: gas_load[r].value(),
+                hydrodynamic_load: (eta * rho * load_factor * scale * scale).value(),
+                asperity_load: contact[r].0,
+                viscous_friction: eta * rho * friction_factor * scale + gas_shear_coefficient[r] * pressure_difference[r],
+                contact_area: contact[r].1,
+                gas_weight: share[r].value(),
+                gas_shear_coefficient: gas_shear_coefficient[r].value(),
+            }
+        })
     }
 
     /// Gap (m) at which the film carries `inputs.applied_load` without squeeze: bisection

@@ -456,22 +456,25 @@ impl PackConstants {
         self.rings[i].boundary_shear * contact_area + self.asperity_friction_coefficient * asperity_load
     }
 
-    /// Film response and the axial friction force on ring `i` (N, up positive): viscous
+    /// Film response and the axial friction force on each ring (N, up positive): viscous
     /// shear plus boundary friction `tau0 A_e + zeta W_a` against the sliding direction.
-    pub fn ring_film(
+    /// The rings' films are solved side by side ([`FaceTable::respond_each`]).
+    pub fn ring_films(
         &self,
-        i: usize,
-        gap: f64,
+        gaps: [f64; RING_COUNT],
         piston_velocity: f64,
-        pressures: (f64, f64, f64),
+        pressures: [(f64, f64, f64); RING_COUNT],
         oil: (f64, f64),
-    ) -> (FaceResponse, f64) {
-        let (inputs, _) = self.face_inputs(i, gap, piston_velocity, pressures, oil);
-        let response = self.rings[i].face.respond(&inputs);
-        let boundary = self.boundary_friction(i, response.contact_area, response.asperity_load);
+    ) -> [(FaceResponse, f64); RING_COUNT] {
+        let inputs = std::array::from_fn(|i| self.face_inputs(i, gaps[i], piston_velocity, pressures[i], oil).0);
+        let responses = FaceTable::respond_each(self.rings.each_ref().map(|ring| ring.face), inputs);
         let (direction, _) = friction_direction(piston_velocity);
-        let axial = -self.circumference * (response.viscous_friction + boundary * direction);
-        (response, axial)
+        std::array::from_fn(|i| {
+            let response = responses[i];
+            let boundary = self.boundary_friction(i, response.contact_area, response.asperity_load);
+            let axial = -self.circumference * (response.viscous_friction + boundary * direction);
+            (response, axial)
+        })
     }
 
     /// Moment-balance residual of ring `i` at twist `psi`, and the flank contact there.
@@ -571,52 +574,59 @@ impl PackConstants {
         NewtonOutcome { twist: result, converged: false }
     }
 
-    /// [`Self::ring_film`]'s rate and axial friction with their partial derivatives by
-    /// `(gap, piston velocity, p_above, p_groove, p_below)`, from the film's dual numbers.
-    pub fn ring_film_partials(
+    /// [`Self::ring_films`]' rates and axial frictions with their partial derivatives by
+    /// `(gap, piston velocity, p_above, p_groove, p_below)`, from the films' dual numbers.
+    pub fn ring_films_partials(
         &self,
-        i: usize,
-        gap: f64,
+        gaps: [f64; RING_COUNT],
         piston_velocity: f64,
-        pressures: (f64, f64, f64),
+        pressures: [(f64, f64, f64); RING_COUNT],
         oil: (f64, f64),
-    ) -> FilmPartials {
-        let height = self.rings[i].axial_height;
-        let (inputs, viscosity_by_groove) = self.face_inputs(i, gap, piston_velocity, pressures, oil);
-        let values = self.rings[i].face.respond_with_derivatives(&inputs);
-        // Each value's partials: gap, velocity, p_above, p_groove, p_below. The gas load
-        // b (w p_U + (1 - w) p_B), b the face width (the axial height), enters the balance
-        // as a negative applied load.
-        let by = |dual: Dual, shear: f64| {
-            let [gap, velocity, load, eta] = dual.gradient;
-            [
-                gap,
-                velocity,
-                -load * height * values.gas_weight + shear,
-                load * height + eta * viscosity_by_groove,
-                -load * height * (1.0 - values.gas_weight) - shear,
-            ]
-        };
-        let viscous = by(values.viscous_friction, values.gas_shear_coefficient);
-        let rate_by = by(values.gap_rate, 0.0);
+    ) -> [FilmPartials; RING_COUNT] {
+        let inputs: [(FaceInputs, f64); RING_COUNT] =
+            std::array::from_fn(|i| self.face_inputs(i, gaps[i], piston_velocity, pressures[i], oil));
+        let all_values = FaceTable::respond_each_with_derivatives(
+            self.rings.each_ref().map(|ring| ring.face),
+            inputs.map(|(face_inputs, _)| face_inputs),
+        );
         let (direction, direction_by_velocity) = friction_direction(piston_velocity);
-        let boundary = self.boundary_friction(i, values.contact_area.value, values.asperity_load.value);
-        let boundary_by_gap =
-            self.boundary_friction(i, values.contact_area.gradient[0], values.asperity_load.gradient[0]);
-        let c = -self.circumference;
-        FilmPartials {
-            values: values.values(),
-            rate: values.gap_rate.value,
-            friction: c * (values.viscous_friction.value + boundary * direction),
-            rate_by,
-            friction_by: [
-                c * (viscous[0] + boundary_by_gap * direction),
-                c * (viscous[1] + boundary * direction_by_velocity),
-                c * viscous[2],
-                c * viscous[3],
-                c * viscous[4],
-            ],
-        }
+        std::array::from_fn(|i| {
+            let height = self.rings[i].axial_height;
+            let viscosity_by_groove = inputs[i].1;
+            let values = &all_values[i];
+            // Each value's partials: gap, velocity, p_above, p_groove, p_below. The gas load
+            // b (w p_U + (1 - w) p_B), b the face width (the axial height), enters the
+            // balance as a negative applied load.
+            let by = |dual: Dual, shear: f64| {
+                let [gap, velocity, load, eta] = dual.gradient;
+                [
+                    gap,
+                    velocity,
+                    -load * height * values.gas_weight + shear,
+                    load * height + eta * viscosity_by_groove,
+                    -load * height * (1.0 - values.gas_weight) - shear,
+                ]
+            };
+            let viscous = by(values.viscous_friction, values.gas_shear_coefficient);
+            let rate_by = by(values.gap_rate, 0.0);
+            let boundary = self.boundary_friction(i, values.contact_area.value, values.asperity_load.value);
+            let boundary_by_gap =
+                self.boundary_friction(i, values.contact_area.gradient[0], values.asperity_load.gradient[0]);
+            let c = -self.circumference;
+            FilmPartials {
+                values: values.values(),
+                rate: values.gap_rate.value,
+                friction: c * (values.viscous_friction.value + boundary * direction),
+                rate_by,
+                friction_by: [
+                    c * (viscous[0] + boundary_by_gap * direction),
+                    c * (viscous[1] + boundary * direction_by_velocity),
+                    c * viscous[2],
+                    c * viscous[3],
+                    c * viscous[4],
+                ],
+            }
+        })
     }
 
     /// Initial core state: every volume at crankcase pressure, each ring at rest on its
@@ -949,19 +959,20 @@ impl PackSystem<'_> {
         let constants = self.constants;
         let inputs = &self.inputs;
         let (mut evaluation, _) = self.evaluation_at(time, constants.pressures(core));
+        let ring_pressures = std::array::from_fn(|i| {
+            (evaluation.pressure_above(i), evaluation.groove_pressure(i), evaluation.pressure_below(i))
+        });
+        let films = constants.ring_films(
+            FILM_GAP.map(|state| core[state]),
+            evaluation.piston_velocity,
+            ring_pressures,
+            (inputs.oil_viscosity, inputs.oil_pressure_coefficient),
+        );
         for i in 0..RING_COUNT {
             let ring = &constants.rings[i];
-            let above = evaluation.pressure_above(i);
-            let below = evaluation.pressure_below(i);
-            let groove = evaluation.groove_pressure(i);
+            let (above, groove, below) = ring_pressures[i];
             let lift = core[RING_LIFT[i]];
-            let (film, friction_force) = constants.ring_film(
-                i,
-                core[FILM_GAP[i]],
-                evaluation.piston_velocity,
-                (above, groove, below),
-                (inputs.oil_viscosity, inputs.oil_pressure_coefficient),
-            );
+            let (film, friction_force) = films[i];
             let twist = self.solve_twist(i, lift, (above, below), friction_force);
             let (lower_gap, upper_gap) = twisted_flank_gaps(lift, twist.twist, ring);
             let leak = constants.flank_leak_gap;
@@ -1032,6 +1043,14 @@ impl PackSystem<'_> {
         let (velocity, acceleration) = (evaluation.piston_velocity, evaluation.piston_acceleration);
         let viscosity = inputs.oil_viscosity;
         let mut total_friction = 0.0;
+        let films = constants.ring_films_partials(
+            FILM_GAP.map(|state| core[state]),
+            velocity,
+            std::array::from_fn(|i| {
+                (evaluation.pressure_above(i), evaluation.groove_pressure(i), evaluation.pressure_below(i))
+            }),
+            (viscosity, inputs.oil_pressure_coefficient),
+        );
         for i in 0..RING_COUNT {
             let ring = &constants.rings[i];
             // Each of (p_above, p_groove, p_below): value, and its state column with
@@ -1058,14 +1077,7 @@ impl PackSystem<'_> {
             // Film and friction: dual numbers through the tabulated film, by the gap, the
             // sliding speed and the groove pressure (which sets the applied load); the edge
             // pressures enter the balance through the gas load's weights.
-            let film_gap = core[FILM_GAP[i]];
-            let film = constants.ring_film_partials(
-                i,
-                film_gap,
-                velocity,
-                (above, groove, below),
-                (viscosity, inputs.oil_pressure_coefficient),
-            );
+            let film = &films[i];
             total_friction += film.friction;
             let [rate_by_gap, rate_by_speed, rate_by_above, rate_by_groove, rate_by_below] = film.rate_by;
             let [friction_by_gap, friction_by_speed, friction_by_above, friction_by_groove, friction_by_below] =

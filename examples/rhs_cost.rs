@@ -1,4 +1,4 @@
-//! Cost of one right-hand side, one linearisation and one film look-up at a mid-stroke
+//! Cost of one right-hand side, one linearisation and the three rings' film look-ups at a mid-stroke
 //! state of the reference case (medians of 7 batches). A benchmark, not a test.
 //! Run: `cargo run --release --example rhs_cost`.
 
@@ -45,15 +45,18 @@ fn main() {
         let rhs = median_ns(|| system.rhs(black_box(time), black_box(&core)).0[0], 20_000);
         let linearisation =
             median_ns(|| system.linearisation(black_box(time), black_box(&core)).core_by_core[(0, 0)], 5_000);
-        let film = median_ns(
+        let films = median_ns(
             || {
-                simulation
-                    .constants
-                    .ring_film(0, black_box(core[FILM_GAP[0]]), -10.0, (3e5, 3e5, 2e5), (0.0045, 1e-8))
-                    .1
+                simulation.constants.ring_films(
+                    black_box(FILM_GAP.map(|state| core[state])),
+                    -10.0,
+                    [(3e5, 3e5, 2e5); 3],
+                    (0.0045, 1e-8),
+                )[0]
+                .1
             },
             50_000,
         );
-        println!("{degree:4} deg: rhs {rhs:6.0} ns, linearisation {linearisation:6.0} ns, one ring film {film:5.0} ns");
+        println!("{degree:4} deg: rhs {rhs:6.0} ns, linearisation {linearisation:6.0} ns, the three rings' films {films:5.0} ns");
     }
 }

@@ -332,26 +332,18 @@ impl FaceTable {
 
     /// [`Self::respond`] with the partial derivatives of every value with respect to
     /// `(gap, sliding velocity, applied load, viscosity)` (exact for the interpolated
-    /// tables, away from their knots).
+    /// tables, away from their knots). One face at a time: side by side, the dual numbers
+    /// of three faces spill out of the registers (2 % slower over the benchmark).
     pub fn respond_with_derivatives(&self, inputs: &FaceInputs) -> FilmValues<Dual> {
-        Self::respond_each_with_derivatives([self], [*inputs])[0]
-    }
-
-    /// [`Self::respond_with_derivatives`] of several faces side by side (see
-    /// [`Self::respond_each`]).
-    pub fn respond_each_with_derivatives<const R: usize>(
-        tables: [&FaceTable; R],
-        inputs: [FaceInputs; R],
-    ) -> [FilmValues<Dual>; R] {
         Self::evaluate_each(
-            tables,
-            inputs.map(|i| Dual::variable(i.gap, 0)),
-            inputs.map(|i| Dual::variable(i.sliding_velocity, 1)),
-            inputs.map(|i| Dual::variable(i.applied_load, 2)),
-            inputs.map(|i| Dual::variable(i.viscosity, 3)),
-            inputs.map(|i| i.pressure_upper),
-            inputs.map(|i| i.pressure_lower),
-        )
+            [self],
+            [Dual::variable(inputs.gap, 0)],
+            [Dual::variable(inputs.sliding_velocity, 1)],
+            [Dual::variable(inputs.applied_load, 2)],
+            [Dual::variable(inputs.viscosity, 3)],
+            [inputs.pressure_upper],
+            [inputs.pressure_lower],
+        )[0]
     }
 
     /// The radial balance of each face `r`, phase by phase across the faces.

@@ -33,7 +33,7 @@ use nalgebra::{SMatrix, SVector};
 use super::contact::FlankIntegrals;
 use super::contact::{equivalent_modulus, squeeze_force, squeeze_force_derivatives, AsperityContact};
 use super::dual::Dual;
-use super::film::{FaceInputs, FaceKey, FaceResponse, FaceTable};
+use super::film::{FaceInputs, FaceKey, FaceResponse, FaceTable, FilmValues};
 use super::gas::{flank_flow, flank_flow_with_derivatives, sutherland_viscosity, OrificeLaw};
 use super::kinematics::{CrankGeometry, PistonMotion};
 use super::lubrication::elastic_pressure_from_free_gap;
@@ -585,10 +585,9 @@ impl PackConstants {
     ) -> [FilmPartials; RING_COUNT] {
         let inputs: [(FaceInputs, f64); RING_COUNT] =
             std::array::from_fn(|i| self.face_inputs(i, gaps[i], piston_velocity, pressures[i], oil));
-        let all_values = FaceTable::respond_each_with_derivatives(
-            self.rings.each_ref().map(|ring| ring.face),
-            inputs.map(|(face_inputs, _)| face_inputs),
-        );
+        // Ring by ring (see FaceTable::respond_with_derivatives).
+        let all_values: [FilmValues<Dual>; RING_COUNT] =
+            std::array::from_fn(|i| self.rings[i].face.respond_with_derivatives(&inputs[i].0));
         let (direction, direction_by_velocity) = friction_direction(piston_velocity);
         std::array::from_fn(|i| {
             let height = self.rings[i].axial_height;

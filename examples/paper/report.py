@@ -93,13 +93,13 @@ EXPLANATIONS = {
         "Land 3 is set by the oil ring's drain and by the blow-by, which hardly moves."),
     ("mod4", "blowby_mg"): (
         "direction disagrees",
-        "Blow-by hardly changes (-1 %): the rings' positions over the cycle are nearly those of the "
+        "Blow-by hardly changes (-0.9 %): the rings' positions over the cycle are nearly those of the "
         "reference (see the table below), ring 1 keeps its seat through compression and combustion, and "
         "most of the blow-by passes ring 1's end gap, which the mass does not change."),
     ("mod5", "blowby_mg"): (
         "direction disagrees",
         "Positive static twist (inner edge up; 0.005 rad on both compression rings, as the paper gives no "
-        "angle) leaves the blow-by nearly where it is (+1.1 %, paper -7.3 %; the verdict reads a direction "
+        "angle) leaves the blow-by nearly where it is (+1.2 %, paper -7.3 %; the verdict reads a direction "
         "into a change this small, and round-off in the settling has moved it across the 1 % line and back "
         "between versions of the solver that agree elsewhere to 0.3 %). Both rings now seal on the outer "
         "edge of their lower flanks, but they seal there as well as flat rings do on the whole flank, "
@@ -109,10 +109,10 @@ EXPLANATIONS = {
         "(its Fig. 18a); ours stays seated."),
     ("mod6", "blowby_mg"): (
         "direction agrees",
-        "Negative twist (inner edge down) raises our blow-by by 2 %, the paper's by 16 %: same direction, "
+        "Negative twist (inner edge down) raises our blow-by by 1.9 %, the paper's by 16 %: same direction, "
         "an eighth of the size. Both rings now seal on the inner edge of their lower flanks and leave the "
         "outer edge open to the land below, the path the paper credits with its rise; the second ring "
-        "still flutters after firing TDC as in the reference (mean position 0.45 in both over the "
+        "still flutters after firing TDC as in the reference (mean position 0.46 against 0.45 over the "
         "first 90 degrees), so land 2 is vented as before and the open edges add only a little. This "
         "finding sits on a knife edge in our model: with the film blend of the previous version (2 % "
         "instead of 10 % of full-film squeeze on approach; APPROACH_SQUEEZE_SHARE in film.rs) the twisted "

@@ -45,8 +45,12 @@ def test_calibration_file_reproduces_its_three_targets(fmu, calibration):
     for name, target in calibrate.TARGETS.items():
         ours = getattr(settled, name)
         assert abs(ours / target - 1.0) <= calibrate.TARGET_TOLERANCE, (name, ours, target)
-        # The file says what the set gives (the set is stored to 6 digits).
-        assert ours == pytest.approx(calibration["achieved"][name], rel=2e-3), name
+        # The file says what the set gives. Within 1 %: the set is stored to 6 digits, and
+        # solver versions of the same accuracy move the settled figures (the blow-by by
+        # -0.21 % between the version that fitted the set and the current one; the study's
+        # numerical check, ROS34PW2 at 1e-5, moves them by up to 0.7 %). A model change that
+        # moves them further needs a new fit (scripts/paper.sh --calibrate).
+        assert ours == pytest.approx(calibration["achieved"][name], rel=1e-2), name
     # Every fitted value inside its documented range.
     for name, value in calibration["parameters"].items():
         low, high = calibration["bounds"][name]

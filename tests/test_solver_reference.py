@@ -159,8 +159,8 @@ def test_shifted_deviation_by_hand():
     assert shifted_deviation(late + 0.1, ramp, 1) == pytest.approx(0.05)
 
 
-# Measured at the default tolerance (1e-4): 0.2 % (land 2) and 0.3 % (land 3) of the peak
-# within 0.3 degree; at 1e-7, 0.002 % sample by sample. The FMU converges to the Radau
+# Measured at the default tolerance (ROS2S, 1e-3): 0.12 % (land 2) and 0.47 % (land 3) of the
+# peak within 0.3 degree; at 1e-7, 0.001 % sample by sample. The FMU converges to the Radau
 # solution as its tolerance tightens.
 @pytest.mark.parametrize("relative_tolerance, shift_degrees, allowed", [(None, SHIFT_DEGREES, 0.008), (1e-7, 0.0, 0.001)])
 def test_fmu_integrator_agrees_with_scipy_radau(radau_solution, fmu_path, tmp_path, relative_tolerance,

@@ -401,6 +401,32 @@ fn a_seated_ring_twists_little_and_its_moment_balance_holds() {
 }
 
 #[test]
+fn a_warm_twist_newton_stops_early_with_the_contact_of_its_twist() {
+    // From a start near the solution Newton stops one evaluation early (its quadratic
+    // convergence puts the next step within the tolerance) and carries the flank integrals
+    // to its last twist to first order. Two evaluations where confirming the step would
+    // take three; the twist is the cold start's, and the integrals are those evaluated at
+    // it, to round-off.
+    let constants = PackConstants::new(&Parameters::default());
+    let ring = &constants.rings[0];
+    let (above, below) = (66e5, 1e5);
+    let external = constants.twist_moment(0, above, below, 0.0);
+    for lift in [0.1e-6, 0.3e-6, 0.6e-6] {
+        let cold = constants.ring_twist(0, lift, (above, below), 0.0, ring.static_twist);
+        let warm = constants.ring_twist(0, lift, (above, below), 0.0, cold.twist * (1.0 + 1e-5));
+        assert_eq!(warm.iterations, 2, "lift {lift}");
+        assert!((warm.twist - cold.twist).abs() <= 1e-12 * cold.twist.abs(), "{} vs {}", warm.twist, cold.twist);
+        let (residual, direct) = constants.twist_residual(0, lift, warm.twist, external);
+        assert!(residual.abs() < 1e-9 * ring.twist_stiffness * warm.twist.abs(), "{residual}");
+        for (carried, evaluated) in
+            [(warm.lower.force, direct.lower.force), (warm.lower.moment, direct.lower.moment)]
+        {
+            assert!((carried - evaluated).abs() <= 1e-10 * evaluated.abs(), "{carried} vs {evaluated}");
+        }
+    }
+}
+
+#[test]
 fn the_flank_squeeze_films_sit_at_mid_flank_whatever_the_static_twist() {
     // Ring 1 closing on its lower flank at 0.1 m/s, 2 um from it at mid-flank: the squeeze
     // film is taken at the middle of the tilted flank, so a static twist (which moves the

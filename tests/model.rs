@@ -418,9 +418,7 @@ fn a_warm_twist_newton_stops_early_with_the_contact_of_its_twist() {
         assert!((warm.twist - cold.twist).abs() <= 1e-12 * cold.twist.abs(), "{} vs {}", warm.twist, cold.twist);
         let (residual, direct) = constants.twist_residual(0, lift, warm.twist, external);
         assert!(residual.abs() < 1e-9 * ring.twist_stiffness * warm.twist.abs(), "{residual}");
-        for (carried, evaluated) in
-            [(warm.lower.force, direct.lower.force), (warm.lower.moment, direct.lower.moment)]
-        {
+        for (carried, evaluated) in [(warm.lower.force, direct.lower.force), (warm.lower.moment, direct.lower.moment)] {
             assert!((carried - evaluated).abs() <= 1e-10 * evaluated.abs(), "{carried} vs {evaluated}");
         }
     }

@@ -388,7 +388,8 @@ impl FaceTable {
         // F(j) = target cos - speed G rises with the angle: find its sign change.
         let residual = |r: usize, j: usize| {
             let (table, row0) = (tables[r], row0[r]);
-            let g = table.load[row0 + j] + weight[r].value() * (table.load[row0 + ANGLE_KNOTS + j] - table.load[row0 + j]);
+            let g =
+                table.load[row0 + j] + weight[r].value() * (table.load[row0 + ANGLE_KNOTS + j] - table.load[row0 + j]);
             target[r].value() * table.angle_cos[j] - speed[r].value() * g
         };
         let (mut low, mut high) = ([0; R], [ANGLE_KNOTS - 1; R]);
@@ -448,7 +449,8 @@ impl FaceTable {
                 gas_load: gas_load[r].value(),
                 hydrodynamic_load: (eta * rho * load_factor * scale * scale).value(),
                 asperity_load: contact[r].0,
-                viscous_friction: eta * rho * friction_factor * scale + gas_shear_coefficient[r] * pressure_difference[r],
+                viscous_friction: eta * rho * friction_factor * scale
+                    + gas_shear_coefficient[r] * pressure_difference[r],
                 contact_area: contact[r].1,
                 gas_weight: share[r].value(),
                 gas_shear_coefficient: gas_shear_coefficient[r].value(),

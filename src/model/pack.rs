@@ -332,8 +332,12 @@ impl PackConstants {
             } else {
                 elastic_pressure_from_free_gap(ring.free_gap, ring.radial_width, engine.bore, contact.ring_modulus)
             };
-            let stiffness =
-                twist_stiffness(ring.axial_height, engine.bore, engine.bore - 2.0 * ring.radial_width, contact.ring_modulus);
+            let stiffness = twist_stiffness(
+                ring.axial_height,
+                engine.bore,
+                engine.bore - 2.0 * ring.radial_width,
+                contact.ring_modulus,
+            );
             let geometric_mass = contact.ring_density
                 * std::f64::consts::PI
                 * (engine.bore - ring.radial_width)

@@ -269,7 +269,12 @@ impl<const N: usize> SparseLu<N> {
     /// Factorise `d I - J` (`jacobian[(row, column)]`, positions folded into their
     /// velocities with `1/d`) in place; `false` when a pivot fails the threshold test
     /// (the buffer then holds nothing usable).
-    pub(super) fn factorise(&mut self, plan: &EliminationPlan<N>, jacobian: &SMatrix<f64, N, N>, diagonal: f64) -> bool {
+    pub(super) fn factorise(
+        &mut self,
+        plan: &EliminationPlan<N>,
+        jacobian: &SMatrix<f64, N, N>,
+        diagonal: f64,
+    ) -> bool {
         let size = plan.size;
         let j = &jacobian.data.0; // j[column][row]
         let inverse_d = 1.0 / diagonal;

@@ -440,7 +440,11 @@ pub struct Rosenbrock<const NC: usize, const NQ: usize> {
 impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
     pub fn new(settings: SolverSettings) -> Self {
         let method = settings.method();
-        Self { settings, tableau: Tableau::of(method), method, cache: JacobianCache::default(),
+        Self {
+            settings,
+            tableau: Tableau::of(method),
+            method,
+            cache: JacobianCache::default(),
             lu: Box::new(Factorisation::new()),
             lu_built_for: None,
             plan: None,

@@ -33,7 +33,7 @@ use nalgebra::{SMatrix, SVector};
 use super::contact::FlankIntegrals;
 use super::contact::{equivalent_modulus, squeeze_force, squeeze_force_derivatives, AsperityContact};
 use super::dual::Dual;
-use super::film::{FaceInputs, FaceKey, FaceResponse, FaceTable, FilmValues};
+use super::film::{FaceInputs, FaceKey, FaceResponse, FaceTable};
 use super::gas::{flank_flow, flank_flow_with_derivatives, sutherland_viscosity, OrificeLaw};
 use super::kinematics::{CrankGeometry, PistonMotion};
 use super::lubrication::elastic_pressure_from_free_gap;
@@ -578,58 +578,53 @@ impl PackConstants {
         NewtonOutcome { twist: result, converged: false }
     }
 
-    /// [`Self::ring_films`]' rates and axial frictions with their partial derivatives by
-    /// `(gap, piston velocity, p_above, p_groove, p_below)`, from the films' dual numbers.
-    pub fn ring_films_partials(
+    /// [`Self::ring_films`]' rate and axial friction of ring `i` with their partial
+    /// derivatives by `(gap, piston velocity, p_above, p_groove, p_below)`, from the film's
+    /// dual numbers (ring by ring: see [`FaceTable::respond_with_derivatives`]).
+    pub fn ring_film_partials(
         &self,
-        gaps: [f64; RING_COUNT],
+        i: usize,
+        gap: f64,
         piston_velocity: f64,
-        pressures: [(f64, f64, f64); RING_COUNT],
+        pressures: (f64, f64, f64),
         oil: (f64, f64),
-    ) -> [FilmPartials; RING_COUNT] {
-        let inputs: [(FaceInputs, f64); RING_COUNT] =
-            std::array::from_fn(|i| self.face_inputs(i, gaps[i], piston_velocity, pressures[i], oil));
-        // Ring by ring (see FaceTable::respond_with_derivatives).
-        let all_values: [FilmValues<Dual>; RING_COUNT] =
-            std::array::from_fn(|i| self.rings[i].face.respond_with_derivatives(&inputs[i].0));
+    ) -> FilmPartials {
+        let height = self.rings[i].axial_height;
+        let (inputs, viscosity_by_groove) = self.face_inputs(i, gap, piston_velocity, pressures, oil);
+        let values = self.rings[i].face.respond_with_derivatives(&inputs);
+        // Each value's partials: gap, velocity, p_above, p_groove, p_below. The gas load
+        // b (w p_U + (1 - w) p_B), b the face width (the axial height), enters the balance
+        // as a negative applied load.
+        let by = |dual: Dual, shear: f64| {
+            let [gap, velocity, load, eta] = dual.gradient;
+            [
+                gap,
+                velocity,
+                -load * height * values.gas_weight + shear,
+                load * height + eta * viscosity_by_groove,
+                -load * height * (1.0 - values.gas_weight) - shear,
+            ]
+        };
+        let viscous = by(values.viscous_friction, values.gas_shear_coefficient);
+        let rate_by = by(values.gap_rate, 0.0);
         let (direction, direction_by_velocity) = friction_direction(piston_velocity);
-        std::array::from_fn(|i| {
-            let height = self.rings[i].axial_height;
-            let viscosity_by_groove = inputs[i].1;
-            let values = &all_values[i];
-            // Each value's partials: gap, velocity, p_above, p_groove, p_below. The gas load
-            // b (w p_U + (1 - w) p_B), b the face width (the axial height), enters the
-            // balance as a negative applied load.
-            let by = |dual: Dual, shear: f64| {
-                let [gap, velocity, load, eta] = dual.gradient;
-                [
-                    gap,
-                    velocity,
-                    -load * height * values.gas_weight + shear,
-                    load * height + eta * viscosity_by_groove,
-                    -load * height * (1.0 - values.gas_weight) - shear,
-                ]
-            };
-            let viscous = by(values.viscous_friction, values.gas_shear_coefficient);
-            let rate_by = by(values.gap_rate, 0.0);
-            let boundary = self.boundary_friction(i, values.contact_area.value, values.asperity_load.value);
-            let boundary_by_gap =
-                self.boundary_friction(i, values.contact_area.gradient[0], values.asperity_load.gradient[0]);
-            let c = -self.circumference;
-            FilmPartials {
-                values: values.values(),
-                rate: values.gap_rate.value,
-                friction: c * (values.viscous_friction.value + boundary * direction),
-                rate_by,
-                friction_by: [
-                    c * (viscous[0] + boundary_by_gap * direction),
-                    c * (viscous[1] + boundary * direction_by_velocity),
-                    c * viscous[2],
-                    c * viscous[3],
-                    c * viscous[4],
-                ],
-            }
-        })
+        let boundary = self.boundary_friction(i, values.contact_area.value, values.asperity_load.value);
+        let boundary_by_gap =
+            self.boundary_friction(i, values.contact_area.gradient[0], values.asperity_load.gradient[0]);
+        let c = -self.circumference;
+        FilmPartials {
+            values: values.values(),
+            rate: values.gap_rate.value,
+            friction: c * (values.viscous_friction.value + boundary * direction),
+            rate_by,
+            friction_by: [
+                c * (viscous[0] + boundary_by_gap * direction),
+                c * (viscous[1] + boundary * direction_by_velocity),
+                c * viscous[2],
+                c * viscous[3],
+                c * viscous[4],
+            ],
+        }
     }
 
     /// Initial core state: every volume at crankcase pressure, each ring at rest on its
@@ -1046,14 +1041,6 @@ impl PackSystem<'_> {
         let (velocity, acceleration) = (evaluation.piston_velocity, evaluation.piston_acceleration);
         let viscosity = inputs.oil_viscosity;
         let mut total_friction = 0.0;
-        let films = constants.ring_films_partials(
-            FILM_GAP.map(|state| core[state]),
-            velocity,
-            std::array::from_fn(|i| {
-                (evaluation.pressure_above(i), evaluation.groove_pressure(i), evaluation.pressure_below(i))
-            }),
-            (viscosity, inputs.oil_pressure_coefficient),
-        );
         for i in 0..RING_COUNT {
             let ring = &constants.rings[i];
             // Each of (p_above, p_groove, p_below): value, and its state column with
@@ -1080,7 +1067,13 @@ impl PackSystem<'_> {
             // Film and friction: dual numbers through the tabulated film, by the gap, the
             // sliding speed and the groove pressure (which sets the applied load); the edge
             // pressures enter the balance through the gas load's weights.
-            let film = &films[i];
+            let film = constants.ring_film_partials(
+                i,
+                core[FILM_GAP[i]],
+                velocity,
+                (above, groove, below),
+                (viscosity, inputs.oil_pressure_coefficient),
+            );
             total_friction += film.friction;
             let [rate_by_gap, rate_by_speed, rate_by_above, rate_by_groove, rate_by_below] = film.rate_by;
             let [friction_by_gap, friction_by_speed, friction_by_above, friction_by_groove, friction_by_below] =

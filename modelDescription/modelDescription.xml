@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{714f6937-ed30-8535-e493-6cdc72d87d38}" description="Piston ring pack of a diesel engine: axial dynamics of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{488d75c9-5f01-4719-935d-ea18fad5fc12}" description="Piston ring pack of a diesel engine: axial dynamics of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RingPack" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -82,6 +82,9 @@
     <Unit name="s">
       <BaseUnit s="1"/>
     </Unit>
+    <Unit name="J">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Warnings: clamped values, recoverable conditions"/>
@@ -98,7 +101,7 @@
     </ScalarVariable>
     <!-- index 2 -->
     <ScalarVariable name="omega" valueReference="1" description="Crank speed; the crank angle theta is integrated from it" causality="input" variability="continuous">
-      <Real unit="rad/s" displayUnit="rpm" start="376.99" min="0.0" max="2000.0"/>
+      <Real unit="rad/s" displayUnit="rpm" start="376.99111843077515" min="0.0" max="2000.0"/>
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="p_crankcase" valueReference="2" description="Crankcase pressure below ring 3 (absolute)" causality="input" variability="continuous">
@@ -177,15 +180,15 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 22 -->
-    <ScalarVariable name="ring1.mdot_gap" valueReference="21" description="Mass flow through ring 1&apos;s end gap, positive downward" causality="output" variability="continuous">
+    <ScalarVariable name="ring1.mdot_gap" valueReference="21" description="Mass flow through ring 1&apos;s end gap, positive downward (a sample at the communication point: for mass balances use ring1.mdot_gap_mean)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
     <!-- index 23 -->
-    <ScalarVariable name="ring1.mdot_flank" valueReference="22" description="Mass flow from groove 1 over ring 1&apos;s lower flank, positive downward" causality="output" variability="continuous">
+    <ScalarVariable name="ring1.mdot_flank" valueReference="22" description="Mass flow from groove 1 over ring 1&apos;s lower flank, positive downward (a sample at the communication point: for mass balances use ring1.mdot_flank_mean)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
     <!-- index 24 -->
-    <ScalarVariable name="ring1.mdot_upper_flank" valueReference="23" description="Mass flow over ring 1&apos;s upper flank into groove 1, positive downward" causality="output" variability="continuous">
+    <ScalarVariable name="ring1.mdot_upper_flank" valueReference="23" description="Mass flow over ring 1&apos;s upper flank into groove 1, positive downward (a sample at the communication point: for mass balances use ring1.mdot_upper_flank_mean)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
     <!-- index 25 -->
@@ -221,15 +224,15 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 33 -->
-    <ScalarVariable name="ring2.mdot_gap" valueReference="32" description="Mass flow through ring 2&apos;s end gap, positive downward" causality="output" variability="continuous">
+    <ScalarVariable name="ring2.mdot_gap" valueReference="32" description="Mass flow through ring 2&apos;s end gap, positive downward (a sample at the communication point: for mass balances use ring2.mdot_gap_mean)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
     <!-- index 34 -->
-    <ScalarVariable name="ring2.mdot_flank" valueReference="33" description="Mass flow from groove 2 over ring 2&apos;s lower flank, positive downward" causality="output" variability="continuous">
+    <ScalarVariable name="ring2.mdot_flank" valueReference="33" description="Mass flow from groove 2 over ring 2&apos;s lower flank, positive downward (a sample at the communication point: for mass balances use ring2.mdot_flank_mean)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
     <!-- index 35 -->
-    <ScalarVariable name="ring2.mdot_upper_flank" valueReference="34" description="Mass flow over ring 2&apos;s upper flank into groove 2, positive downward" causality="output" variability="continuous">
+    <ScalarVariable name="ring2.mdot_upper_flank" valueReference="34" description="Mass flow over ring 2&apos;s upper flank into groove 2, positive downward (a sample at the communication point: for mass balances use ring2.mdot_upper_flank_mean)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
     <!-- index 36 -->
@@ -265,19 +268,19 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="ring3.mdot_gap" valueReference="43" description="Mass flow through ring 3&apos;s end gap, positive downward" causality="output" variability="continuous">
+    <ScalarVariable name="ring3.mdot_gap" valueReference="43" description="Mass flow through ring 3&apos;s end gap, positive downward (a sample at the communication point: for mass balances use ring3.mdot_gap_mean)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="ring3.mdot_flank" valueReference="44" description="Mass flow from groove 3 over ring 3&apos;s lower flank, positive downward" causality="output" variability="continuous">
+    <ScalarVariable name="ring3.mdot_flank" valueReference="44" description="Mass flow from groove 3 over ring 3&apos;s lower flank, positive downward (a sample at the communication point: for mass balances use ring3.mdot_flank_mean)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="ring3.mdot_upper_flank" valueReference="45" description="Mass flow over ring 3&apos;s upper flank into groove 3, positive downward" causality="output" variability="continuous">
+    <ScalarVariable name="ring3.mdot_upper_flank" valueReference="45" description="Mass flow over ring 3&apos;s upper flank into groove 3, positive downward (a sample at the communication point: for mass balances use ring3.mdot_upper_flank_mean)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="blowby.mdot" valueReference="46" description="Blow-by mass flow into the crankcase (ring 3 end gap and lower flank)" causality="output" variability="continuous">
+    <ScalarVariable name="blowby.mdot" valueReference="46" description="Blow-by mass flow into the crankcase (ring 3 end gap and lower flank) (a sample at the communication point: for mass balances use blowby.mdot_mean)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
     <!-- index 48 -->
@@ -289,7 +292,7 @@
       <Real unit="kg/cycle" displayUnit="mg/cycle"/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="blowby.Vdot" valueReference="49" description="Volumetric blow-by at crankcase conditions (the current p_crankcase), averaged over the last completed cycle" causality="output" variability="continuous">
+    <ScalarVariable name="blowby.Vdot" valueReference="49" description="Volumetric blow-by at crankcase conditions (the current p_crankcase and engine.T_crankcase), averaged over the last completed cycle" causality="output" variability="continuous">
       <Real unit="m3/s" displayUnit="L/min"/>
     </ScalarVariable>
     <!-- index 51 -->
@@ -297,7 +300,7 @@
       <Real unit="1" displayUnit="%"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="blowback.mdot" valueReference="51" description="Reverse blow-by: gas leaving land 2 upward through ring 1&apos;s end gap and lower flank" causality="output" variability="continuous">
+    <ScalarVariable name="blowback.mdot" valueReference="51" description="Reverse blow-by: gas leaving land 2 upward through ring 1&apos;s end gap and lower flank (a sample at the communication point: for mass balances use blowback.mdot_mean)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
     <!-- index 53 -->
@@ -305,7 +308,7 @@
       <Real unit="kg/cycle" displayUnit="mg/cycle"/>
     </ScalarVariable>
     <!-- index 54 -->
-    <ScalarVariable name="crevice.mdot_return" valueReference="53" description="Groove-1 gas returning to the cylinder over ring 1&apos;s upper flank" causality="output" variability="continuous">
+    <ScalarVariable name="crevice.mdot_return" valueReference="53" description="Groove-1 gas returning to the cylinder over ring 1&apos;s upper flank (a sample at the communication point: for mass balances use crevice.mdot_return_mean)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
     <!-- index 55 -->
@@ -373,11 +376,11 @@
       <Real unit="K" start="330.0" min="200.0" max="600.0"/>
     </ScalarVariable>
     <!-- index 71 -->
-    <ScalarVariable name="engine.T_crankcase" valueReference="70" description="Crankcase gas temperature, for the volumetric blow-by" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="engine.T_crankcase" valueReference="70" description="Crankcase gas temperature, for the volumetric blow-by" causality="input" variability="continuous">
       <Real unit="K" start="373.15" min="250.0" max="500.0"/>
     </ScalarVariable>
     <!-- index 72 -->
-    <ScalarVariable name="piston.T_land" valueReference="71" description="Piston land temperature: land and groove gas is isothermal at it" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="piston.T_land" valueReference="71" description="Piston land temperature: land and groove gas is isothermal at it (held over a step; follows the engine&apos;s warm-up)" causality="input" variability="continuous">
       <Real unit="K" start="470.0" min="250.0" max="800.0"/>
     </ScalarVariable>
     <!-- index 73 -->
@@ -644,6 +647,66 @@
     <ScalarVariable name="solver.jacobian_reuse_error" valueReference="137" description="Keep the Jacobian for the next step only while the error norm is below this and the regime (contacts, directions) is unchanged (0 = a fresh one every step)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.02" min="0.0" max="1000.0"/>
     </ScalarVariable>
+    <!-- index 139 -->
+    <ScalarVariable name="cylinder.mdot_out_mean" valueReference="138" description="Net mass flow out of the cylinder into the ring pack (ring 1&apos;s end gap and upper flank), mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step): its sum times the steps is the change of cylinder.outflow_mass" causality="output" variability="continuous">
+      <Real unit="kg/s" displayUnit="g/s"/>
+    </ScalarVariable>
+    <!-- index 140 -->
+    <ScalarVariable name="cylinder.H_out_mean" valueReference="139" description="Enthalpy flow leaving the cylinder with that gas, c_p T times the net mass flow, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step); the model takes the leakage gas at the piston land temperature piston.T_land (c_p = gas.gamma gas.R / (gas.gamma - 1)), not at the cylinder gas temperature" causality="output" variability="continuous">
+      <Real unit="W"/>
+    </ScalarVariable>
+    <!-- index 141 -->
+    <ScalarVariable name="cylinder.outflow_enthalpy" valueReference="140" description="Enthalpy carried out of the cylinder by the net outflow since the start, c_p piston.T_land per kg" causality="output" variability="continuous">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- index 142 -->
+    <ScalarVariable name="blowby.mdot_mean" valueReference="141" description="Blow-by mass flow into the crankcase, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
+      <Real unit="kg/s" displayUnit="g/s"/>
+    </ScalarVariable>
+    <!-- index 143 -->
+    <ScalarVariable name="blowback.mdot_mean" valueReference="142" description="Reverse blow-by out of land 2 upward, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
+      <Real unit="kg/s" displayUnit="g/s"/>
+    </ScalarVariable>
+    <!-- index 144 -->
+    <ScalarVariable name="crevice.mdot_return_mean" valueReference="143" description="Groove-1 gas returning to the cylinder over ring 1&apos;s upper flank, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
+      <Real unit="kg/s" displayUnit="g/s"/>
+    </ScalarVariable>
+    <!-- index 145 -->
+    <ScalarVariable name="ring1.mdot_gap_mean" valueReference="144" description="Mass flow through ring 1&apos;s end gap, positive downward, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
+      <Real unit="kg/s" displayUnit="g/s"/>
+    </ScalarVariable>
+    <!-- index 146 -->
+    <ScalarVariable name="ring1.mdot_flank_mean" valueReference="145" description="Mass flow from groove 1 over ring 1&apos;s lower flank, positive downward, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
+      <Real unit="kg/s" displayUnit="g/s"/>
+    </ScalarVariable>
+    <!-- index 147 -->
+    <ScalarVariable name="ring1.mdot_upper_flank_mean" valueReference="146" description="Mass flow over ring 1&apos;s upper flank into groove 1, positive downward, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
+      <Real unit="kg/s" displayUnit="g/s"/>
+    </ScalarVariable>
+    <!-- index 148 -->
+    <ScalarVariable name="ring2.mdot_gap_mean" valueReference="147" description="Mass flow through ring 2&apos;s end gap, positive downward, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
+      <Real unit="kg/s" displayUnit="g/s"/>
+    </ScalarVariable>
+    <!-- index 149 -->
+    <ScalarVariable name="ring2.mdot_flank_mean" valueReference="148" description="Mass flow from groove 2 over ring 2&apos;s lower flank, positive downward, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
+      <Real unit="kg/s" displayUnit="g/s"/>
+    </ScalarVariable>
+    <!-- index 150 -->
+    <ScalarVariable name="ring2.mdot_upper_flank_mean" valueReference="149" description="Mass flow over ring 2&apos;s upper flank into groove 2, positive downward, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
+      <Real unit="kg/s" displayUnit="g/s"/>
+    </ScalarVariable>
+    <!-- index 151 -->
+    <ScalarVariable name="ring3.mdot_gap_mean" valueReference="150" description="Mass flow through ring 3&apos;s end gap, positive downward, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
+      <Real unit="kg/s" displayUnit="g/s"/>
+    </ScalarVariable>
+    <!-- index 152 -->
+    <ScalarVariable name="ring3.mdot_flank_mean" valueReference="151" description="Mass flow from groove 3 over ring 3&apos;s lower flank, positive downward, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
+      <Real unit="kg/s" displayUnit="g/s"/>
+    </ScalarVariable>
+    <!-- index 153 -->
+    <ScalarVariable name="ring3.mdot_upper_flank_mean" valueReference="152" description="Mass flow over ring 3&apos;s upper flank into groove 3, positive downward, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
+      <Real unit="kg/s" displayUnit="g/s"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -651,60 +714,75 @@
       <Unknown index="6" dependencies="" dependenciesKind=""/>
       <Unknown index="7" dependencies="2" dependenciesKind="dependent"/>
       <Unknown index="8" dependencies="2" dependenciesKind="dependent"/>
-      <Unknown index="9" dependencies="" dependenciesKind=""/>
-      <Unknown index="10" dependencies="" dependenciesKind=""/>
-      <Unknown index="11" dependencies="" dependenciesKind=""/>
-      <Unknown index="12" dependencies="" dependenciesKind=""/>
-      <Unknown index="13" dependencies="" dependenciesKind=""/>
+      <Unknown index="9" dependencies="72" dependenciesKind="dependent"/>
+      <Unknown index="10" dependencies="72" dependenciesKind="dependent"/>
+      <Unknown index="11" dependencies="72" dependenciesKind="dependent"/>
+      <Unknown index="12" dependencies="72" dependenciesKind="dependent"/>
+      <Unknown index="13" dependencies="72" dependenciesKind="dependent"/>
       <Unknown index="14" dependencies="" dependenciesKind=""/>
       <Unknown index="15" dependencies="" dependenciesKind=""/>
-      <Unknown index="16" dependencies="1 2 4" dependenciesKind="dependent dependent dependent"/>
-      <Unknown index="17" dependencies="1 2 4" dependenciesKind="dependent dependent dependent"/>
-      <Unknown index="18" dependencies="1 2 4" dependenciesKind="dependent dependent dependent"/>
-      <Unknown index="19" dependencies="1 2 4" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="16" dependencies="1 2 4 72" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="17" dependencies="1 2 4 72" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="18" dependencies="1 2 4 72" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="19" dependencies="1 2 4 72" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="20" dependencies="" dependenciesKind=""/>
       <Unknown index="21" dependencies="" dependenciesKind=""/>
-      <Unknown index="22" dependencies="1" dependenciesKind="dependent"/>
-      <Unknown index="23" dependencies="1 2 4" dependenciesKind="dependent dependent dependent"/>
-      <Unknown index="24" dependencies="1 2 4" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="22" dependencies="1 72" dependenciesKind="dependent dependent"/>
+      <Unknown index="23" dependencies="1 2 4 72" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="24" dependencies="1 2 4 72" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="25" dependencies="" dependenciesKind=""/>
       <Unknown index="26" dependencies="" dependenciesKind=""/>
-      <Unknown index="27" dependencies="2 4" dependenciesKind="dependent dependent"/>
-      <Unknown index="28" dependencies="2 4" dependenciesKind="dependent dependent"/>
-      <Unknown index="29" dependencies="2 4" dependenciesKind="dependent dependent"/>
-      <Unknown index="30" dependencies="2 4" dependenciesKind="dependent dependent"/>
+      <Unknown index="27" dependencies="2 4 72" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="28" dependencies="2 4 72" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="29" dependencies="2 4 72" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="30" dependencies="2 4 72" dependenciesKind="dependent dependent dependent"/>
       <Unknown index="31" dependencies="" dependenciesKind=""/>
       <Unknown index="32" dependencies="" dependenciesKind=""/>
-      <Unknown index="33" dependencies="" dependenciesKind=""/>
-      <Unknown index="34" dependencies="2 4" dependenciesKind="dependent dependent"/>
-      <Unknown index="35" dependencies="2 4" dependenciesKind="dependent dependent"/>
+      <Unknown index="33" dependencies="72" dependenciesKind="dependent"/>
+      <Unknown index="34" dependencies="2 4 72" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="35" dependencies="2 4 72" dependenciesKind="dependent dependent dependent"/>
       <Unknown index="36" dependencies="" dependenciesKind=""/>
       <Unknown index="37" dependencies="" dependenciesKind=""/>
-      <Unknown index="38" dependencies="2 3 4" dependenciesKind="dependent dependent dependent"/>
-      <Unknown index="39" dependencies="2 3 4" dependenciesKind="dependent dependent dependent"/>
-      <Unknown index="40" dependencies="2 3 4" dependenciesKind="dependent dependent dependent"/>
-      <Unknown index="41" dependencies="2 3 4" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="38" dependencies="2 3 4 72" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="39" dependencies="2 3 4 72" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="40" dependencies="2 3 4 72" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="41" dependencies="2 3 4 72" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="42" dependencies="" dependenciesKind=""/>
       <Unknown index="43" dependencies="" dependenciesKind=""/>
-      <Unknown index="44" dependencies="3" dependenciesKind="dependent"/>
-      <Unknown index="45" dependencies="2 3 4" dependenciesKind="dependent dependent dependent"/>
-      <Unknown index="46" dependencies="2 3 4" dependenciesKind="dependent dependent dependent"/>
-      <Unknown index="47" dependencies="2 3 4" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="44" dependencies="3 72" dependenciesKind="dependent dependent"/>
+      <Unknown index="45" dependencies="2 3 4 72" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="46" dependencies="2 3 4 72" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="47" dependencies="2 3 4 72" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="48" dependencies="" dependenciesKind=""/>
       <Unknown index="49" dependencies="" dependenciesKind=""/>
-      <Unknown index="50" dependencies="3" dependenciesKind="dependent"/>
+      <Unknown index="50" dependencies="3 71" dependenciesKind="dependent dependent"/>
       <Unknown index="51" dependencies="" dependenciesKind=""/>
-      <Unknown index="52" dependencies="1 2 4" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="52" dependencies="1 2 4 72" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="53" dependencies="" dependenciesKind=""/>
-      <Unknown index="54" dependencies="1 2 4" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="54" dependencies="1 2 4 72" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="55" dependencies="" dependenciesKind=""/>
       <Unknown index="56" dependencies="" dependenciesKind=""/>
       <Unknown index="57" dependencies="" dependenciesKind=""/>
       <Unknown index="58" dependencies="" dependenciesKind=""/>
-      <Unknown index="59" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="60" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="59" dependencies="1 2 3 4 72" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="60" dependencies="1 2 3 4 72" dependenciesKind="dependent dependent dependent dependent dependent"/>
       <Unknown index="61" dependencies="" dependenciesKind=""/>
       <Unknown index="62" dependencies="4" dependenciesKind="dependent"/>
+      <Unknown index="139" dependencies="" dependenciesKind=""/>
+      <Unknown index="140" dependencies="" dependenciesKind=""/>
+      <Unknown index="141" dependencies="" dependenciesKind=""/>
+      <Unknown index="142" dependencies="" dependenciesKind=""/>
+      <Unknown index="143" dependencies="" dependenciesKind=""/>
+      <Unknown index="144" dependencies="" dependenciesKind=""/>
+      <Unknown index="145" dependencies="" dependenciesKind=""/>
+      <Unknown index="146" dependencies="" dependenciesKind=""/>
+      <Unknown index="147" dependencies="" dependenciesKind=""/>
+      <Unknown index="148" dependencies="" dependenciesKind=""/>
+      <Unknown index="149" dependencies="" dependenciesKind=""/>
+      <Unknown index="150" dependencies="" dependenciesKind=""/>
+      <Unknown index="151" dependencies="" dependenciesKind=""/>
+      <Unknown index="152" dependencies="" dependenciesKind=""/>
+      <Unknown index="153" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="5"/>
@@ -765,6 +843,21 @@
       <Unknown index="60"/>
       <Unknown index="61"/>
       <Unknown index="62"/>
+      <Unknown index="139"/>
+      <Unknown index="140"/>
+      <Unknown index="141"/>
+      <Unknown index="142"/>
+      <Unknown index="143"/>
+      <Unknown index="144"/>
+      <Unknown index="145"/>
+      <Unknown index="146"/>
+      <Unknown index="147"/>
+      <Unknown index="148"/>
+      <Unknown index="149"/>
+      <Unknown index="150"/>
+      <Unknown index="151"/>
+      <Unknown index="152"/>
+      <Unknown index="153"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

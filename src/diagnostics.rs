@@ -10,6 +10,7 @@
 use crate::model::oil::{roelands_pressure_coefficient, roelands_viscosity};
 use crate::model::pack::{CoreState, InputRamp, PackConstants, PackSystem, CORE_STATES, QUADRATURES};
 use crate::model::parameters::Parameters;
+use crate::model::simulation::Inputs;
 use crate::solver::OdeSystem;
 
 /// Number of core states and quadratures (for the caller's buffers).
@@ -34,7 +35,11 @@ pub extern "C" fn ringpack_diagnostic_initial_state(p_crankcase: f64, core: *mut
     }
     let result = std::panic::catch_unwind(|| {
         let parameters = Parameters::default();
-        PackConstants::new(&parameters).initial_state(p_crankcase, 0.0, roelands_viscosity(&parameters.oil, 430.0, 0.0))
+        PackConstants::new(&parameters, Inputs::default().land_temperature).initial_state(
+            p_crankcase,
+            0.0,
+            roelands_viscosity(&parameters.oil, 430.0, 0.0),
+        )
     });
     let Ok(state) = result else { return -2 };
     // SAFETY: the caller provides CORE_STATES writable doubles.
@@ -63,7 +68,7 @@ pub extern "C" fn ringpack_diagnostic_rhs(
     let state = CoreState::from_column_slice(unsafe { std::slice::from_raw_parts(core, CORE_STATES) });
     let result = std::panic::catch_unwind(|| {
         let parameters = Parameters::default();
-        let constants = PackConstants::new(&parameters);
+        let constants = PackConstants::new(&parameters, Inputs::default().land_temperature);
         let system = PackSystem::new(
             &constants,
             InputRamp::held(

@@ -35,6 +35,7 @@ pub enum Unit {
     KilogramPerCubicMetre,
     JoulePerKilogramKelvin,
     Second,
+    Joule,
 }
 
 /// A display unit: `display = factor * value + offset`.
@@ -45,7 +46,7 @@ pub struct DisplayUnit {
 }
 
 impl Unit {
-    pub const ALL: [Unit; 21] = [
+    pub const ALL: [Unit; 22] = [
         Unit::Pascal,
         Unit::RadianPerSecond,
         Unit::Radian,
@@ -67,6 +68,7 @@ impl Unit {
         Unit::KilogramPerCubicMetre,
         Unit::JoulePerKilogramKelvin,
         Unit::Second,
+        Unit::Joule,
     ];
 
     pub fn name(self) -> &'static str {
@@ -92,6 +94,7 @@ impl Unit {
             Unit::KilogramPerCubicMetre => "kg/m3",
             Unit::JoulePerKilogramKelvin => "J/(kg.K)",
             Unit::Second => "s",
+            Unit::Joule => "J",
         }
     }
 
@@ -120,6 +123,7 @@ impl Unit {
             Unit::KilogramPerCubicMetre => e(1, -3, 0, 0, 0),
             Unit::JoulePerKilogramKelvin => e(0, 2, -2, -1, 0),
             Unit::Second => e(0, 0, 1, 0, 0),
+            Unit::Joule => e(1, 2, -2, 0, 0),
         }
     }
 
@@ -206,12 +210,7 @@ impl Variable {
 }
 
 pub fn input_value(inputs: &Inputs, input: Input) -> f64 {
-    match input {
-        Input::CylinderPressure => inputs.cylinder_pressure,
-        Input::CrankSpeed => inputs.crank_speed,
-        Input::CrankcasePressure => inputs.crankcase_pressure,
-        Input::LinerTemperature => inputs.liner_temperature,
-    }
+    input.value(inputs)
 }
 
 /// The table, built once (immutable afterwards).
@@ -306,18 +305,24 @@ fn build_table() -> Vec<Variable> {
         CylinderPressure,
         Pascal,
         BAR,
-        (0.0, 1e9),
+        CylinderPressure.range(),
         "Cylinder pressure above ring 1 (absolute); the top-land crevice is at this pressure",
     );
     t.input(
         CrankSpeed,
         RadianPerSecond,
         Some("rpm"),
-        (0.0, 2000.0),
+        CrankSpeed.range(),
         "Crank speed; the crank angle theta is integrated from it",
     );
-    t.input(CrankcasePressure, Pascal, BAR, (0.0, 1e7), "Crankcase pressure below ring 3 (absolute)");
-    t.input(LinerTemperature, Kelvin, None, (200.0, 800.0), "Liner temperature; oil properties are taken at it");
+    t.input(CrankcasePressure, Pascal, BAR, CrankcasePressure.range(), "Crankcase pressure below ring 3 (absolute)");
+    t.input(
+        LinerTemperature,
+        Kelvin,
+        None,
+        LinerTemperature.range(),
+        "Liner temperature; oil properties are taken at it",
+    );
 
     // Outputs: kinematics.
     t.output("theta", Radian, DEG, "Crank angle in [0, 4 pi), 0 = firing TDC", &[], |c| {
@@ -336,19 +341,24 @@ fn build_table() -> Vec<Variable> {
         Pascal,
         BAR,
         "Second-land pressure (between rings 1 and 2; the paper's location 1)",
-        &[],
+        &[LandTemperature],
         |c| c.evaluation.pressures[1],
     );
-    t.output("land3.p", Pascal, BAR, "Third-land pressure (between rings 2 and 3; the paper's location 2)", &[], |c| {
-        c.evaluation.pressures[3]
-    });
+    t.output(
+        "land3.p",
+        Pascal,
+        BAR,
+        "Third-land pressure (between rings 2 and 3; the paper's location 2)",
+        &[LandTemperature],
+        |c| c.evaluation.pressures[3],
+    );
     for i in 0..RING_COUNT {
         t.output(
             format!("groove{}.p", i + 1),
             Pascal,
             BAR,
             format!("Gas pressure in the groove behind ring {}", i + 1),
-            &[],
+            &[LandTemperature],
             move |c| c.evaluation.pressures[2 * i],
         );
     }
@@ -358,9 +368,9 @@ fn build_table() -> Vec<Variable> {
         // A ring's twist follows its gas moment (the pressures at its edges) and its friction
         // (piston speed, oil viscosity) at once, and its sealing-edge gaps with it.
         let twist_inputs: &'static [Input] = match i {
-            0 => &[CylinderPressure, CrankSpeed, LinerTemperature],
-            2 => &[CrankSpeed, CrankcasePressure, LinerTemperature],
-            _ => &[CrankSpeed, LinerTemperature],
+            0 => &[CylinderPressure, CrankSpeed, LinerTemperature, LandTemperature],
+            2 => &[CrankSpeed, CrankcasePressure, LinerTemperature, LandTemperature],
+            _ => &[CrankSpeed, LinerTemperature, LandTemperature],
         };
         t.output(
             format!("ring{n}.lift"),
@@ -413,9 +423,9 @@ fn build_table() -> Vec<Variable> {
             format!("Ring-liner friction force on ring {n}, up positive (against the piston's motion)"),
             // The piston speed, the oil viscosity and the gas pressures at the face's edges.
             match i {
-                0 => &[CylinderPressure, CrankSpeed, LinerTemperature],
-                2 => &[CrankSpeed, CrankcasePressure, LinerTemperature],
-                _ => &[CrankSpeed, LinerTemperature],
+                0 => &[CylinderPressure, CrankSpeed, LinerTemperature, LandTemperature],
+                2 => &[CrankSpeed, CrankcasePressure, LinerTemperature, LandTemperature],
+                _ => &[CrankSpeed, LinerTemperature, LandTemperature],
             },
             move |c| c.evaluation.rings[i].friction_force,
         );
@@ -436,15 +446,15 @@ fn build_table() -> Vec<Variable> {
             move |c| c.evaluation.rings[i].film.asperity_load * c.simulation.constants.circumference,
         );
         let both: &'static [Input] = match i {
-            0 => &[CylinderPressure],
-            2 => &[CrankcasePressure],
-            _ => &[],
+            0 => &[CylinderPressure, LandTemperature],
+            2 => &[CrankcasePressure, LandTemperature],
+            _ => &[LandTemperature],
         };
         t.output(
             format!("ring{n}.mdot_gap"),
             KilogramPerSecond,
             Some("g/s"),
-            format!("Mass flow through ring {n}'s end gap, positive downward"),
+            format!("Mass flow through ring {n}'s end gap, positive downward (a sample at the communication point: for mass balances use ring{n}.mdot_gap_mean)"),
             both,
             move |c| c.evaluation.rings[i].end_gap_flow,
         );
@@ -452,7 +462,7 @@ fn build_table() -> Vec<Variable> {
             format!("ring{n}.mdot_flank"),
             KilogramPerSecond,
             Some("g/s"),
-            format!("Mass flow from groove {n} over ring {n}'s lower flank, positive downward"),
+            format!("Mass flow from groove {n} over ring {n}'s lower flank, positive downward (a sample at the communication point: for mass balances use ring{n}.mdot_flank_mean)"),
             twist_inputs,
             move |c| c.evaluation.rings[i].lower_flank_flow,
         );
@@ -460,7 +470,7 @@ fn build_table() -> Vec<Variable> {
             format!("ring{n}.mdot_upper_flank"),
             KilogramPerSecond,
             Some("g/s"),
-            format!("Mass flow over ring {n}'s upper flank into groove {n}, positive downward"),
+            format!("Mass flow over ring {n}'s upper flank into groove {n}, positive downward (a sample at the communication point: for mass balances use ring{n}.mdot_upper_flank_mean)"),
             twist_inputs,
             move |c| c.evaluation.rings[i].upper_flank_flow,
         );
@@ -470,8 +480,8 @@ fn build_table() -> Vec<Variable> {
         "blowby.mdot",
         KilogramPerSecond,
         Some("g/s"),
-        "Blow-by mass flow into the crankcase (ring 3 end gap and lower flank)",
-        &[CrankSpeed, CrankcasePressure, LinerTemperature],
+        "Blow-by mass flow into the crankcase (ring 3 end gap and lower flank) (a sample at the communication point: for mass balances use blowby.mdot_mean)",
+        &[CrankSpeed, CrankcasePressure, LinerTemperature, LandTemperature],
         |c| c.evaluation.blowby_flow(),
     );
     t.output("blowby.mass", Kilogram, Some("mg"), "Blow-by mass since the start", &[], |c| {
@@ -489,12 +499,12 @@ fn build_table() -> Vec<Variable> {
         "blowby.Vdot",
         CubicMetrePerSecond,
         Some("L/min"),
-        "Volumetric blow-by at crankcase conditions (the current p_crankcase), averaged over the last completed cycle",
-        &[CrankcasePressure],
+        "Volumetric blow-by at crankcase conditions (the current p_crankcase and engine.T_crankcase), averaged over the last completed cycle",
+        &[CrankcasePressure, CrankcaseGasTemperature],
         |c| {
             let simulation = c.simulation;
             let density = simulation.state.inputs.crankcase_pressure
-                / (simulation.parameters.gas.gas_constant * simulation.parameters.engine.crankcase_gas_temperature);
+                / (simulation.parameters.gas.gas_constant * simulation.state.inputs.crankcase_gas_temperature);
             simulation.state.last_cycle.map_or(0.0, |cycle| {
                 if cycle.duration > 0.0 && density > 0.0 {
                     cycle.blowby / cycle.duration / density
@@ -522,8 +532,8 @@ fn build_table() -> Vec<Variable> {
         "blowback.mdot",
         KilogramPerSecond,
         Some("g/s"),
-        "Reverse blow-by: gas leaving land 2 upward through ring 1's end gap and lower flank",
-        &[CylinderPressure, CrankSpeed, LinerTemperature],
+        "Reverse blow-by: gas leaving land 2 upward through ring 1's end gap and lower flank (a sample at the communication point: for mass balances use blowback.mdot_mean)",
+        &[CylinderPressure, CrankSpeed, LinerTemperature, LandTemperature],
         |c| c.evaluation.blowback_flow(),
     );
     t.output(
@@ -538,8 +548,8 @@ fn build_table() -> Vec<Variable> {
         "crevice.mdot_return",
         KilogramPerSecond,
         Some("g/s"),
-        "Groove-1 gas returning to the cylinder over ring 1's upper flank",
-        &[CylinderPressure, CrankSpeed, LinerTemperature],
+        "Groove-1 gas returning to the cylinder over ring 1's upper flank (a sample at the communication point: for mass balances use crevice.mdot_return_mean)",
+        &[CylinderPressure, CrankSpeed, LinerTemperature, LandTemperature],
         |c| c.evaluation.crevice_return_flow(),
     );
     t.output(
@@ -569,7 +579,8 @@ fn build_table() -> Vec<Variable> {
         &[],
         |c| c.simulation.state.trapped_mass,
     );
-    let every_input: &'static [Input] = &[CylinderPressure, CrankSpeed, CrankcasePressure, LinerTemperature];
+    let every_input: &'static [Input] =
+        &[CylinderPressure, CrankSpeed, CrankcasePressure, LinerTemperature, LandTemperature];
     t.output("friction.F", Newton, None, "Ring-pack friction force on the rings, up positive", every_input, |c| {
         c.evaluation.friction_force()
     });
@@ -641,21 +652,20 @@ fn build_table() -> Vec<Variable> {
     t.parameter("engine.T_ivc", Kelvin, None, (200.0, 600.0), "Charge temperature at inlet valve closing", |p| {
         &mut p.engine.charge_temperature_at_ivc
     });
-    t.parameter(
-        "engine.T_crankcase",
+    // Were parameters before they became inputs: their value references stay where they were.
+    t.input(
+        CrankcaseGasTemperature,
         Kelvin,
         None,
-        (250.0, 500.0),
+        CrankcaseGasTemperature.range(),
         "Crankcase gas temperature, for the volumetric blow-by",
-        |p| &mut p.engine.crankcase_gas_temperature,
     );
-    t.parameter(
-        "piston.T_land",
+    t.input(
+        LandTemperature,
         Kelvin,
         None,
-        (250.0, 800.0),
-        "Piston land temperature: land and groove gas is isothermal at it",
-        |p| &mut p.engine.land_temperature,
+        LandTemperature.range(),
+        "Piston land temperature: land and groove gas is isothermal at it (held over a step; follows the engine's warm-up)",
     );
     t.parameter("land2.volume", CubicMetre, CM3, (1e-9, 1e-4), "Second-land gas volume", |p| {
         &mut p.engine.land2_volume
@@ -913,7 +923,99 @@ fn build_table() -> Vec<Variable> {
         "Keep the Jacobian for the next step only while the error norm is below this and the regime (contacts, directions) is unchanged (0 = a fresh one every step)",
         |p| &mut p.solver.jacobian_reuse_error,
     );
+
+    // Appended after every earlier variable, so that no value reference moved: step means
+    // of the flows and the enthalpy leaving the cylinder (issue 12).
+    step_mean_outputs(&mut t);
     t.variables
+}
+
+/// The step-mean flows: each the mass (or enthalpy) that passed in the last completed
+/// communication step over the step's length, from the integrated quadratures, so that a
+/// master summing `mean x step` closes its balance exactly, where sampled flows at 1-degree
+/// points miss the sub-step peaks (+46 % on ring 1's loss in a measured cycle).
+fn step_mean_outputs(t: &mut TableBuilder) {
+    use crate::model::pack::{
+        BLOWBACK_MASS, BLOWBY_MASS, CREVICE_RETURN_MASS, CYLINDER_ENTHALPY_OUTFLOW, CYLINDER_OUTFLOW, RING_GAP_MASS,
+        RING_LOWER_FLANK_MASS, RING_UPPER_FLANK_MASS,
+    };
+    use Unit::*;
+    const MEAN: &str = "mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)";
+    t.output(
+        "cylinder.mdot_out_mean",
+        KilogramPerSecond,
+        Some("g/s"),
+        format!("Net mass flow out of the cylinder into the ring pack (ring 1's end gap and upper flank), {MEAN}: its sum times the steps is the change of cylinder.outflow_mass"),
+        &[],
+        |c| c.simulation.step_mean(CYLINDER_OUTFLOW),
+    );
+    t.output(
+        "cylinder.H_out_mean",
+        Watt,
+        None,
+        format!("Enthalpy flow leaving the cylinder with that gas, c_p T times the net mass flow, {MEAN}; the model takes the leakage gas at the piston land temperature piston.T_land (c_p = gas.gamma gas.R / (gas.gamma - 1)), not at the cylinder gas temperature"),
+        &[],
+        |c| c.simulation.step_mean(CYLINDER_ENTHALPY_OUTFLOW),
+    );
+    t.output(
+        "cylinder.outflow_enthalpy",
+        Joule,
+        None,
+        "Enthalpy carried out of the cylinder by the net outflow since the start, c_p piston.T_land per kg",
+        &[],
+        |c| c.simulation.state.integrator.quadrature[CYLINDER_ENTHALPY_OUTFLOW],
+    );
+    t.output(
+        "blowby.mdot_mean",
+        KilogramPerSecond,
+        Some("g/s"),
+        format!("Blow-by mass flow into the crankcase, {MEAN}"),
+        &[],
+        |c| c.simulation.step_mean(BLOWBY_MASS),
+    );
+    t.output(
+        "blowback.mdot_mean",
+        KilogramPerSecond,
+        Some("g/s"),
+        format!("Reverse blow-by out of land 2 upward, {MEAN}"),
+        &[],
+        |c| c.simulation.step_mean(BLOWBACK_MASS),
+    );
+    t.output(
+        "crevice.mdot_return_mean",
+        KilogramPerSecond,
+        Some("g/s"),
+        format!("Groove-1 gas returning to the cylinder over ring 1's upper flank, {MEAN}"),
+        &[],
+        |c| c.simulation.step_mean(CREVICE_RETURN_MASS),
+    );
+    for i in 0..RING_COUNT {
+        let n = i + 1;
+        t.output(
+            format!("ring{n}.mdot_gap_mean"),
+            KilogramPerSecond,
+            Some("g/s"),
+            format!("Mass flow through ring {n}'s end gap, positive downward, {MEAN}"),
+            &[],
+            move |c| c.simulation.step_mean(RING_GAP_MASS[i]),
+        );
+        t.output(
+            format!("ring{n}.mdot_flank_mean"),
+            KilogramPerSecond,
+            Some("g/s"),
+            format!("Mass flow from groove {n} over ring {n}'s lower flank, positive downward, {MEAN}"),
+            &[],
+            move |c| c.simulation.step_mean(RING_LOWER_FLANK_MASS[i]),
+        );
+        t.output(
+            format!("ring{n}.mdot_upper_flank_mean"),
+            KilogramPerSecond,
+            Some("g/s"),
+            format!("Mass flow over ring {n}'s upper flank into groove {n}, positive downward, {MEAN}"),
+            &[],
+            move |c| c.simulation.step_mean(RING_UPPER_FLANK_MASS[i]),
+        );
+    }
 }
 
 /// Check every parameter against its range, then their consistency.

@@ -47,7 +47,7 @@ fn mass_is_conserved_over_ten_cycles_to_round_off() {
 fn nothing_flows_or_moves_without_pressure_difference_or_motion() {
     let parameters = Parameters::default();
     let p = 2.0e5;
-    let inputs = Inputs { cylinder_pressure: p, crank_speed: 0.0, crankcase_pressure: p, liner_temperature: 430.0 };
+    let inputs = Inputs { cylinder_pressure: p, crank_speed: 0.0, crankcase_pressure: p, ..Inputs::default() };
     let mut simulation = Simulation::new(parameters, inputs, 0.0).unwrap();
     let start = simulation.state.integrator.core;
     let evaluation = simulation.evaluate();
@@ -332,7 +332,7 @@ fn a_seated_ring_lifts_exactly_when_inertia_beats_the_gas_load() {
     // up with m r omega^2 (1 + r/l). The gas load A_f (p_above - p_below)/2 holds it down.
     // Threshold by hand: delta p* = 2 m r omega^2 (1 + r/l) / A_f.
     let parameters = Parameters::default();
-    let constants = PackConstants::new(&parameters);
+    let constants = PackConstants::new(&parameters, Inputs::default().land_temperature);
     let ring = &constants.rings[1];
     let (r, l) = (0.5 * parameters.engine.stroke, parameters.engine.rod_length);
     let inertia = ring.mass * r * OMEGA * OMEGA * (1.0 + r / l);
@@ -371,7 +371,7 @@ fn twist_is_the_free_twist_in_flight_and_follows_the_static_twist() {
     for static_twist in [0.0, 0.004, -0.004] {
         let mut parameters = Parameters::default();
         parameters.rings[0].static_twist = static_twist;
-        let constants = PackConstants::new(&parameters);
+        let constants = PackConstants::new(&parameters, Inputs::default().land_temperature);
         let twist = constants.ring_twist(0, 35e-6, (6e5, 1e5), 0.0, static_twist);
         let expected = static_twist + 5e5 * (3.2e-3f64.powi(2) - 2e-3f64.powi(2)) / 12.0 / 167.8;
         assert!((twist.twist - expected).abs() < 1e-3 * expected.abs().max(1e-4), "{} vs {expected}", twist.twist);
@@ -385,7 +385,7 @@ fn twist_is_the_free_twist_in_flight_and_follows_the_static_twist() {
 fn a_seated_ring_twists_little_and_its_moment_balance_holds() {
     // Ring 1 pressed on its lower flank by 65 bar: the free twist would be 0.02 rad (33 um
     // at the edges, half the clearance); the flank contact takes the moment instead.
-    let constants = PackConstants::new(&Parameters::default());
+    let constants = PackConstants::new(&Parameters::default(), Inputs::default().land_temperature);
     let ring = &constants.rings[0];
     let (above, below) = (66e5, 1e5);
     let free = ring.static_twist + constants.twist_moment(0, above, below, 0.0) / ring.twist_stiffness;
@@ -407,7 +407,7 @@ fn a_warm_twist_newton_stops_early_with_the_contact_of_its_twist() {
     // to its last twist to first order. Two evaluations where confirming the step would
     // take three; the twist is the cold start's, and the integrals are those evaluated at
     // it, to round-off.
-    let constants = PackConstants::new(&Parameters::default());
+    let constants = PackConstants::new(&Parameters::default(), Inputs::default().land_temperature);
     let ring = &constants.rings[0];
     let (above, below) = (66e5, 1e5);
     let external = constants.twist_moment(0, above, below, 0.0);
@@ -433,7 +433,7 @@ fn the_flank_squeeze_films_sit_at_mid_flank_whatever_the_static_twist() {
     let squeeze_at = |static_twist: f64| {
         let mut parameters = Parameters::default();
         parameters.rings[0].static_twist = static_twist;
-        let constants = PackConstants::new(&parameters);
+        let constants = PackConstants::new(&parameters, Inputs::default().land_temperature);
         let mut core = constants.initial_state(1.013e5, 0.0, 0.004);
         core[RING_LIFT[0]] = 2e-6;
         core[RING_LIFT_RATE[0]] = -0.1;
@@ -456,7 +456,7 @@ fn the_flank_squeeze_films_sit_at_mid_flank_whatever_the_static_twist() {
 fn the_regime_changes_where_a_ring_enters_its_oil_layer_a_film_touches_or_the_piston_turns() {
     use ringpack::solver::OdeSystem;
     let parameters = Parameters::default();
-    let constants = PackConstants::new(&parameters);
+    let constants = PackConstants::new(&parameters, Inputs::default().land_temperature);
     let system = PackSystem::new(&constants, tdc_at_rest(), [0.0; 3]);
     let mut core = constants.initial_state(1.013e5, 0.0, 0.004);
     let layer = constants.rings[1].flank_oil_layer;

@@ -5,7 +5,9 @@ use std::ffi::CString;
 
 use super::types::*;
 use crate::model::parameters::Parameters;
-use crate::model::simulation::{visit_jacobian, Input, Inputs, PackJacobian, Simulation, SimulationState, StepError};
+use crate::model::simulation::{
+    visit_jacobian, Input, Inputs, PackJacobian, Simulation, SimulationState, StepError, COMMUNICATION_STEP_LIMIT_DEG,
+};
 use crate::model_description::{guid, LOG_CATEGORIES};
 use crate::variables::{self, check_parameters, input_value, variables, Access, OutputContext};
 
@@ -114,6 +116,8 @@ pub struct Instance {
     /// stayed at its start). Reported as fmi2Terminated = true: the same step would fail
     /// again, and masters such as fmpy otherwise retry it forever.
     pub step_discarded: bool,
+    /// The coarse-step warning was given (once per instance).
+    coarse_step_warned: bool,
 }
 
 /// A refusal: the status to return and the message to log.
@@ -143,6 +147,7 @@ impl Instance {
             pending_input_rates: Vec::new(),
             last_successful_time: 0.0,
             step_discarded: false,
+            coarse_step_warned: false,
         }
     }
 
@@ -374,24 +379,45 @@ impl Instance {
     }
 
     pub fn do_step(&mut self, current_time: f64, step: f64) -> Outcome {
-        let simulation = self.simulation.as_mut().expect("a simulation exists after initialization");
+        let Some(simulation) = self.simulation.as_mut() else {
+            return Err(Refusal {
+                status: fmi2Status::fmi2Error,
+                message: "fmi2DoStep: the instance holds no simulation (it was never initialized)".to_string(),
+            });
+        };
         let cycles_before = simulation.state.last_cycle;
         self.pending_input_rates.clear();
         match simulation.do_step(current_time, step) {
-            Ok(()) => {
+            Ok(report) => {
                 self.step_discarded = false;
                 self.last_successful_time = simulation.time();
-                if simulation.state.last_cycle != cycles_before {
-                    if let Some(cycle) = simulation.state.last_cycle {
-                        let message = format!(
-                            "cycle completed at t = {:.6} s: blow-by {:.4} mg, blow-back {:.4} mg, crevice return {:.4} mg",
-                            simulation.time(),
+                let cycle_message = match simulation.state.last_cycle {
+                    Some(cycle) if simulation.state.last_cycle != cycles_before => {
+                        let event_time =
+                            simulation.state.start_time + simulation.state.cycle_mark.map_or(0.0, |m| m.time);
+                        Some(format!(
+                            "cycle completed at t = {event_time:.6} s: blow-by {:.4} mg, blow-back {:.4} mg, crevice return {:.4} mg",
                             cycle.blowby * 1e6,
                             cycle.blowback * 1e6,
                             cycle.crevice_return * 1e6
-                        );
-                        self.log(fmi2Status::fmi2OK, EVENTS, &message);
+                        ))
                     }
+                    _ => None,
+                };
+                if report.crank_angle > COMMUNICATION_STEP_LIMIT_DEG && !self.coarse_step_warned {
+                    self.coarse_step_warned = true;
+                    let message = format!(
+                        "fmi2DoStep: the communication step covers {:.3} degrees of crank angle, more than the \
+                         {COMMUNICATION_STEP_LIMIT_DEG} degrees within which the ring pack follows the cylinder \
+                         pressure (sampled only at communication points): blow-by and land pressures are off by \
+                         more than 1 %; use steps of at most {COMMUNICATION_STEP_LIMIT_DEG} degrees (this warning \
+                         is given once per instance)",
+                        report.crank_angle
+                    );
+                    self.log(fmi2Status::fmi2Warning, WARNING, &message);
+                }
+                if let Some(message) = cycle_message {
+                    self.log(fmi2Status::fmi2OK, EVENTS, &message);
                 }
                 Ok(fmi2Status::fmi2OK)
             }
@@ -447,12 +473,7 @@ impl Instance {
 }
 
 fn set_input_field(inputs: &mut Inputs, input: Input, value: f64) {
-    match input {
-        Input::CylinderPressure => inputs.cylinder_pressure = value,
-        Input::CrankSpeed => inputs.crank_speed = value,
-        Input::CrankcasePressure => inputs.crankcase_pressure = value,
-        Input::LinerTemperature => inputs.liner_temperature = value,
-    }
+    *input.value_mut(inputs) = value;
 }
 
 /// Serialized FMU state: magic, format version, the GUID of the model description it
@@ -522,13 +543,8 @@ fn visit_copy(copy: &mut StateCopy, v: &mut impl crate::model::simulation::Field
             v.real(field(&mut copy.parameters));
         }
     }
-    for value in [
-        &mut copy.inputs.cylinder_pressure,
-        &mut copy.inputs.crank_speed,
-        &mut copy.inputs.crankcase_pressure,
-        &mut copy.inputs.liner_temperature,
-    ] {
-        v.real(value);
+    for input in Input::ALL {
+        v.real(input.value_mut(&mut copy.inputs));
     }
     let mut present = copy.simulation.is_some();
     v.flag(&mut present);

@@ -93,6 +93,13 @@ impl OrificeLaw {
         law
     }
 
+    /// The same law for gas at another temperature (K): only `1 / sqrt(R T)` depends on it,
+    /// the tables and bounds on `gamma` alone, so a changing land temperature costs no rebuild.
+    pub fn at_temperature(mut self, gas_constant: f64, temperature: f64) -> Self {
+        self.inverse_sqrt_rt = 1.0 / (gas_constant * temperature).sqrt();
+        self
+    }
+
     /// Subsonic compressibility factor `psi(r)` for `r_crit < r <= 1`, closed form.
     fn subsonic_factor_exact(&self, ratio: f64) -> f64 {
         self.subsonic_factor_and_slope_exact(ratio).0

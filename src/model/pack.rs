@@ -37,7 +37,7 @@ use super::film::{FaceInputs, FaceKey, FaceResponse, FaceTable};
 use super::gas::{flank_flow, flank_flow_with_derivatives, sutherland_viscosity, OrificeLaw};
 use super::kinematics::{CrankGeometry, PistonMotion};
 use super::lubrication::elastic_pressure_from_free_gap;
-use super::parameters::{Parameters, RING_COUNT};
+use super::parameters::{GasParameters, Parameters, RING_COUNT};
 use super::twist::{flat_ring_gas_moment, twist_stiffness};
 use crate::solver::{Linearisation, OdeSystem};
 
@@ -66,7 +66,23 @@ pub const BLOWBACK_MASS: usize = 2;
 pub const CREVICE_RETURN_MASS: usize = 3;
 /// Work done against ring-liner friction (J since the start).
 pub const FRICTION_WORK: usize = 4;
-pub const QUADRATURES: usize = 5;
+/// Signed mass through each ring's end gap, downward positive (kg since the start).
+pub const RING_GAP_MASS: [usize; RING_COUNT] = [5, 6, 7];
+/// Signed mass over each ring's lower flank, out of its groove downward (kg).
+pub const RING_LOWER_FLANK_MASS: [usize; RING_COUNT] = [8, 9, 10];
+/// Signed mass over each ring's upper flank, into its groove downward (kg).
+pub const RING_UPPER_FLANK_MASS: [usize; RING_COUNT] = [11, 12, 13];
+/// Enthalpy carried out of the cylinder by the net outflow, `c_p T_land` per kg (J).
+pub const CYLINDER_ENTHALPY_OUTFLOW: usize = 14;
+pub const QUADRATURES: usize = 15;
+/// Quadratures that only report (step means, enthalpy): each is the integral of flows whose
+/// masses the core states already carry, so they stay out of the error norm, and adding
+/// them left the step-size control of the others exactly as it was.
+pub const REPORTING_QUADRATURES: std::ops::RangeInclusive<usize> = RING_GAP_MASS[0]..=CYLINDER_ENTHALPY_OUTFLOW;
+/// Land temperature (K) at which the tolerances' typical masses are taken: fixed, so that
+/// the tolerances do not move with the land-temperature input and a restored run repeats
+/// bit for bit whatever the temperature did before.
+pub const NOMINAL_LAND_TEMPERATURE: f64 = 470.0;
 
 /// Sliding speed (m/s) over which boundary friction turns round at a dead centre: the
 /// piston takes about 10 us (0.2 deg at 3600 rpm) to cross it.
@@ -290,17 +306,25 @@ pub struct PackConstants {
     /// Typical state magnitudes for tolerances.
     pub core_scale: CoreState,
     pub quadrature_scale: QuadratureState,
+    /// Land and groove gas temperature (K) the gas constants above are taken at.
+    pub land_temperature: f64,
+    /// `c_p T_land` (J/kg): the enthalpy per kg of the gas leaving the cylinder, which the
+    /// model takes at the land temperature like all leakage gas.
+    pub enthalpy_per_mass: f64,
 }
 
 impl PackConstants {
-    pub fn new(parameters: &Parameters) -> Self {
+    /// The constants of `parameters` with the land and groove gas at `land_temperature` (K).
+    pub fn new(parameters: &Parameters, land_temperature: f64) -> Self {
         let engine = &parameters.engine;
         let gas = &parameters.gas;
         let contact = &parameters.contact;
         let circumference = std::f64::consts::PI * engine.bore;
-        let rt = gas.gas_constant * engine.land_temperature;
+        // Tolerance scales at the nominal temperature; everything else at the given one
+        // (`set_land_temperature` below, which `new` ends with).
+        let rt = gas.gas_constant * NOMINAL_LAND_TEMPERATURE;
         let viscosity = sutherland_viscosity(
-            engine.land_temperature,
+            NOMINAL_LAND_TEMPERATURE,
             gas.sutherland_viscosity,
             gas.sutherland_temperature,
             gas.sutherland_constant,
@@ -396,7 +420,7 @@ impl PackConstants {
                 pin_offset: engine.pin_offset,
             },
             circumference,
-            orifice: OrificeLaw::new(gas.gas_constant, engine.land_temperature, gas.heat_capacity_ratio),
+            orifice: OrificeLaw::new(gas.gas_constant, NOMINAL_LAND_TEMPERATURE, gas.heat_capacity_ratio),
             pressure_per_mass: std::array::from_fn(|k| rt / volumes[k]),
             reference_volume: volumes,
             gas_constant_temperature: rt,
@@ -405,9 +429,41 @@ impl PackConstants {
             flank_leak_gap: gas.flank_leak_gap,
             asperity_friction_coefficient: contact.asperity_friction_coefficient,
             core_scale,
-            // Friction work: about 5 J a cycle at the reference point.
-            quadrature_scale: QuadratureState::from_fn(|k, _| if k == FRICTION_WORK { 1e-3 } else { land_mass }),
+            // Friction work: about 5 J a cycle at the reference point; the reporting
+            // quadratures are not error-controlled (an infinite scale drops them from the norm).
+            quadrature_scale: QuadratureState::from_fn(|k, _| match k {
+                FRICTION_WORK => 1e-3,
+                k if REPORTING_QUADRATURES.contains(&k) => f64::INFINITY,
+                _ => land_mass,
+            }),
+            land_temperature: NOMINAL_LAND_TEMPERATURE,
+            enthalpy_per_mass: 0.0,
         }
+        .at_land_temperature(gas, land_temperature)
+    }
+
+    /// The same constants with the land and groove gas at `temperature` (K): `R T`, the gas
+    /// viscosity in the laminar flank law, the orifice law and `c_p T`. The tolerance scales
+    /// stay at [`NOMINAL_LAND_TEMPERATURE`].
+    pub fn at_land_temperature(mut self, gas: &GasParameters, temperature: f64) -> Self {
+        let rt = gas.gas_constant * temperature;
+        let viscosity = sutherland_viscosity(
+            temperature,
+            gas.sutherland_viscosity,
+            gas.sutherland_temperature,
+            gas.sutherland_constant,
+        );
+        let circumference = self.circumference;
+        for ring in &mut self.rings {
+            ring.laminar_coefficient = circumference / (24.0 * viscosity * rt * ring.radial_width);
+        }
+        self.orifice = self.orifice.at_temperature(gas.gas_constant, temperature);
+        self.pressure_per_mass = std::array::from_fn(|k| rt / self.reference_volume[k]);
+        self.gas_constant_temperature = rt;
+        let gamma = gas.heat_capacity_ratio;
+        self.enthalpy_per_mass = gamma / (gamma - 1.0) * rt;
+        self.land_temperature = temperature;
+        self
     }
 
     /// Gas pressure (Pa) of each gas-mass state: grooves lose `A_back h` of volume to the
@@ -1040,6 +1096,7 @@ impl PackSystem<'_> {
         let jerk = constants.crank.jerk_from_sin_cos(crank.sin, crank.cos, crank.omega, inputs.omega_rate);
         let (velocity, acceleration) = (evaluation.piston_velocity, evaluation.piston_acceleration);
         let viscosity = inputs.oil_viscosity;
+        let enthalpy_per_mass = constants.enthalpy_per_mass;
         let mut total_friction = 0.0;
         for i in 0..RING_COUNT {
             let ring = &constants.rings[i];
@@ -1232,6 +1289,12 @@ impl PackSystem<'_> {
                 if i + 1 == RING_COUNT {
                     quadrature_target[BLOWBY_MASS] += d_lower + d_gap;
                 }
+                quadrature_target[RING_GAP_MASS[i]] += d_gap;
+                quadrature_target[RING_LOWER_FLANK_MASS[i]] += d_lower;
+                quadrature_target[RING_UPPER_FLANK_MASS[i]] += d_upper;
+                if i == 0 {
+                    quadrature_target[CYLINDER_ENTHALPY_OUTFLOW] += enthalpy_per_mass * (d_upper + d_gap);
+                }
             }
         }
         // Friction power -F v: the velocity's own rate.
@@ -1240,7 +1303,7 @@ impl PackSystem<'_> {
     }
 
     /// The rates of the core and the quadratures from an evaluation at `core`.
-    fn rates(evaluation: &PackEvaluation, core: &CoreState) -> (CoreState, QuadratureState) {
+    fn rates(&self, evaluation: &PackEvaluation, core: &CoreState) -> (CoreState, QuadratureState) {
         let [ring1, ring2, ring3] = evaluation.rings;
         let mut rate = CoreState::zeros();
         rate[GROOVE1_MASS] = ring1.upper_flank_flow - ring1.lower_flank_flow;
@@ -1259,6 +1322,12 @@ impl PackSystem<'_> {
         quadrature[BLOWBACK_MASS] = evaluation.blowback_flow();
         quadrature[CREVICE_RETURN_MASS] = evaluation.crevice_return_flow();
         quadrature[FRICTION_WORK] = evaluation.friction_power();
+        for (i, ring) in evaluation.rings.iter().enumerate() {
+            quadrature[RING_GAP_MASS[i]] = ring.end_gap_flow;
+            quadrature[RING_LOWER_FLANK_MASS[i]] = ring.lower_flank_flow;
+            quadrature[RING_UPPER_FLANK_MASS[i]] = ring.upper_flank_flow;
+        }
+        quadrature[CYLINDER_ENTHALPY_OUTFLOW] = self.constants.enthalpy_per_mass * evaluation.cylinder_outflow();
         (rate, quadrature)
     }
 }
@@ -1279,11 +1348,11 @@ impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
         out: &mut Linearisation<CORE_STATES, QUADRATURES>,
     ) -> Option<(CoreState, QuadratureState)> {
         let evaluation = self.evaluate_with_linearisation_into(time, core, out);
-        Some(Self::rates(&evaluation, core))
+        Some(self.rates(&evaluation, core))
     }
 
     fn rhs(&self, time: f64, core: &CoreState) -> (CoreState, QuadratureState) {
-        Self::rates(&self.evaluate(time, core), core)
+        self.rates(&self.evaluate(time, core), core)
     }
 
     fn core_scale(&self) -> CoreState {

@@ -26,11 +26,6 @@ pub struct EngineParameters {
     pub inlet_valve_closing: f64,
     /// Charge temperature at inlet valve closing (K).
     pub charge_temperature_at_ivc: f64,
-    /// Piston land temperature (K): gas in lands and grooves is isothermal at it
-    /// (Furuhama: leakage gas takes the wall temperature).
-    pub land_temperature: f64,
-    /// Crankcase gas temperature (K), only for the volumetric blow-by output.
-    pub crankcase_gas_temperature: f64,
     /// Second-land (between rings 1 and 2) gas volume (m3).
     pub land2_volume: f64,
     /// Third-land (between rings 2 and 3) gas volume (m3).
@@ -208,9 +203,6 @@ impl Default for Parameters {
                 // 35 deg after intake BDC, as in examples/reference_engine.py.
                 inlet_valve_closing: 575f64.to_radians(),
                 charge_temperature_at_ivc: 330.0,
-                land_temperature: 470.0,
-                // 373 K turns MODEL.md 5's 1.68 mg/cycle at 3600 rpm into its 3.2 L/min.
-                crankcase_gas_temperature: 373.15,
                 land2_volume: 0.40 * CM3,
                 land3_volume: 0.40 * CM3,
             },

@@ -23,11 +23,29 @@ pub struct Inputs {
     pub crankcase_pressure: f64,
     /// Liner temperature (K).
     pub liner_temperature: f64,
+    /// Piston land temperature (K): gas in lands and grooves is isothermal at it
+    /// (Furuhama: leakage gas takes the wall temperature). An input because it follows the
+    /// engine's warm-up in a system model.
+    pub land_temperature: f64,
+    /// Crankcase gas temperature (K), for the volumetric blow-by only.
+    pub crankcase_gas_temperature: f64,
 }
+
+/// 3600 rpm in rad/s, exactly as the default experiment's step assumes it (`120 pi`).
+pub const REFERENCE_CRANK_SPEED: f64 = 120.0 * std::f64::consts::PI;
 
 impl Default for Inputs {
     fn default() -> Self {
-        Self { cylinder_pressure: 1.013e5, crank_speed: 376.99, crankcase_pressure: 1.013e5, liner_temperature: 430.0 }
+        Self {
+            cylinder_pressure: 1.013e5,
+            crank_speed: REFERENCE_CRANK_SPEED,
+            crankcase_pressure: 1.013e5,
+            liner_temperature: 430.0,
+            // MODEL.md 4 (lands 470 K).
+            land_temperature: 470.0,
+            // 373 K turns MODEL.md 5's 1.68 mg/cycle at 3600 rpm into its 3.2 L/min.
+            crankcase_gas_temperature: 373.15,
+        }
     }
 }
 
@@ -38,15 +56,78 @@ pub enum Input {
     CrankSpeed,
     CrankcasePressure,
     LinerTemperature,
+    LandTemperature,
+    CrankcaseGasTemperature,
 }
 
+/// Number of inputs.
+pub const INPUT_COUNT: usize = 6;
+
 impl Input {
+    pub const ALL: [Input; INPUT_COUNT] = [
+        Input::CylinderPressure,
+        Input::CrankSpeed,
+        Input::CrankcasePressure,
+        Input::LinerTemperature,
+        Input::LandTemperature,
+        Input::CrankcaseGasTemperature,
+    ];
+
     pub fn name(self) -> &'static str {
         match self {
             Input::CylinderPressure => "p_cyl",
             Input::CrankSpeed => "omega",
             Input::CrankcasePressure => "p_crankcase",
             Input::LinerTemperature => "T_liner",
+            Input::LandTemperature => "piston.T_land",
+            Input::CrankcaseGasTemperature => "engine.T_crankcase",
+        }
+    }
+
+    /// SI unit, for messages.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Input::CylinderPressure | Input::CrankcasePressure => "Pa",
+            Input::CrankSpeed => "rad/s",
+            _ => "K",
+        }
+    }
+
+    /// The range the model accepts (inclusive), declared as min/max in the description;
+    /// a value, or an input ramp's value anywhere inside a step, outside it is refused.
+    pub fn range(self) -> (f64, f64) {
+        match self {
+            // Absolute pressures: 0 to 10 kbar (cylinder) and 100 bar (crankcase).
+            Input::CylinderPressure => (0.0, 1e9),
+            // Forward only, up to 19 000 rpm.
+            Input::CrankSpeed => (0.0, 2000.0),
+            Input::CrankcasePressure => (0.0, 1e7),
+            // Roelands' law has its asymptote at 138 K.
+            Input::LinerTemperature => (200.0, 800.0),
+            Input::LandTemperature => (250.0, 800.0),
+            Input::CrankcaseGasTemperature => (250.0, 500.0),
+        }
+    }
+
+    pub fn value(self, inputs: &Inputs) -> f64 {
+        match self {
+            Input::CylinderPressure => inputs.cylinder_pressure,
+            Input::CrankSpeed => inputs.crank_speed,
+            Input::CrankcasePressure => inputs.crankcase_pressure,
+            Input::LinerTemperature => inputs.liner_temperature,
+            Input::LandTemperature => inputs.land_temperature,
+            Input::CrankcaseGasTemperature => inputs.crankcase_gas_temperature,
+        }
+    }
+
+    pub fn value_mut(self, inputs: &mut Inputs) -> &mut f64 {
+        match self {
+            Input::CylinderPressure => &mut inputs.cylinder_pressure,
+            Input::CrankSpeed => &mut inputs.crank_speed,
+            Input::CrankcasePressure => &mut inputs.crankcase_pressure,
+            Input::LinerTemperature => &mut inputs.liner_temperature,
+            Input::LandTemperature => &mut inputs.land_temperature,
+            Input::CrankcaseGasTemperature => &mut inputs.crankcase_gas_temperature,
         }
     }
 }
@@ -55,23 +136,24 @@ impl Input {
 #[derive(Clone, Debug, PartialEq)]
 pub enum InputError {
     NotFinite { input: &'static str, value: f64 },
-    NegativePressure { input: &'static str, value: f64 },
-    NegativeSpeed { value: f64 },
-    TemperatureOutOfRange { value: f64, min: f64, max: f64 },
+    OutOfRange { input: Input, value: f64 },
 }
 
 impl std::fmt::Display for InputError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             InputError::NotFinite { input, value } => write!(f, "input {input} = {value} is not a finite number"),
-            InputError::NegativePressure { input, value } => {
-                write!(f, "input {input} = {value} Pa is a negative absolute pressure")
-            }
-            InputError::NegativeSpeed { value } => {
-                write!(f, "input omega = {value} rad/s is negative: the crank turns forward only")
-            }
-            InputError::TemperatureOutOfRange { value, min, max } => {
-                write!(f, "input T_liner = {value} K is outside [{min}, {max}] K")
+            InputError::OutOfRange { input, value } => {
+                let (min, max) = input.range();
+                let unit = input.unit();
+                let why = match input {
+                    Input::CylinderPressure | Input::CrankcasePressure if *value < 0.0 => {
+                        ": a negative absolute pressure"
+                    }
+                    Input::CrankSpeed if *value < 0.0 => ": the crank turns forward only",
+                    _ => "",
+                };
+                write!(f, "input {} = {value} {unit} is outside [{min}, {max}] {unit}{why}", input.name())
             }
         }
     }
@@ -79,24 +161,78 @@ impl std::fmt::Display for InputError {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum StepError {
-    NonPositiveStep { step: f64 },
-    TimeMismatch { expected: f64, actual: f64 },
+    NonPositiveStep {
+        step: f64,
+    },
+    TimeMismatch {
+        expected: f64,
+        actual: f64,
+    },
+    /// A first-order input derivative takes its input out of range before the step's end.
+    RampLeavesRange {
+        input: Input,
+        start: f64,
+        rate: f64,
+        end: f64,
+        step: f64,
+    },
+    /// The step spans more engine cycles than one call may integrate.
+    TooManyCycles {
+        step: f64,
+        cycles: f64,
+    },
     Solver(SolverError),
 }
+
+/// Most engine cycles one communication step may span: about 15 s of computing on one core
+/// (33 s of engine time at 3600 rpm). A longer step is refused rather than left to hold the
+/// master for minutes.
+pub const MAX_CYCLES_PER_STEP: f64 = 1000.0;
 
 impl std::fmt::Display for StepError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             StepError::NonPositiveStep { step } => {
-                write!(f, "communicationStepSize = {step} s: it must be positive")
+                write!(f, "communicationStepSize = {step} s: it must be positive and finite")
             }
             StepError::TimeMismatch { expected, actual } => {
                 write!(f, "expected currentCommunicationPoint = {expected} s but was {actual} s")
             }
+            StepError::RampLeavesRange { input, start, rate, end, step } => {
+                let (min, max) = input.range();
+                let unit = input.unit();
+                write!(
+                    f,
+                    "the derivative {rate} {unit}/s of input {} takes it from {start} to {end} {unit} over the \
+                     {step} s step, outside [{min}, {max}] {unit}: give a smaller derivative or a shorter step",
+                    input.name()
+                )
+            }
+            StepError::TooManyCycles { step, cycles } => write!(
+                f,
+                "communicationStepSize = {step} s spans {cycles:.0} engine cycles; one step may span at most \
+                 {MAX_CYCLES_PER_STEP:.0}: split it"
+            ),
             StepError::Solver(error) => write!(f, "{error}; the state is kept at the start of the step"),
         }
     }
 }
+
+/// What a successful step reports to the shell.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepReport {
+    /// Crank angle the step covered (deg).
+    pub crank_angle: f64,
+}
+
+/// Largest communication step, in crank degrees, at which the settled blow-by stays within
+/// 1 % of the 0.25-degree result, held or interpolated inputs alike (`examples/step_limit.rs`:
+/// the mean of cycles 21-60 on four grid phases, and no settled cycle more than 5 % off; at
+/// 6 degrees the worst is -0.64 % held, -0.48 % interpolated, land peaks within 1.3 %; 7.2
+/// degrees fails by -1.15 % held and by +-15 % cycle bursts interpolated; from 9 degrees held
+/// inputs drop the pack into a pattern 17-40 % low). The cylinder pressure is sampled at
+/// communication points only: beyond this step the shell warns once per instance.
+pub const COMMUNICATION_STEP_LIMIT_DEG: f64 = 6.0;
 
 /// Totals over one completed 720-degree cycle.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -123,12 +259,19 @@ pub struct CycleMark {
 /// Everything that evolves: plain data, so a copy is an FMU state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SimulationState {
+    /// The integrator, on time since `start_time`: a start time of 1e9 s leaves a step of
+    /// 1e-5 s its full precision.
     pub integrator: SolverState<CORE_STATES, QUADRATURES>,
+    /// Absolute time of the start (s): the master's time is `start_time + integrator.time`.
+    pub start_time: f64,
     pub inputs: Inputs,
     /// First-order input derivatives set for the next step, in `Input` order.
-    pub input_rates: [f64; 4],
+    pub input_rates: [f64; INPUT_COUNT],
     /// Whether the master gave each derivative.
-    pub input_rates_given: [bool; 4],
+    pub input_rates_given: [bool; INPUT_COUNT],
+    /// The quadratures at the start of the last completed step (with `previous_step`, the
+    /// step-mean flows).
+    pub step_start_quadrature: QuadratureState,
     /// Unwrapped crank angle at `integrator.time` (rad).
     pub theta: f64,
     /// Crank speed at the previous communication point and the step since, for the
@@ -164,14 +307,14 @@ impl Simulation {
     /// A simulation at `start_time` with the given parameters and inputs.
     pub fn new(parameters: Parameters, inputs: Inputs, start_time: f64) -> Result<Self, ParameterError> {
         parameters.check_consistency()?;
-        let constants = PackConstants::new(&parameters);
+        let constants = PackConstants::new(&parameters, inputs.land_temperature);
         let start_velocity = constants.crank.motion(parameters.theta_start, inputs.crank_speed, 0.0).velocity;
         let start_viscosity = roelands_viscosity(&parameters.oil, inputs.liner_temperature, 0.0);
         let core = constants.initial_state(inputs.crankcase_pressure, start_velocity, start_viscosity);
-        let integrator = SolverState::new(start_time, core, QuadratureState::zeros());
+        let integrator = SolverState::new(0.0, core, QuadratureState::zeros());
         let theta = parameters.theta_start;
         let on_boundary = theta.rem_euclid(FOUR_PI) == 0.0;
-        let cycle_mark = on_boundary.then_some(CycleMark { time: start_time, ..CycleMark::default() });
+        let cycle_mark = on_boundary.then_some(CycleMark::default());
         let next_cycle_boundary = (theta / FOUR_PI).floor() as i64 + 1;
         let ivc = parameters.engine.inlet_valve_closing;
         let next_inlet_valve_closing = ((theta - ivc) / FOUR_PI).floor() as i64 + 1;
@@ -180,9 +323,11 @@ impl Simulation {
             constants,
             state: SimulationState {
                 integrator,
+                start_time,
                 inputs,
-                input_rates: [0.0; 4],
-                input_rates_given: [false; 4],
+                input_rates: [0.0; INPUT_COUNT],
+                input_rates_given: [false; INPUT_COUNT],
+                step_start_quadrature: QuadratureState::zeros(),
                 theta,
                 previous_crank_speed: inputs.crank_speed,
                 previous_step: 0.0,
@@ -198,8 +343,25 @@ impl Simulation {
         })
     }
 
+    /// The master's time (s).
     pub fn time(&self) -> f64 {
+        self.state.start_time + self.state.integrator.time
+    }
+
+    /// Time since the start (s), on which the integrator runs.
+    pub fn elapsed(&self) -> f64 {
         self.state.integrator.time
+    }
+
+    /// Mean over the last completed communication step of quadrature `k`'s rate: the
+    /// quantity that passed in the step over its length (0 before the first step).
+    pub fn step_mean(&self, k: usize) -> f64 {
+        let step = self.state.previous_step;
+        if step > 0.0 {
+            (self.state.integrator.quadrature[k] - self.state.step_start_quadrature[k]) / step
+        } else {
+            0.0
+        }
     }
 
     pub fn statistics(&self) -> SolverStatistics {
@@ -222,28 +384,17 @@ impl Simulation {
         if !value.is_finite() {
             return Err(InputError::NotFinite { input: input.name(), value });
         }
-        match input {
-            Input::CylinderPressure | Input::CrankcasePressure if value < 0.0 => {
-                Err(InputError::NegativePressure { input: input.name(), value })
-            }
-            Input::CrankSpeed if value < 0.0 => Err(InputError::NegativeSpeed { value }),
-            // Roelands' law has its asymptote at 138 K.
-            Input::LinerTemperature if !(200.0..=800.0).contains(&value) => {
-                Err(InputError::TemperatureOutOfRange { value, min: 200.0, max: 800.0 })
-            }
-            _ => Ok(()),
+        let (min, max) = input.range();
+        if !(min..=max).contains(&value) {
+            return Err(InputError::OutOfRange { input, value });
         }
+        Ok(())
     }
 
     pub fn set_input(&mut self, input: Input, value: f64) -> Result<(), InputError> {
         Self::check_input(input, value)?;
-        let inputs = &mut self.state.inputs;
-        match input {
-            Input::CylinderPressure => inputs.cylinder_pressure = value,
-            Input::CrankSpeed => inputs.crank_speed = value,
-            Input::CrankcasePressure => inputs.crankcase_pressure = value,
-            Input::LinerTemperature => inputs.liner_temperature = value,
-        }
+        *input.value_mut(&mut self.state.inputs) = value;
+        self.follow_land_temperature();
         Ok(())
     }
 
@@ -310,24 +461,45 @@ impl Simulation {
 
     /// Advance by one communication step. On failure the state is left at the start of
     /// the step and the instance can go on (with a smaller step or other inputs).
-    pub fn do_step(&mut self, current_time: f64, step: f64) -> Result<(), StepError> {
+    pub fn do_step(&mut self, current_time: f64, step: f64) -> Result<StepReport, StepError> {
         if !(step > 0.0) || !step.is_finite() {
             return Err(StepError::NonPositiveStep { step });
         }
-        let expected = self.state.integrator.time;
+        let expected = self.time();
         let drift_allowed = 1e-9 * expected.abs().max(step).max(1e-6);
-        if (current_time - expected).abs() > drift_allowed {
+        // Written so that a NaN point fails the test.
+        if !((current_time - expected).abs() <= drift_allowed) {
             return Err(StepError::TimeMismatch { expected, actual: current_time });
         }
+        // The ramps are linear: an input in range at both ends of the step is in range
+        // throughout.
+        for input in Input::ALL {
+            let index = input as usize;
+            if !self.state.input_rates_given[index] {
+                continue;
+            }
+            let start = input.value(&self.state.inputs);
+            let rate = self.state.input_rates[index];
+            let end = start + rate * step;
+            if Self::check_input(input, end).is_err() {
+                return Err(StepError::RampLeavesRange { input, start, rate, end, step });
+            }
+        }
+        let ramp = self.ramp();
+        let cycles = (ramp.theta_at(self.elapsed() + step) - ramp.theta) / FOUR_PI;
+        if cycles > MAX_CYCLES_PER_STEP {
+            return Err(StepError::TooManyCycles { step, cycles });
+        }
         let saved = self.state;
-        let result = self.advance(step);
+        let result = self.advance(ramp, step);
         match result {
             Ok(()) => {
                 self.state.previous_crank_speed = saved.inputs.crank_speed;
                 self.state.previous_step = step;
+                self.state.step_start_quadrature = saved.integrator.quadrature;
                 self.apply_input_ramps(step);
-                self.state.input_rates_given = [false; 4];
-                Ok(())
+                self.state.input_rates_given = [false; INPUT_COUNT];
+                Ok(StepReport { crank_angle: (self.state.theta - saved.theta).to_degrees() })
             }
             Err(error) => {
                 // The solution rolls back; the Jacobian the failed attempt may have
@@ -339,62 +511,67 @@ impl Simulation {
         }
     }
 
-    /// After a step with input derivatives, the inputs stand at their ramped values.
+    /// After a step with input derivatives, the inputs stand at their ramped values (in
+    /// range: `do_step` checked the ramps' ends the same way).
     fn apply_input_ramps(&mut self, step: f64) {
-        let rate = |input: Input| self.input_rate(input) * step;
-        let (p_cyl, omega, p_cc, t_liner) = (
-            rate(Input::CylinderPressure),
-            rate(Input::CrankSpeed),
-            rate(Input::CrankcasePressure),
-            rate(Input::LinerTemperature),
-        );
-        let inputs = &mut self.state.inputs;
-        inputs.cylinder_pressure = (inputs.cylinder_pressure + p_cyl).max(0.0);
-        inputs.crank_speed = (inputs.crank_speed + omega).max(0.0);
-        inputs.crankcase_pressure = (inputs.crankcase_pressure + p_cc).max(0.0);
-        inputs.liner_temperature += t_liner;
+        for input in Input::ALL {
+            let index = input as usize;
+            if self.state.input_rates_given[index] {
+                let (min, max) = input.range();
+                let value = input.value_mut(&mut self.state.inputs);
+                *value = (*value + self.state.input_rates[index] * step).clamp(min, max);
+            }
+        }
+        self.follow_land_temperature();
     }
 
-    fn advance(&mut self, step: f64) -> Result<(), SolverError> {
-        let ramp = self.ramp();
+    /// Take the gas constants to the land-temperature input if it moved. The kept Jacobian
+    /// was evaluated at the old temperature: it is renewed at the next step.
+    fn follow_land_temperature(&mut self) {
+        let temperature = self.state.inputs.land_temperature;
+        if temperature != self.constants.land_temperature {
+            self.constants = self.constants.at_land_temperature(&self.parameters.gas, temperature);
+            self.solver.invalidate_jacobian();
+        }
+    }
+
+    /// Integrate over one step, stopping on every event inside it in order, however many:
+    /// cycle boundaries (firing TDC, `theta = 0 mod 4 pi`) and inlet valve closings. The
+    /// next event of each kind is counted in the state, so an event on a step's end is
+    /// never seen twice.
+    fn advance(&mut self, ramp: InputRamp, step: f64) -> Result<(), SolverError> {
         let start = self.state.integrator.time;
         let end = start + step;
         let theta_end = ramp.theta_at(end);
-        // Events inside the step: cycle boundaries (firing TDC, theta = 0 mod 4 pi) and
-        // inlet valve closing. The solver stops exactly on each. The next event of each
-        // kind is counted in the state, so an event on a step's end is never seen twice.
         let ivc = self.parameters.engine.inlet_valve_closing;
-        let mut events: [(f64, bool); 8] = [(f64::INFINITY, false); 8];
-        let mut count = 0;
         let mut next_boundary = self.state.next_cycle_boundary;
         let mut next_ivc = self.state.next_inlet_valve_closing;
-        for (offset, is_boundary) in [(0.0, true), (ivc, false)] {
-            let index = if is_boundary { &mut next_boundary } else { &mut next_ivc };
-            while count < events.len() {
-                let target = offset + *index as f64 * FOUR_PI;
-                if target > theta_end + EVENT_ANGLE_TOLERANCE {
-                    break;
-                }
-                let time = crossing_time(&ramp, target).unwrap_or(end).clamp(start, end);
-                events[count] = (time, is_boundary);
-                count += 1;
-                *index += 1;
-            }
-        }
-        events[..count].sort_by(|a, b| a.0.total_cmp(&b.0));
         let system = PackSystem::new(&self.constants, ramp, self.state.twist_start);
-        for &(time, is_boundary) in &events[..count] {
+        loop {
+            let boundary_angle = next_boundary as f64 * FOUR_PI;
+            let ivc_angle = ivc + next_ivc as f64 * FOUR_PI;
+            // A boundary and an inlet valve closing at the same angle: the boundary first.
+            let (angle, is_boundary) =
+                if boundary_angle <= ivc_angle { (boundary_angle, true) } else { (ivc_angle, false) };
+            if angle > theta_end + EVENT_ANGLE_TOLERANCE {
+                break;
+            }
+            let time = crossing_time(&ramp, angle).unwrap_or(end).clamp(start, end);
             if time > self.state.integrator.time {
                 self.solver.advance_to(&system, &mut self.state.integrator, time)?;
             }
             if is_boundary {
                 self.state.mark_cycle_boundary();
+                next_boundary += 1;
             } else {
                 let pressure = ramp.cylinder_pressure + ramp.cylinder_pressure_rate * (time - ramp.start_time);
-                let volume = cylinder_volume(&self.parameters, &self.constants, ramp.theta_at(time));
+                // At the closing's own angle (not the ramp's angle at the solved time), so
+                // that the volume does not depend on where the step fell.
+                let volume = cylinder_volume(&self.parameters, &self.constants, ivc);
                 let engine = &self.parameters.engine;
                 self.state.trapped_mass =
                     pressure * volume / (self.parameters.gas.gas_constant * engine.charge_temperature_at_ivc);
+                next_ivc += 1;
             }
         }
         self.solver.advance_to(&system, &mut self.state.integrator, end)?;
@@ -510,15 +687,11 @@ impl SimulationState {
         ] {
             v.count(counter);
         }
-        let inputs = &mut self.inputs;
-        for value in [
-            &mut inputs.cylinder_pressure,
-            &mut inputs.crank_speed,
-            &mut inputs.crankcase_pressure,
-            &mut inputs.liner_temperature,
-        ] {
-            v.real(value);
+        v.real(&mut self.start_time);
+        for input in Input::ALL {
+            v.real(input.value_mut(&mut self.inputs));
         }
+        self.step_start_quadrature.iter_mut().for_each(|x| v.real(x));
         self.input_rates.iter_mut().for_each(|x| v.real(x));
         self.input_rates_given.iter_mut().for_each(|x| v.flag(x));
         v.real(&mut self.theta);

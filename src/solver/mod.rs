@@ -94,7 +94,8 @@ pub trait OdeSystem<const NC: usize, const NQ: usize> {
     /// finite-difference increments of the Jacobian). Must be positive.
     fn core_scale(&self) -> SVector<f64, NC>;
 
-    /// Typical magnitude of each quadrature.
+    /// Typical magnitude of each quadrature; infinite for a quadrature that only reports
+    /// (it is then left out of the error control).
     fn quadrature_scale(&self) -> SVector<f64, NQ>;
 
     /// Whether a core state is physically admissible (e.g. no negative gas mass). A step
@@ -793,11 +794,18 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
             let scale = atol * core_scale[k] + rtol * state.core[k].abs().max(new_core[k].abs());
             sum += (error_core[k] / scale).powi(2);
         }
+        // A quadrature with an infinite scale only reports: it is left out of the norm and
+        // of its count, so adding one changes no other state's step-size control.
+        let mut controlled = NC;
         for k in 0..NQ {
+            if quadrature_scale[k].is_infinite() {
+                continue;
+            }
             let scale = atol * quadrature_scale[k] + rtol * state.quadrature[k].abs().max(new_quad[k].abs());
             sum += (error_quad[k] / scale).powi(2);
+            controlled += 1;
         }
-        let error_norm = (sum / (NC + NQ) as f64).sqrt();
+        let error_norm = (sum / controlled as f64).sqrt();
 
         if error_norm <= 1.0 {
             state.core = new_core;

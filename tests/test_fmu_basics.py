@@ -91,7 +91,8 @@ def test_variables_names_references_units():
     """The interface the brief and the examples rely on."""
     expected = {
         "p_cyl": (0, "input", "Pa", 101300.0),
-        "omega": (1, "input", "rad/s", 376.99),
+        # 3600 rpm exactly (120 pi): the default experiment's step assumes it.
+        "omega": (1, "input", "rad/s", 120.0 * math.pi),
         "p_crankcase": (2, "input", "Pa", 101300.0),
         "T_liner": (3, "input", "K", 430.0),
         "theta": (4, "output", "rad", None),
@@ -110,6 +111,9 @@ def test_variables_names_references_units():
         "friction.fmep": (60, "output", "Pa", None),
         "oil.eta": (61, "output", "Pa.s", None),
         "theta_start": (62, "parameter", "rad", 0.0),
+        # Parameters until issue 12 made them inputs, at their old value references.
+        "engine.T_crankcase": (70, "input", "K", 373.15),
+        "piston.T_land": (71, "input", "K", 470.0),
     }
     for name, (vr, causality, unit, start) in expected.items():
         variable = VARIABLES[name]
@@ -123,7 +127,7 @@ def test_variables_names_references_units():
         assert VARIABLES[f"groove{i}.p"].unit == "Pa"
     references = sorted(v.vr for v in VARIABLES.values())
     assert references == list(range(len(references))), "value references are 0..n-1 without gaps"
-    assert h.INPUTS == ["p_cyl", "omega", "p_crankcase", "T_liner"]
+    assert h.INPUTS == ["p_cyl", "omega", "p_crankcase", "T_liner", "engine.T_crankcase", "piston.T_land"]
     for name in h.PARAMETERS:
         variable = VARIABLES[name]
         assert variable.variability == "fixed" and variable.start is not None, name

@@ -404,7 +404,8 @@ impl Instance {
                     }
                     _ => None,
                 };
-                if report.crank_angle > COMMUNICATION_STEP_LIMIT_DEG && !self.coarse_step_warned {
+                // A step of exactly the limit, summed from radians, may exceed it at round-off.
+                if report.crank_angle > COMMUNICATION_STEP_LIMIT_DEG * (1.0 + 1e-9) && !self.coarse_step_warned {
                     self.coarse_step_warned = true;
                     let message = format!(
                         "fmi2DoStep: the communication step covers {:.3} degrees of crank angle, more than the \

@@ -27,6 +27,27 @@ pub const LOG_CATEGORIES: [(&str, &str); 5] = [
     ("logAll", "Everything, including every call"),
 ];
 
+/// The `<CoSimulation>` capability flags, each honest (INTERFACE.md); the documentation
+/// page reads them from here too.
+pub const CAPABILITIES: [(&str, &str); 10] = [
+    ("needsExecutionTool", "false"),
+    ("canHandleVariableCommunicationStepSize", "true"),
+    // The input derivatives of `fmi2SetRealInputDerivatives` are followed inside the step.
+    ("canInterpolateInputs", "true"),
+    ("maxOutputDerivativeOrder", "0"),
+    ("canRunAsynchronuously", "false"),
+    ("canBeInstantiatedOnlyOncePerProcess", "false"),
+    ("canNotUseMemoryManagementFunctions", "true"),
+    ("canGetAndSetFMUstate", "true"),
+    ("canSerializeFMUstate", "true"),
+    ("providesDirectionalDerivative", "false"),
+];
+
+/// The value of a capability flag of [`CAPABILITIES`].
+pub fn capability(name: &str) -> Option<&'static str> {
+    CAPABILITIES.iter().find(|(flag, _)| *flag == name).map(|(_, value)| *value)
+}
+
 /// The description and its GUID, generated once per process.
 pub fn model_description() -> &'static (String, String) {
     static DESCRIPTION: OnceLock<(String, String)> = OnceLock::new();
@@ -94,19 +115,8 @@ fn write_document(writer: &mut Writer<Cursor<Vec<u8>>>, guid: &str) -> std::io::
         .write_inner_content(|writer| {
             writer
                 .create_element("CoSimulation")
-                .with_attributes([
-                    ("modelIdentifier", MODEL_IDENTIFIER),
-                    ("needsExecutionTool", "false"),
-                    ("canHandleVariableCommunicationStepSize", "true"),
-                    ("canInterpolateInputs", "true"),
-                    ("maxOutputDerivativeOrder", "0"),
-                    ("canRunAsynchronuously", "false"),
-                    ("canBeInstantiatedOnlyOncePerProcess", "false"),
-                    ("canNotUseMemoryManagementFunctions", "true"),
-                    ("canGetAndSetFMUstate", "true"),
-                    ("canSerializeFMUstate", "true"),
-                    ("providesDirectionalDerivative", "false"),
-                ])
+                .with_attribute(("modelIdentifier", MODEL_IDENTIFIER))
+                .with_attributes(CAPABILITIES)
                 .write_empty()?;
             writer.create_element("UnitDefinitions").write_inner_content(|writer| {
                 for unit in Unit::ALL {
@@ -157,12 +167,8 @@ fn write_document(writer: &mut Writer<Cursor<Vec<u8>>>, guid: &str) -> std::io::
             writer.create_element("ModelVariables").write_inner_content(|writer| {
                 for (index, variable) in table.iter().enumerate() {
                     writer.write_event(Event::Comment(BytesText::new(&format!(" index {} ", index + 1))))?;
-                    let reference = index.to_string();
-                    let (causality, variability) = match variable.causality() {
-                        Causality::Parameter => ("parameter", "fixed"),
-                        Causality::Input => ("input", "continuous"),
-                        Causality::Output => ("output", "continuous"),
-                    };
+                    let reference = variable.value_reference.to_string();
+                    let (causality, variability) = (variable.causality().name(), variable.variability().name());
                     let mut element = writer.create_element("ScalarVariable").with_attributes([
                         ("name", variable.name.as_str()),
                         ("valueReference", reference.as_str()),

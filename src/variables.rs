@@ -2,8 +2,17 @@
 //! modelDescription generator, the `fmi2GetReal`/`fmi2SetReal` dispatch, the start values
 //! and the serialized state all read this table, so they cannot disagree.
 //!
-//! A value reference is the variable's index in the table. Start values are read from the
-//! default parameter set and default inputs through the same accessors the FMU uses.
+//! Value references are a written-out, stable numbering, not positions: users' saved master
+//! configurations refer to them, so once given, a number belongs to its variable for good.
+//! The builder numbers the declarations in table order (0, 1, 2, ... as they were when the
+//! number was the table index); a removed variable leaves a [`TableBuilder::retire`] in its
+//! place, which consumes its number so that it is never given again; a new variable is
+//! declared after the last one (whatever group it belongs to) and so takes the next number.
+//! `tests/data/value_references.txt` freezes the numbers and a test holds the table to it.
+//! Every look-up by number goes through [`variable`].
+//!
+//! Start values are read from the default parameter set and default inputs through the same
+//! accessors the FMU uses.
 
 use std::sync::OnceLock;
 
@@ -171,6 +180,8 @@ pub struct OutputContext<'a> {
 }
 
 pub struct Variable {
+    /// The FMI value reference: stable for good (module doc).
+    pub value_reference: u32,
     pub name: String,
     pub description: String,
     pub unit: Unit,
@@ -181,12 +192,50 @@ pub struct Variable {
     pub access: Access,
 }
 
+/// FMI variability, as the description declares it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    /// Set before initialization ends, constant afterwards.
+    Fixed,
+    Continuous,
+}
+
+impl Causality {
+    /// The name `modelDescription.xml` uses.
+    pub fn name(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+        }
+    }
+}
+
+impl Variability {
+    /// The name `modelDescription.xml` uses.
+    pub fn name(self) -> &'static str {
+        match self {
+            Variability::Fixed => "fixed",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
 impl Variable {
     pub fn causality(&self) -> Causality {
         match self.access {
             Access::Parameter(_) => Causality::Parameter,
             Access::Input(_) => Causality::Input,
             Access::Output(..) => Causality::Output,
+        }
+    }
+
+    /// Parameters are fixed: the pack's constants (face tables, masses, stiffnesses) are
+    /// derived from them once, at initialization.
+    pub fn variability(&self) -> Variability {
+        match self.causality() {
+            Causality::Parameter => Variability::Fixed,
+            Causality::Input | Causality::Output => Variability::Continuous,
         }
     }
 
@@ -214,22 +263,91 @@ pub fn input_value(inputs: &Inputs, input: Input) -> f64 {
     }
 }
 
-/// The table, built once (immutable afterwards).
+/// A value reference that belonged to a removed variable: never given again.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Retired {
+    pub value_reference: u32,
+    pub name: &'static str,
+    /// Why it went, for the documentation and for the message to a master that still uses it.
+    pub reason: &'static str,
+}
+
+struct Table {
+    /// In value-reference order (the builder numbers in declaration order).
+    variables: Vec<Variable>,
+    retired: Vec<Retired>,
+    /// Position in `variables` of each value reference (`None`: retired).
+    by_reference: Vec<Option<usize>>,
+}
+
+fn table() -> &'static Table {
+    static TABLE: OnceLock<Table> = OnceLock::new();
+    TABLE.get_or_init(|| {
+        let builder = build_table();
+        let mut by_reference = vec![None; builder.next_reference as usize];
+        for (position, variable) in builder.variables.iter().enumerate() {
+            by_reference[variable.value_reference as usize] = Some(position);
+        }
+        Table { variables: builder.variables, retired: builder.retired, by_reference }
+    })
+}
+
+/// The table, built once (immutable afterwards), in value-reference order.
 pub fn variables() -> &'static [Variable] {
-    static TABLE: OnceLock<Vec<Variable>> = OnceLock::new();
-    TABLE.get_or_init(build_table)
+    &table().variables
+}
+
+/// The variable of a value reference: the one look-up by number (`None` for a number that
+/// was never given or is retired).
+pub fn variable(reference: u32) -> Option<&'static Variable> {
+    let table = table();
+    let position = (*table.by_reference.get(reference as usize)?)?;
+    Some(&table.variables[position])
+}
+
+/// [`variable`], or why there is none, in words a user can act on (a retired number names
+/// the variable it had).
+pub fn lookup(reference: u32) -> Result<&'static Variable, String> {
+    variable(reference).ok_or_else(|| match retired().iter().find(|r| r.value_reference == reference) {
+        Some(retired) => format!("value reference {reference} ({}) is retired: {}", retired.name, retired.reason),
+        None => format!("value reference {reference} does not exist (modelDescription.xml lists the valid ones)"),
+    })
+}
+
+/// The retired value references, in order.
+pub fn retired() -> &'static [Retired] {
+    &table().retired
 }
 
 /// Value reference of a variable by name.
 pub fn value_reference(name: &str) -> Option<u32> {
-    variables().iter().position(|v| v.name == name).map(|k| k as u32)
+    variables().iter().find(|v| v.name == name).map(|v| v.value_reference)
 }
 
+/// Numbers the declarations in order; see the module doc for why numbers are never reused.
 struct TableBuilder {
     variables: Vec<Variable>,
+    retired: Vec<Retired>,
+    next_reference: u32,
 }
 
 impl TableBuilder {
+    fn take_reference(&mut self) -> u32 {
+        let reference = self.next_reference;
+        self.next_reference += 1;
+        reference
+    }
+
+    /// Where a removed variable was declared: consumes its number for good. `reference` is
+    /// the number it had, checked against the count so that a retirement in the wrong
+    /// place fails at once instead of shifting every later number.
+    #[allow(dead_code)] // until a variable is retired
+    fn retire(&mut self, reference: u32, name: &'static str, reason: &'static str) {
+        assert_eq!(self.next_reference, reference, "{name} is retired where its value reference was");
+        self.take_reference();
+        self.retired.push(Retired { value_reference: reference, name, reason });
+    }
+
     fn parameter(
         &mut self,
         name: impl Into<String>,
@@ -239,7 +357,9 @@ impl TableBuilder {
         description: impl Into<String>,
         field: impl Fn(&mut Parameters) -> &mut f64 + Send + Sync + 'static,
     ) {
+        let value_reference = self.take_reference();
         self.variables.push(Variable {
+            value_reference,
             name: name.into(),
             description: description.into(),
             unit,
@@ -258,7 +378,9 @@ impl TableBuilder {
         range: (f64, f64),
         description: &str,
     ) {
+        let value_reference = self.take_reference();
         self.variables.push(Variable {
+            value_reference,
             name: input.name().to_string(),
             description: description.to_string(),
             unit,
@@ -278,7 +400,9 @@ impl TableBuilder {
         depends_on: &'static [Input],
         value: impl Fn(&OutputContext) -> f64 + Send + Sync + 'static,
     ) {
+        let value_reference = self.take_reference();
         self.variables.push(Variable {
+            value_reference,
             name: name.into(),
             description: description.into(),
             unit,
@@ -296,10 +420,10 @@ const UM: Option<&str> = Some("um");
 const BAR: Option<&str> = Some("bar");
 const DEG: Option<&str> = Some("deg");
 
-fn build_table() -> Vec<Variable> {
+fn build_table() -> TableBuilder {
     use Input::*;
     use Unit::*;
-    let mut t = TableBuilder { variables: Vec::new() };
+    let mut t = TableBuilder { variables: Vec::new(), retired: Vec::new(), next_reference: 0 };
 
     // Inputs.
     t.input(
@@ -913,7 +1037,8 @@ fn build_table() -> Vec<Variable> {
         "Keep the Jacobian for the next step only while the error norm is below this and the regime (contacts, directions) is unchanged (0 = a fresh one every step)",
         |p| &mut p.solver.jacobian_reuse_error,
     );
-    t.variables
+    // New variables go here, after the last one: they take the next value references.
+    t
 }
 
 /// Check every parameter against its range, then their consistency.

@@ -2,7 +2,7 @@
 
 use quick_xml::events::Event;
 use ringpack::model_description::{guid, model_description};
-use ringpack::variables::{value_reference, variables, Causality};
+use ringpack::variables::{retired, value_reference, variable, variables};
 
 fn checked_in() -> String {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription/modelDescription.xml");
@@ -59,24 +59,69 @@ fn xml_code_and_start_values_come_from_one_table() {
     let parsed = parse_variables(&model_description().0);
     let table = variables();
     assert_eq!(parsed.len(), table.len());
-    for (index, (name, reference, causality, start)) in parsed.iter().enumerate() {
-        let variable = &table[index];
-        assert_eq!(*reference as usize, index, "value reference = table index");
-        assert_eq!(name, &variable.name);
+    for ((name, reference, causality, start), table_variable) in parsed.iter().zip(table) {
+        assert_eq!(name, &table_variable.name);
+        assert_eq!(*reference, table_variable.value_reference, "{name}");
         assert_eq!(value_reference(name), Some(*reference));
-        let expected = match variable.causality() {
-            Causality::Parameter => "parameter",
-            Causality::Input => "input",
-            Causality::Output => "output",
-        };
-        assert_eq!(causality, expected);
-        assert_eq!(*start, variable.start(), "start value of {name}");
+        let by_reference = variable(*reference).unwrap_or_else(|| panic!("no variable at {reference}"));
+        assert_eq!(&by_reference.name, name, "the look-up by value reference finds {name}");
+        assert_eq!(causality, table_variable.causality().name());
+        assert_eq!(*start, table_variable.start(), "start value of {name}");
     }
     // Names are unique.
     let mut names: Vec<&String> = parsed.iter().map(|v| &v.0).collect();
     names.sort();
     names.dedup();
     assert_eq!(names.len(), parsed.len());
+}
+
+/// `tests/data/value_references.txt`: (name, value reference) as frozen at the start of the
+/// docs branch.
+fn frozen_value_references() -> Vec<(String, u32)> {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/value_references.txt");
+    std::fs::read_to_string(path)
+        .expect("tests/data/value_references.txt is checked in")
+        .lines()
+        .filter(|line| !line.starts_with('#') && !line.trim().is_empty())
+        .map(|line| {
+            let (name, reference) = line.split_once(' ').expect("name and value reference");
+            (name.to_string(), reference.parse().expect("a number"))
+        })
+        .collect()
+}
+
+#[test]
+fn no_value_reference_ever_changes_or_is_reused() {
+    let parsed = parse_variables(&model_description().0);
+    let frozen = frozen_value_references();
+    assert!(frozen.len() > 100, "the frozen list is read: {} rows", frozen.len());
+    let retired = retired();
+    for (name, reference) in &frozen {
+        match parsed.iter().find(|v| &v.0 == name) {
+            Some(current) => assert_eq!(current.1, *reference, "{name} changed its value reference"),
+            None => assert!(
+                retired.iter().any(|r| r.name == name && r.value_reference == *reference),
+                "{name} ({reference}) left the description without being retired"
+            ),
+        }
+    }
+    // A retired number belongs to no variable, and a new variable takes a number above
+    // every frozen one.
+    let highest_frozen = frozen.iter().map(|v| v.1).max().unwrap();
+    for retirement in retired {
+        assert!(variable(retirement.value_reference).is_none(), "{} is retired", retirement.name);
+        assert!(parsed.iter().all(|v| v.1 != retirement.value_reference));
+    }
+    for (name, reference, ..) in &parsed {
+        if !frozen.iter().any(|v| &v.0 == name) {
+            assert!(*reference > highest_frozen, "new variable {name} must take a number after {highest_frozen}");
+        }
+    }
+    // Unique numbers.
+    let mut references: Vec<u32> = parsed.iter().map(|v| v.1).collect();
+    references.sort_unstable();
+    references.dedup();
+    assert_eq!(references.len(), parsed.len());
 }
 
 #[test]

@@ -149,7 +149,8 @@ fn escape(text: &str) -> String {
 fn documentation_page(guid: &str) -> Result<String, String> {
     let samples = reference_cycle()?;
     let mut rows = String::new();
-    for (reference, variable) in variables().iter().enumerate() {
+    for variable in variables() {
+        let reference = variable.value_reference;
         let causality = match variable.causality() {
             Causality::Parameter => "parameter",
             Causality::Input => "input",

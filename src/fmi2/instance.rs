@@ -252,9 +252,7 @@ impl Instance {
     }
 
     fn variable(&self, reference: fmi2ValueReference) -> Result<&'static variables::Variable, Refusal> {
-        variables().get(reference as usize).ok_or_else(|| {
-            refuse(format!("value reference {reference} does not exist (valid: 0..{})", variables().len() - 1))
-        })
+        variables::lookup(reference).map_err(refuse)
     }
 
     pub fn get_real(&mut self, references: &[fmi2ValueReference], values: &mut [f64]) -> Outcome {

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{714f6937-ed30-8535-e493-6cdc72d87d38}" description="Piston ring pack of a diesel engine: axial dynamics of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{02d13453-c8ce-c47c-9fcc-95c5a3402681}" description="Piston ring pack of a diesel engine: axial dynamics of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RingPack" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -573,74 +573,66 @@
       <Real unit="1/Pa" start="1.5e-8" min="0.0" max="1e-7"/>
     </ScalarVariable>
     <!-- index 121 -->
-    <ScalarVariable name="oil.rho0" valueReference="120" description="Oil density at oil.T0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg/m3" start="870.0" min="500.0" max="1500.0"/>
-    </ScalarVariable>
-    <!-- index 122 -->
-    <ScalarVariable name="oil.thermal_expansion" valueReference="121" description="Oil volumetric thermal expansion coefficient" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/K" start="0.00064" min="0.0" max="0.01"/>
-    </ScalarVariable>
-    <!-- index 123 -->
     <ScalarVariable name="contact.sigma" valueReference="122" description="Composite RMS roughness of the Greenwood-Tripp contact" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="um" start="5e-7" min="1e-9" max="1e-5"/>
     </ScalarVariable>
-    <!-- index 124 -->
+    <!-- index 122 -->
     <ScalarVariable name="contact.sigma_beta_xi" valueReference="123" description="Roughness parameter sigma beta xi" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.04" min="0.0001" max="1.0"/>
     </ScalarVariable>
-    <!-- index 125 -->
+    <!-- index 123 -->
     <ScalarVariable name="contact.sigma_over_beta" valueReference="124" description="Asperity slope parameter sigma/beta" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.001" min="1e-6" max="1.0"/>
     </ScalarVariable>
-    <!-- index 126 -->
+    <!-- index 124 -->
     <ScalarVariable name="contact.E_ring" valueReference="125" description="Young&apos;s modulus of the rings" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" start="110000000000.0" min="1000000000.0" max="1000000000000.0"/>
     </ScalarVariable>
-    <!-- index 127 -->
+    <!-- index 125 -->
     <ScalarVariable name="contact.E_liner" valueReference="126" description="Young&apos;s modulus of the liner" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" start="110000000000.0" min="1000000000.0" max="1000000000000.0"/>
     </ScalarVariable>
-    <!-- index 128 -->
+    <!-- index 126 -->
     <ScalarVariable name="contact.nu_ring" valueReference="127" description="Poisson ratio of the rings" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.3" min="0.0" max="0.5"/>
     </ScalarVariable>
-    <!-- index 129 -->
+    <!-- index 127 -->
     <ScalarVariable name="contact.nu_liner" valueReference="128" description="Poisson ratio of the liner" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.3" min="0.0" max="0.5"/>
     </ScalarVariable>
-    <!-- index 130 -->
+    <!-- index 128 -->
     <ScalarVariable name="contact.rho_ring" valueReference="129" description="Ring material density" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/m3" start="7300.0" min="1000.0" max="25000.0"/>
     </ScalarVariable>
-    <!-- index 131 -->
+    <!-- index 129 -->
     <ScalarVariable name="contact.penalty_factor" valueReference="130" description="Flank hard-stop stiffness below zero gap, in Greenwood-Tripp slopes at contact" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="10.0" min="1.0" max="10000.0"/>
     </ScalarVariable>
-    <!-- index 132 -->
+    <!-- index 130 -->
     <ScalarVariable name="contact.tau0" valueReference="131" description="Limiting shear stress of the boundary film (Eq. 20)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" displayUnit="MPa" start="2000000.0" min="0.0" max="1000000000.0"/>
     </ScalarVariable>
-    <!-- index 133 -->
+    <!-- index 131 -->
     <ScalarVariable name="contact.zeta" valueReference="132" description="Asperity friction coefficient (Eq. 20)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.17" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <!-- index 134 -->
+    <!-- index 132 -->
     <ScalarVariable name="solver.order" valueReference="133" description="Integration method by its order: 2 = two-stage Rosenbrock (ROS2S, the default), 3 = ROS34PW2 (for tight tolerances)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="2.0" min="2.0" max="3.0"/>
     </ScalarVariable>
-    <!-- index 135 -->
+    <!-- index 133 -->
     <ScalarVariable name="solver.relative_tolerance" valueReference="134" description="Relative tolerance of the integrator&apos;s local error" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.001" min="1e-10" max="0.1"/>
     </ScalarVariable>
-    <!-- index 136 -->
+    <!-- index 134 -->
     <ScalarVariable name="solver.absolute_tolerance_factor" valueReference="135" description="Absolute tolerance as a fraction of each state&apos;s typical size" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.001" min="1e-12" max="0.1"/>
     </ScalarVariable>
-    <!-- index 137 -->
+    <!-- index 135 -->
     <ScalarVariable name="solver.max_step" valueReference="136" description="Largest internal step" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="0.001" min="1e-9" max="1.0"/>
     </ScalarVariable>
-    <!-- index 138 -->
+    <!-- index 136 -->
     <ScalarVariable name="solver.jacobian_reuse_error" valueReference="137" description="Keep the Jacobian for the next step only while the error norm is below this and the regime (contacts, directions) is unchanged (0 = a fresh one every step)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.02" min="0.0" max="1000.0"/>
     </ScalarVariable>

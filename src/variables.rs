@@ -341,7 +341,6 @@ impl TableBuilder {
     /// Where a removed variable was declared: consumes its number for good. `reference` is
     /// the number it had, checked against the count so that a retirement in the wrong
     /// place fails at once instead of shifting every later number.
-    #[allow(dead_code)] // until a variable is retired
     fn retire(&mut self, reference: u32, name: &'static str, reason: &'static str) {
         assert_eq!(self.next_reference, reference, "{name} is retired where its value reference was");
         self.take_reference();
@@ -413,6 +412,10 @@ impl TableBuilder {
         });
     }
 }
+
+/// Why the oil density's two parameters went.
+const DENSITY_RETIRED: &str = "the oil density entered nothing (the Reynolds equation, paper Eq. 18, is \
+                               incompressible), so its parameters were removed";
 
 const CM3: Option<&str> = Some("cm3");
 const MM: Option<&str> = Some("mm");
@@ -940,17 +943,11 @@ fn build_table() -> TableBuilder {
     t.parameter("oil.alpha0", PerPascal, None, (0.0, 1e-7), "Pressure-viscosity coefficient", |p| {
         &mut p.oil.pressure_viscosity_coefficient
     });
-    t.parameter("oil.rho0", KilogramPerCubicMetre, None, (500.0, 1500.0), "Oil density at oil.T0", |p| {
-        &mut p.oil.reference_density
-    });
-    t.parameter(
-        "oil.thermal_expansion",
-        PerKelvin,
-        None,
-        (0.0, 1e-2),
-        "Oil volumetric thermal expansion coefficient",
-        |p| &mut p.oil.thermal_expansion,
-    );
+    // The oil density (Dowson-Higginson, paper Eq. 1) entered nothing: the paper's Reynolds
+    // equation (Eq. 18) is incompressible and no other part of its model uses it
+    // (`src/model/oil.rs`).
+    t.retire(120, "oil.rho0", DENSITY_RETIRED);
+    t.retire(121, "oil.thermal_expansion", DENSITY_RETIRED);
     t.parameter(
         "contact.sigma",
         Metre,

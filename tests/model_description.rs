@@ -125,6 +125,18 @@ fn no_value_reference_ever_changes_or_is_reused() {
 }
 
 #[test]
+fn the_oil_density_parameters_are_retired() {
+    for (name, reference) in [("oil.rho0", 120), ("oil.thermal_expansion", 121)] {
+        assert_eq!(value_reference(name), None, "{name} is gone");
+        assert!(variable(reference).is_none());
+        assert!(retired().iter().any(|r| r.name == name && r.value_reference == reference));
+    }
+    // Its neighbours keep their numbers.
+    assert_eq!(value_reference("oil.alpha0"), Some(119));
+    assert_eq!(value_reference("contact.sigma"), Some(122));
+}
+
+#[test]
 fn guid_is_derived_from_the_content() {
     let (xml, id) = model_description();
     assert!(xml.contains(&format!("guid=\"{id}\"")));

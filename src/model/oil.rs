@@ -1,4 +1,12 @@
-//! Lubricant properties (paper Eqs. 1-4, canonical form of MODEL.md 2.2).
+//! Lubricant properties: Roelands viscosity (paper Eqs. 2-4, canonical form of MODEL.md 2.2).
+//!
+//! No density. The paper gives the Dowson-Higginson density (its Eq. 1, MODEL.md 2.2), but
+//! its Reynolds equation (Eq. 18) is the incompressible one, in which the density cancels,
+//! and nothing else in its model (flank squeeze films, friction, asperity contact) uses it.
+//! A density function that nothing called made `oil.rho0` and `oil.thermal_expansion`
+//! parameters that changed no output, so both went (their value references are retired,
+//! `src/variables.rs`). A compressible Reynolds equation (`d(rho h^3 dp/dx)/dx = ...`)
+//! would be where it returns, with its parameters as new variables.
 
 use super::parameters::OilParameters;
 
@@ -36,13 +44,6 @@ pub fn roelands_viscosity(oil: &OilParameters, t: f64, p: f64) -> f64 {
 pub fn roelands_pressure_coefficient(oil: &OilParameters, t: f64) -> f64 {
     let (log_ratio, pressure_index, temperature_term) = roelands_terms(oil, t);
     log_ratio * temperature_term * pressure_index / ROELANDS_PRESSURE
-}
-
-/// Dowson-Higginson density (kg/m3) at temperature `t` (K) and gauge pressure `p` (Pa), Eq. 1.
-pub fn dowson_higginson_density(oil: &OilParameters, t: f64, p: f64) -> f64 {
-    oil.reference_density
-        * (1.0 - oil.thermal_expansion * (t - oil.reference_temperature))
-        * (1.0 + 0.6e-9 * p / (1.0 + 1.7e-9 * p))
 }
 
 #[cfg(test)]
@@ -87,14 +88,5 @@ mod tests {
         let dp = 1e5;
         let slope = (roelands_viscosity(&oil, t, dp).ln() - roelands_viscosity(&oil, t, 0.0).ln()) / dp;
         assert!((slope - oil.pressure_viscosity_coefficient).abs() < 1e-3 * oil.pressure_viscosity_coefficient);
-    }
-
-    #[test]
-    fn dowson_higginson_by_hand() {
-        let oil = Parameters::default().oil;
-        assert!((dowson_higginson_density(&oil, oil.reference_temperature, 0.0) - 870.0).abs() < 1e-12);
-        // 1 GPa: 1 + 0.6 / 2.7 = 1.22222; at T0 + 100 K: 1 - 0.064.
-        let rho = dowson_higginson_density(&oil, oil.reference_temperature + 100.0, 1e9);
-        assert!((rho - 870.0 * 0.936 * (1.0 + 0.6 / 2.7)).abs() < 1e-9);
     }
 }

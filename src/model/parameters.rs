@@ -117,16 +117,12 @@ pub struct GasParameters {
 pub struct OilParameters {
     /// Dynamic viscosity at the reference temperature (Pa s), SAE 15W-40 at 40 C.
     pub reference_viscosity: f64,
-    /// Reference temperature of the viscosity and density (K).
+    /// Reference temperature of the viscosity (K).
     pub reference_temperature: f64,
     /// Roelands temperature-viscosity coefficient `beta0` (1/K).
     pub temperature_viscosity_coefficient: f64,
     /// Barus pressure-viscosity coefficient `alpha0` (1/Pa).
     pub pressure_viscosity_coefficient: f64,
-    /// Density at the reference temperature (kg/m3).
-    pub reference_density: f64,
-    /// Volumetric thermal expansion coefficient (1/K).
-    pub thermal_expansion: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -243,8 +239,6 @@ impl Default for Parameters {
                 // Chosen so that Roelands gives 11.9 mPa s at 373 K (SAE 15W-40 at 100 C).
                 temperature_viscosity_coefficient: 0.046_64,
                 pressure_viscosity_coefficient: 1.5e-8,
-                reference_density: 870.0,
-                thermal_expansion: 6.4e-4,
             },
             contact: ContactParameters {
                 roughness: 0.5e-6,

@@ -5,6 +5,7 @@
 //! value references from which `modelDescription.xml`, get/set and start values come.
 
 pub mod diagnostics;
+pub mod documentation;
 pub mod fmi2;
 pub mod model;
 pub mod model_description;

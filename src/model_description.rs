@@ -17,6 +17,12 @@ use crate::variables::{variables, Access, Causality, Unit};
 pub const MODEL_IDENTIFIER: &str = "RingPack";
 pub const MODEL_NAME: &str = "RingPack";
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+/// What the FMU is, in one sentence (the description's `description`, the page's opening).
+pub const DESCRIPTION: &str =
+    "Piston ring pack of a diesel engine: axial motion, twist and ring-liner oil film of two \
+                               compression rings and the oil ring, gas flows between cylinder, lands, grooves and \
+                               crankcase, blow-by and ring friction (after Hernandez-Comas et al., Lubricants 2021, 9, \
+                               25)";
 
 /// Log categories the FMU understands, with their meaning.
 pub const LOG_CATEGORIES: [(&str, &str); 5] = [
@@ -99,12 +105,7 @@ fn write_document(writer: &mut Writer<Cursor<Vec<u8>>>, guid: &str) -> std::io::
             ("fmiVersion", "2.0"),
             ("modelName", MODEL_NAME),
             ("guid", guid),
-            (
-                "description",
-                "Piston ring pack of a diesel engine: axial dynamics of two compression rings and \
-                 the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by \
-                 (after Hernandez-Comas et al., Lubricants 2021, 9, 25)",
-            ),
+            ("description", DESCRIPTION),
             ("author", "RingPack developers"),
             ("version", VERSION),
             ("license", "MIT"),

@@ -121,8 +121,12 @@ def test_variables_names_references_units():
             assert VARIABLES[f"ring{i}.{suffix}"].unit == unit
             assert VARIABLES[f"ring{i}.{suffix}"].causality == "output"
         assert VARIABLES[f"groove{i}.p"].unit == "Pa"
+    # Value references are stable, not positions: the only gaps are the retired numbers
+    # (oil.rho0 and oil.thermal_expansion went with the unused oil density), never reused.
     references = sorted(v.vr for v in VARIABLES.values())
-    assert references == list(range(len(references))), "value references are 0..n-1 without gaps"
+    assert len(set(references)) == len(references), "value references are unique"
+    retired = {120, 121}
+    assert set(range(references[-1] + 1)) - set(references) == retired, "gaps only where retired"
     assert h.INPUTS == ["p_cyl", "omega", "p_crankcase", "T_liner"]
     for name in h.PARAMETERS:
         variable = VARIABLES[name]

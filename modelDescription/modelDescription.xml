@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{488d75c9-5f01-4719-935d-ea18fad5fc12}" description="Piston ring pack of a diesel engine: axial dynamics of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{fa845119-1630-777a-6a58-a3573c12589f}" description="Piston ring pack of a diesel engine: axial motion, twist and ring-liner oil film of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by and ring friction (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RingPack" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -576,134 +576,126 @@
       <Real unit="1/Pa" start="1.5e-8" min="0.0" max="1e-7"/>
     </ScalarVariable>
     <!-- index 121 -->
-    <ScalarVariable name="oil.rho0" valueReference="120" description="Oil density at oil.T0" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg/m3" start="870.0" min="500.0" max="1500.0"/>
-    </ScalarVariable>
-    <!-- index 122 -->
-    <ScalarVariable name="oil.thermal_expansion" valueReference="121" description="Oil volumetric thermal expansion coefficient" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/K" start="0.00064" min="0.0" max="0.01"/>
-    </ScalarVariable>
-    <!-- index 123 -->
     <ScalarVariable name="contact.sigma" valueReference="122" description="Composite RMS roughness of the Greenwood-Tripp contact" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="um" start="5e-7" min="1e-9" max="1e-5"/>
     </ScalarVariable>
-    <!-- index 124 -->
+    <!-- index 122 -->
     <ScalarVariable name="contact.sigma_beta_xi" valueReference="123" description="Roughness parameter sigma beta xi" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.04" min="0.0001" max="1.0"/>
     </ScalarVariable>
-    <!-- index 125 -->
+    <!-- index 123 -->
     <ScalarVariable name="contact.sigma_over_beta" valueReference="124" description="Asperity slope parameter sigma/beta" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.001" min="1e-6" max="1.0"/>
     </ScalarVariable>
-    <!-- index 126 -->
+    <!-- index 124 -->
     <ScalarVariable name="contact.E_ring" valueReference="125" description="Young&apos;s modulus of the rings" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" start="110000000000.0" min="1000000000.0" max="1000000000000.0"/>
     </ScalarVariable>
-    <!-- index 127 -->
+    <!-- index 125 -->
     <ScalarVariable name="contact.E_liner" valueReference="126" description="Young&apos;s modulus of the liner" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" start="110000000000.0" min="1000000000.0" max="1000000000000.0"/>
     </ScalarVariable>
-    <!-- index 128 -->
+    <!-- index 126 -->
     <ScalarVariable name="contact.nu_ring" valueReference="127" description="Poisson ratio of the rings" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.3" min="0.0" max="0.5"/>
     </ScalarVariable>
-    <!-- index 129 -->
+    <!-- index 127 -->
     <ScalarVariable name="contact.nu_liner" valueReference="128" description="Poisson ratio of the liner" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.3" min="0.0" max="0.5"/>
     </ScalarVariable>
-    <!-- index 130 -->
+    <!-- index 128 -->
     <ScalarVariable name="contact.rho_ring" valueReference="129" description="Ring material density" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/m3" start="7300.0" min="1000.0" max="25000.0"/>
     </ScalarVariable>
-    <!-- index 131 -->
+    <!-- index 129 -->
     <ScalarVariable name="contact.penalty_factor" valueReference="130" description="Flank hard-stop stiffness below zero gap, in Greenwood-Tripp slopes at contact" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="10.0" min="1.0" max="10000.0"/>
     </ScalarVariable>
-    <!-- index 132 -->
+    <!-- index 130 -->
     <ScalarVariable name="contact.tau0" valueReference="131" description="Limiting shear stress of the boundary film (Eq. 20)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" displayUnit="MPa" start="2000000.0" min="0.0" max="1000000000.0"/>
     </ScalarVariable>
-    <!-- index 133 -->
+    <!-- index 131 -->
     <ScalarVariable name="contact.zeta" valueReference="132" description="Asperity friction coefficient (Eq. 20)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.17" min="0.0" max="1.0"/>
     </ScalarVariable>
-    <!-- index 134 -->
+    <!-- index 132 -->
     <ScalarVariable name="solver.order" valueReference="133" description="Integration method by its order: 2 = two-stage Rosenbrock (ROS2S, the default), 3 = ROS34PW2 (for tight tolerances)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="2.0" min="2.0" max="3.0"/>
     </ScalarVariable>
-    <!-- index 135 -->
+    <!-- index 133 -->
     <ScalarVariable name="solver.relative_tolerance" valueReference="134" description="Relative tolerance of the integrator&apos;s local error" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.001" min="1e-10" max="0.1"/>
     </ScalarVariable>
-    <!-- index 136 -->
+    <!-- index 134 -->
     <ScalarVariable name="solver.absolute_tolerance_factor" valueReference="135" description="Absolute tolerance as a fraction of each state&apos;s typical size" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.001" min="1e-12" max="0.1"/>
     </ScalarVariable>
-    <!-- index 137 -->
+    <!-- index 135 -->
     <ScalarVariable name="solver.max_step" valueReference="136" description="Largest internal step" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="0.001" min="1e-9" max="1.0"/>
     </ScalarVariable>
-    <!-- index 138 -->
+    <!-- index 136 -->
     <ScalarVariable name="solver.jacobian_reuse_error" valueReference="137" description="Keep the Jacobian for the next step only while the error norm is below this and the regime (contacts, directions) is unchanged (0 = a fresh one every step)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.02" min="0.0" max="1000.0"/>
     </ScalarVariable>
-    <!-- index 139 -->
+    <!-- index 137 -->
     <ScalarVariable name="cylinder.mdot_out_mean" valueReference="138" description="Net mass flow out of the cylinder into the ring pack (ring 1&apos;s end gap and upper flank), mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step): its sum times the steps is the change of cylinder.outflow_mass" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
-    <!-- index 140 -->
+    <!-- index 138 -->
     <ScalarVariable name="cylinder.H_out_mean" valueReference="139" description="Enthalpy flow leaving the cylinder with that gas, c_p T times the net mass flow, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step); the model takes the leakage gas at the piston land temperature piston.T_land (c_p = gas.gamma gas.R / (gas.gamma - 1)), not at the cylinder gas temperature" causality="output" variability="continuous">
       <Real unit="W"/>
     </ScalarVariable>
-    <!-- index 141 -->
+    <!-- index 139 -->
     <ScalarVariable name="cylinder.outflow_enthalpy" valueReference="140" description="Enthalpy carried out of the cylinder by the net outflow since the start, c_p piston.T_land per kg" causality="output" variability="continuous">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- index 142 -->
+    <!-- index 140 -->
     <ScalarVariable name="blowby.mdot_mean" valueReference="141" description="Blow-by mass flow into the crankcase, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
-    <!-- index 143 -->
+    <!-- index 141 -->
     <ScalarVariable name="blowback.mdot_mean" valueReference="142" description="Reverse blow-by out of land 2 upward, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
-    <!-- index 144 -->
+    <!-- index 142 -->
     <ScalarVariable name="crevice.mdot_return_mean" valueReference="143" description="Groove-1 gas returning to the cylinder over ring 1&apos;s upper flank, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
-    <!-- index 145 -->
+    <!-- index 143 -->
     <ScalarVariable name="ring1.mdot_gap_mean" valueReference="144" description="Mass flow through ring 1&apos;s end gap, positive downward, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
-    <!-- index 146 -->
+    <!-- index 144 -->
     <ScalarVariable name="ring1.mdot_flank_mean" valueReference="145" description="Mass flow from groove 1 over ring 1&apos;s lower flank, positive downward, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
-    <!-- index 147 -->
+    <!-- index 145 -->
     <ScalarVariable name="ring1.mdot_upper_flank_mean" valueReference="146" description="Mass flow over ring 1&apos;s upper flank into groove 1, positive downward, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
-    <!-- index 148 -->
+    <!-- index 146 -->
     <ScalarVariable name="ring2.mdot_gap_mean" valueReference="147" description="Mass flow through ring 2&apos;s end gap, positive downward, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
-    <!-- index 149 -->
+    <!-- index 147 -->
     <ScalarVariable name="ring2.mdot_flank_mean" valueReference="148" description="Mass flow from groove 2 over ring 2&apos;s lower flank, positive downward, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
-    <!-- index 150 -->
+    <!-- index 148 -->
     <ScalarVariable name="ring2.mdot_upper_flank_mean" valueReference="149" description="Mass flow over ring 2&apos;s upper flank into groove 2, positive downward, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
-    <!-- index 151 -->
+    <!-- index 149 -->
     <ScalarVariable name="ring3.mdot_gap_mean" valueReference="150" description="Mass flow through ring 3&apos;s end gap, positive downward, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
-    <!-- index 152 -->
+    <!-- index 150 -->
     <ScalarVariable name="ring3.mdot_flank_mean" valueReference="151" description="Mass flow from groove 3 over ring 3&apos;s lower flank, positive downward, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
-    <!-- index 153 -->
+    <!-- index 151 -->
     <ScalarVariable name="ring3.mdot_upper_flank_mean" valueReference="152" description="Mass flow over ring 3&apos;s upper flank into groove 3, positive downward, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
@@ -768,6 +760,8 @@
       <Unknown index="60" dependencies="1 2 3 4 72" dependenciesKind="dependent dependent dependent dependent dependent"/>
       <Unknown index="61" dependencies="" dependenciesKind=""/>
       <Unknown index="62" dependencies="4" dependenciesKind="dependent"/>
+      <Unknown index="137" dependencies="" dependenciesKind=""/>
+      <Unknown index="138" dependencies="" dependenciesKind=""/>
       <Unknown index="139" dependencies="" dependenciesKind=""/>
       <Unknown index="140" dependencies="" dependenciesKind=""/>
       <Unknown index="141" dependencies="" dependenciesKind=""/>
@@ -781,8 +775,6 @@
       <Unknown index="149" dependencies="" dependenciesKind=""/>
       <Unknown index="150" dependencies="" dependenciesKind=""/>
       <Unknown index="151" dependencies="" dependenciesKind=""/>
-      <Unknown index="152" dependencies="" dependenciesKind=""/>
-      <Unknown index="153" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="5"/>
@@ -843,6 +835,8 @@
       <Unknown index="60"/>
       <Unknown index="61"/>
       <Unknown index="62"/>
+      <Unknown index="137"/>
+      <Unknown index="138"/>
       <Unknown index="139"/>
       <Unknown index="140"/>
       <Unknown index="141"/>
@@ -856,8 +850,6 @@
       <Unknown index="149"/>
       <Unknown index="150"/>
       <Unknown index="151"/>
-      <Unknown index="152"/>
-      <Unknown index="153"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -41,7 +41,7 @@
 //! `0.02 sigma` to 100 um; below it the hydrodynamic terms are held at the
 //! smallest knot and the asperity load continues as a power law (a barrier at zero gap).
 
-use std::sync::{Mutex, OnceLock};
+use std::sync::{Arc, Mutex};
 
 use super::contact::{f_two, AsperityContact};
 use super::dual::{Dual, Scalar};
@@ -163,19 +163,91 @@ impl FilmValues<Dual> {
     }
 }
 
-impl FaceTable {
-    /// The table for `key`, built on first use and shared by every instance in the
-    /// process (a few MB at most: one per distinct face).
-    pub fn shared(key: FaceKey) -> &'static FaceTable {
-        static CACHE: OnceLock<Mutex<Vec<&'static FaceTable>>> = OnceLock::new();
-        let cache = CACHE.get_or_init(|| Mutex::new(Vec::new()));
-        let mut tables = cache.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-        if let Some(table) = tables.iter().find(|table| table.key == key) {
-            return table;
+/// Distinct ring faces whose tables the process keeps. A table is about 150 kB
+/// (`2 x 96 x 49` load and friction knots, five 96-knot columns) and costs about 150 ms to
+/// build (release, `examples/face_cache_memory.rs`); 64 faces keep at most 10 MB, and a
+/// sweep that comes back to a face it evicted pays one rebuild. An instance holds its
+/// tables itself (an [`Arc`]), so eviction never touches a running simulation: the cache
+/// only decides what a *new* instance finds ready.
+pub const FACE_CACHE_CAPACITY: usize = 64;
+
+/// A bounded, least-recently-used cache of shared values. Generic so that its tests can
+/// count insertions and evictions without building face tables.
+#[derive(Debug)]
+pub struct SharedCache<K, V> {
+    capacity: usize,
+    /// Most recently used first. A linear search: the keys are few (the capacity), and a
+    /// look-up happens once per instance, never in the right-hand side.
+    entries: Mutex<Vec<(K, Arc<V>)>>,
+}
+
+impl<K: PartialEq + Copy, V> SharedCache<K, V> {
+    pub const fn new(capacity: usize) -> Self {
+        Self { capacity, entries: Mutex::new(Vec::new()) }
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, Vec<(K, Arc<V>)>> {
+        // A panic while the lock is held leaves the list itself consistent: every operation
+        // on it is a single `insert`, `remove` or `truncate`.
+        self.entries.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    /// The value for `key`, built by `build` if the cache has none. `build` runs without
+    /// the lock, so that other keys are served meanwhile (a face table takes milliseconds);
+    /// two threads that ask for the same new key may both build it, and the one that
+    /// inserts first wins: both get its value, the other build is dropped.
+    pub fn get_or_build(&self, key: K, build: impl FnOnce(K) -> V) -> Arc<V> {
+        if let Some(value) = Self::touch(&mut self.lock(), key) {
+            return value;
         }
-        let table: &'static FaceTable = Box::leak(Box::new(FaceTable::build(key)));
-        tables.push(table);
-        table
+        let built = Arc::new(build(key));
+        let mut entries = self.lock();
+        if let Some(value) = Self::touch(&mut entries, key) {
+            return value;
+        }
+        entries.insert(0, (key, Arc::clone(&built)));
+        entries.truncate(self.capacity);
+        built
+    }
+
+    /// The held value for `key`, moved to the front (the most recently used).
+    fn touch(entries: &mut Vec<(K, Arc<V>)>, key: K) -> Option<Arc<V>> {
+        let position = entries.iter().position(|(k, _)| *k == key)?;
+        let entry = entries.remove(position);
+        let value = Arc::clone(&entry.1);
+        entries.insert(0, entry);
+        Some(value)
+    }
+
+    /// Number of values held.
+    pub fn len(&self) -> usize {
+        self.lock().len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    /// Whether `key` is held (without marking it used).
+    pub fn contains(&self, key: K) -> bool {
+        self.lock().iter().any(|(k, _)| *k == key)
+    }
+}
+
+/// The process-wide face-table cache behind [`FaceTable::shared`].
+pub static FACE_CACHE: SharedCache<FaceKey, FaceTable> = SharedCache::new(FACE_CACHE_CAPACITY);
+
+impl FaceTable {
+    /// The table for `key`, shared by every instance in the process that uses the same
+    /// face ([`FACE_CACHE`]): built on first use, kept while it is among the
+    /// [`FACE_CACHE_CAPACITY`] most recently asked for, and alive as long as any instance
+    /// holds it.
+    pub fn shared(key: FaceKey) -> Arc<FaceTable> {
+        FACE_CACHE.get_or_build(key, FaceTable::build)
     }
 
     pub fn build(key: FaceKey) -> FaceTable {
@@ -499,7 +571,7 @@ mod tests {
         AsperityContact::new(0.5e-6, 0.04, 0.001, equivalent_modulus(110e9, 0.3, 110e9, 0.3), 10.0)
     }
 
-    fn barrel() -> &'static FaceTable {
+    fn barrel() -> Arc<FaceTable> {
         FaceTable::shared(FaceKey {
             width: 2e-3,
             profile: FaceProfile::Barrel { crown_height: 5e-6 },
@@ -507,7 +579,7 @@ mod tests {
         })
     }
 
-    fn rails() -> &'static FaceTable {
+    fn rails() -> Arc<FaceTable> {
         FaceTable::shared(FaceKey {
             width: 3e-3,
             profile: FaceProfile::Rails { rail_width: 0.3e-3, recess: 50e-6 },
@@ -515,7 +587,7 @@ mod tests {
         })
     }
 
-    fn taper() -> &'static FaceTable {
+    fn taper() -> Arc<FaceTable> {
         FaceTable::shared(FaceKey {
             width: 2e-3,
             profile: FaceProfile::Taper { angle: 1f64.to_radians() },
@@ -583,10 +655,10 @@ mod tests {
                     pressure_lower: 4e5,
                     applied_load: 0.0,
                 };
-                inputs.applied_load = direct_load(table, gap, velocity, rate, &inputs);
+                inputs.applied_load = direct_load(&table, gap, velocity, rate, &inputs);
                 let response = table.respond(&inputs);
                 // Compare as loads: the rate's error scaled by the load's sensitivity to it.
-                let carried = direct_load(table, gap, velocity, response.gap_rate, &inputs);
+                let carried = direct_load(&table, gap, velocity, response.gap_rate, &inputs);
                 // 2 % of the hydrodynamic part, or 1e-4 of the whole load where that part is
                 // small (a separating diverging wedge carries almost nothing).
                 let hydro_scale = (inputs.applied_load - response.gas_load).abs().max(1.0);
@@ -681,7 +753,7 @@ mod tests {
             applied_load: 200.0 + 1e5 * 2e-3,
         };
         let gap = table.equilibrium_gap(&inputs);
-        let carried = direct_load(table, gap, 10.0, 0.0, &inputs);
+        let carried = direct_load(&table, gap, 10.0, 0.0, &inputs);
         assert!((carried - inputs.applied_load).abs() < 0.02 * 200.0, "h {gap}: {carried}");
         assert!(gap > 1e-6 && gap < 20e-6, "{gap}");
     }
@@ -734,5 +806,92 @@ mod tests {
             &table.key.contact,
         );
         assert!((at(0.5e-6) - direct).abs() < 0.01 * direct, "{} vs {direct}", at(0.5e-6));
+    }
+
+    #[test]
+    fn the_cache_holds_at_most_its_capacity_and_evicts_the_least_recently_used() {
+        let cache: SharedCache<u32, u32> = SharedCache::new(3);
+        let builds = std::cell::Cell::new(0);
+        let get = |key: u32| {
+            *cache.get_or_build(key, |k| {
+                builds.set(builds.get() + 1);
+                10 * k
+            })
+        };
+        assert_eq!((get(1), get(2), get(3)), (10, 20, 30));
+        assert_eq!(get(1), 10, "a hit returns the cached value");
+        assert_eq!(builds.get(), 3, "a hit builds nothing");
+        // 2 is now the least recently used (1 was asked for again).
+        get(4);
+        assert!(!cache.contains(2) && cache.contains(1) && cache.contains(3) && cache.contains(4));
+        for key in 5..40 {
+            get(key);
+            assert!(cache.len() <= cache.capacity(), "{} held after key {key}", cache.len());
+        }
+        assert_eq!(cache.len(), 3);
+        assert!(cache.contains(37) && cache.contains(38) && cache.contains(39));
+        assert_eq!(get(2), 20, "an evicted key is built again");
+        assert_eq!(builds.get(), 3 + 1 + 35 + 1);
+    }
+
+    #[test]
+    fn two_threads_asking_for_one_new_key_build_outside_the_lock_and_share_the_first() {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        use std::time::{Duration, Instant};
+        let cache: SharedCache<u32, usize> = SharedCache::new(4);
+        let (arrived, alone, serial) = (AtomicUsize::new(0), AtomicUsize::new(0), AtomicUsize::new(0));
+        let build = |_key: u32| {
+            arrived.fetch_add(1, Ordering::SeqCst);
+            // Wait (a bounded time) for the other thread: it can only arrive while this
+            // build runs if the build does not hold the lock.
+            let start = Instant::now();
+            while arrived.load(Ordering::SeqCst) < 2 {
+                if start.elapsed() > Duration::from_secs(5) {
+                    alone.fetch_add(1, Ordering::SeqCst);
+                    break;
+                }
+                std::thread::yield_now();
+            }
+            serial.fetch_add(1, Ordering::SeqCst)
+        };
+        let (first, second) = std::thread::scope(|scope| {
+            let a = scope.spawn(|| cache.get_or_build(7, build));
+            let b = scope.spawn(|| cache.get_or_build(7, build));
+            (a.join().unwrap(), b.join().unwrap())
+        });
+        assert_eq!(alone.load(Ordering::SeqCst), 0, "the builds ran at the same time");
+        assert_eq!(serial.load(Ordering::SeqCst), 2);
+        assert!(Arc::ptr_eq(&first, &second), "both callers get the value inserted first");
+        assert_eq!(cache.len(), 1);
+        assert!(Arc::ptr_eq(&cache.get_or_build(7, |_| unreachable!()), &first));
+    }
+
+    #[test]
+    fn a_table_evicted_while_held_stays_usable() {
+        let barrel_key = barrel().key;
+        let cache: SharedCache<FaceKey, FaceTable> = SharedCache::new(1);
+        let held = cache.get_or_build(barrel_key, FaceTable::build);
+        let inputs = FaceInputs {
+            gap: 1.5e-6,
+            sliding_velocity: 8.0,
+            viscosity: 0.01,
+            pressure_upper: 30e5,
+            pressure_lower: 5e5,
+            applied_load: 2e4,
+        };
+        let before = held.respond(&inputs);
+        cache.get_or_build(taper().key, FaceTable::build);
+        assert!(!cache.contains(barrel_key) && cache.len() == 1, "the barrel was evicted");
+        assert_eq!(Arc::strong_count(&held), 1, "only its holder keeps it");
+        let after = held.respond(&inputs);
+        assert_eq!(after.gap_rate.to_bits(), before.gap_rate.to_bits());
+        assert!(after.gap_rate.is_finite() && after.gap_rate != 0.0);
+        // The tables are a pure function of the key: a rebuild is the same table.
+        assert_eq!(*held, *barrel());
+    }
+
+    #[test]
+    fn instances_with_one_face_share_one_table() {
+        assert!(Arc::ptr_eq(&barrel(), &barrel()));
     }
 }

@@ -27,6 +27,7 @@
 //! does not jump at the dead centres.
 
 use std::cell::Cell;
+use std::sync::Arc;
 
 use nalgebra::{SMatrix, SVector};
 
@@ -120,8 +121,9 @@ pub const JACOBIAN_PATTERN: [[bool; CORE_STATES]; CORE_STATES] = {
 };
 pub type QuadratureState = SVector<f64, QUADRATURES>;
 
-/// Per-ring constants derived once from the parameters.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Per-ring constants derived once from the parameters. Not `Copy`: it holds its face
+/// table (an `Arc`), so that the table outlives its place in the process-wide cache.
+#[derive(Clone, Debug, PartialEq)]
 pub struct RingConstants {
     pub mass: f64,
     pub flank_area: f64,
@@ -146,8 +148,10 @@ pub struct RingConstants {
     /// multiplies where it divided (the division's latency sat on the twist's path).
     pub gas_moment_factor: f64,
     pub friction_moment_arm: f64,
-    /// Running-face tables (shared between instances).
-    pub face: &'static FaceTable,
+    /// Running-face tables, shared between instances ([`FaceTable::shared`]). The
+    /// right-hand side borrows through the `Arc` (no reference count traffic per
+    /// evaluation).
+    pub face: Arc<FaceTable>,
     /// Elastic load on the liner per unit circumference (N/m), `P_k h_ax`, and the elastic
     /// pressure `P_k` (Pa).
     pub elastic_load: f64,
@@ -271,7 +275,7 @@ pub struct FilmPartials {
 }
 
 /// Everything the right-hand side needs that does not change during a step.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct PackConstants {
     pub crank: CrankGeometry,
     pub circumference: f64,
@@ -471,7 +475,7 @@ impl PackConstants {
         oil: (f64, f64),
     ) -> [(FaceResponse, f64); RING_COUNT] {
         let inputs = std::array::from_fn(|i| self.face_inputs(i, gaps[i], piston_velocity, pressures[i], oil).0);
-        let responses = FaceTable::respond_each(self.rings.each_ref().map(|ring| ring.face), inputs);
+        let responses = FaceTable::respond_each(self.rings.each_ref().map(|ring| &*ring.face), inputs);
         let (direction, _) = friction_direction(piston_velocity);
         std::array::from_fn(|i| {
             let response = responses[i];

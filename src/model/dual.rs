@@ -8,6 +8,8 @@
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
+use crate::math;
+
 /// Arithmetic the film evaluation needs.
 pub trait Scalar:
     Copy
@@ -38,11 +40,11 @@ impl Scalar for f64 {
     }
     #[inline(always)]
     fn ln(self) -> Self {
-        f64::ln(self)
+        math::ln(self)
     }
     #[inline(always)]
     fn exp(self) -> Self {
-        f64::exp(self)
+        math::exp(self)
     }
 }
 
@@ -77,10 +79,10 @@ impl Scalar for Dual {
         self.value
     }
     fn ln(self) -> Self {
-        self.map(self.value.ln(), 1.0 / self.value)
+        self.map(math::ln(self.value), 1.0 / self.value)
     }
     fn exp(self) -> Self {
-        let value = self.value.exp();
+        let value = math::exp(self.value);
         self.map(value, value)
     }
 }
@@ -172,12 +174,12 @@ mod tests {
         // f(x, y) = exp(x) ln(y) / (x - y) + 3 x at (0.5, 2).
         let x = Dual::variable(0.5, 0);
         let y = Dual::variable(2.0, 1);
-        let f = x.exp() * y.ln() / (x - y) + x * 3.0;
+        let f = Scalar::exp(x) * Scalar::ln(y) / (x - y) + x * 3.0;
         let (xv, yv) = (0.5f64, 2.0f64);
         let d = xv - yv;
-        let dfdx = xv.exp() * yv.ln() / d - xv.exp() * yv.ln() / (d * d) + 3.0;
-        let dfdy = xv.exp() / (yv * d) + xv.exp() * yv.ln() / (d * d);
-        assert!((f.value - (xv.exp() * yv.ln() / d + 1.5)).abs() < 1e-15);
+        let dfdx = math::exp(xv) * math::ln(yv) / d - math::exp(xv) * math::ln(yv) / (d * d) + 3.0;
+        let dfdy = math::exp(xv) / (yv * d) + math::exp(xv) * math::ln(yv) / (d * d);
+        assert!((f.value - (math::exp(xv) * math::ln(yv) / d + 1.5)).abs() < 1e-15);
         assert!((f.gradient[0] - dfdx).abs() < 1e-14 && (f.gradient[1] - dfdy).abs() < 1e-14);
         assert_eq!(f.gradient[2], 0.0);
     }

@@ -46,6 +46,7 @@ use std::sync::{Arc, Mutex};
 use super::contact::{f_two, AsperityContact};
 use super::dual::{Dual, Scalar};
 use super::lubrication::{asperity_load, solve_film, FaceProfile, FilmConditions};
+use crate::math;
 
 /// Nodes of the Reynolds solves the tables are built from. 81 rather than the 41 a solve
 /// in the hot path would afford: the tables are built once, and a cavitating barrel needs
@@ -253,9 +254,9 @@ impl FaceTable {
     pub fn build(key: FaceKey) -> FaceTable {
         let sigma = key.contact.roughness;
         let width = key.width;
-        let log_smallest = (SMALLEST_GAP_RATIO * sigma).ln();
-        let log_spacing = (LARGEST_GAP.ln() - log_smallest) / (GAP_KNOTS - 1) as f64;
-        let gaps: Vec<f64> = (0..GAP_KNOTS).map(|i| (log_smallest + i as f64 * log_spacing).exp()).collect();
+        let log_smallest = math::ln(SMALLEST_GAP_RATIO * sigma);
+        let log_spacing = (math::ln(LARGEST_GAP) - log_smallest) / (GAP_KNOTS - 1) as f64;
+        let gaps: Vec<f64> = (0..GAP_KNOTS).map(|i| math::exp(log_smallest + i as f64 * log_spacing)).collect();
         let base = |gap: f64| FilmConditions {
             width,
             minimum_gap: gap,
@@ -271,8 +272,8 @@ impl FaceTable {
         let angles: [f64; ANGLE_KNOTS] = std::array::from_fn(|j| {
             -std::f64::consts::FRAC_PI_2 + j as f64 * std::f64::consts::PI / (ANGLE_KNOTS - 1) as f64
         });
-        let angle_cos = angles.map(|a| if j_is_end(a) { 0.0 } else { a.cos() });
-        let angle_sin = angles.map(f64::sin);
+        let angle_cos = angles.map(|a| if j_is_end(a) { 0.0 } else { math::cos(a) });
+        let angle_sin = angles.map(math::sin);
         let mut gas_weight = Vec::with_capacity(GAP_KNOTS);
         let mut gas_shear = Vec::with_capacity(GAP_KNOTS);
         let mut log_asperity = Vec::with_capacity(GAP_KNOTS);
@@ -288,8 +289,8 @@ impl FaceTable {
             });
             gas_weight.push(gas.load / width);
             gas_shear.push(gas.viscous_friction);
-            log_asperity.push((asperity_load::<TABLE_NODES>(&base(gap), &key.contact) + LOG_FLOOR).ln());
-            log_contact.push((contact_integral(&base(gap), &key.contact) + LOG_FLOOR).ln());
+            log_asperity.push(math::ln(asperity_load::<TABLE_NODES>(&base(gap), &key.contact) + LOG_FLOOR));
+            log_contact.push(math::ln(contact_integral(&base(gap), &key.contact) + LOG_FLOOR));
             let scale = width / gap;
             for side in 0..2 {
                 let direction = if side == 0 { 1.0 } else { -1.0 };
@@ -338,7 +339,7 @@ impl FaceTable {
     /// Knot index and weight of gap `h` (clamped to the table), and whether `h` lies
     /// inside it.
     fn locate<S: Scalar>(&self, gap: S) -> (usize, S, bool) {
-        let position = (gap.ln() - self.log_smallest) / self.log_spacing;
+        let position = (S::ln(gap) - self.log_smallest) / self.log_spacing;
         if position.value() <= 0.0 {
             return (0, S::constant(0.0), false);
         }
@@ -361,17 +362,17 @@ impl FaceTable {
     fn contact_terms<S: Scalar>(&self, gap: S, index: usize, weight: S, in_table: bool) -> (S, S) {
         if in_table {
             // Out of contact both knots hold the floor: skip the exponentials.
-            let floor = LOG_FLOOR.ln();
+            let floor = math::ln(LOG_FLOOR);
             if self.log_contact[index] <= floor && self.log_contact[index + 1] <= floor {
                 return (S::constant(0.0), S::constant(0.0));
             }
-            let value = |table: &[f64]| Self::lerp(table, index, weight).exp() - LOG_FLOOR;
+            let value = |table: &[f64]| S::exp(Self::lerp(table, index, weight)) - LOG_FLOOR;
             return (value(&self.log_asperity), value(&self.log_contact));
         }
-        let depth = -(gap.ln() - self.gaps[0].ln());
+        let depth = -(S::ln(gap) - math::ln(self.gaps[0]));
         let extend = |table: &[f64], least_exponent: f64| {
             let exponent = ((table[0] - table[1]) / self.log_spacing).max(least_exponent);
-            (depth * exponent + table[0]).exp() - LOG_FLOOR
+            S::exp(depth * exponent + table[0]) - LOG_FLOOR
         };
         (extend(&self.log_asperity, 1.0), extend(&self.log_contact, 0.0))
     }
@@ -534,16 +535,16 @@ impl FaceTable {
     /// on the sign of the rate (the film opens below it and closes above it).
     pub fn equilibrium_gap(&self, inputs: &FaceInputs) -> f64 {
         let rate = |gap: f64| self.respond(&FaceInputs { gap, ..*inputs }).gap_rate;
-        let (mut low, mut high) = (self.gaps[0].ln() - 3.0, FILM_STOP.ln());
+        let (mut low, mut high) = (math::ln(self.gaps[0]) - 3.0, math::ln(FILM_STOP));
         for _ in 0..80 {
             let middle = 0.5 * (low + high);
-            if rate(middle.exp()) > 0.0 {
+            if rate(math::exp(middle)) > 0.0 {
                 low = middle;
             } else {
                 high = middle;
             }
         }
-        (0.5 * (low + high)).exp()
+        math::exp(0.5 * (low + high))
     }
 }
 

@@ -2,9 +2,11 @@
 //! Eqs. 33-37). Mass flows are signed: positive from the first pressure's side to the
 //! second's. All pressures absolute (Pa).
 
+use crate::math;
+
 /// Sutherland's law (paper Eq. 34): dynamic viscosity (Pa s) at temperature `t` (K).
 pub fn sutherland_viscosity(t: f64, mu0: f64, t0: f64, sutherland_constant: f64) -> f64 {
-    mu0 * (t0 + sutherland_constant) / (t + sutherland_constant) * (t / t0).powf(1.5)
+    mu0 * (t0 + sutherland_constant) / (t + sutherland_constant) * math::powf(t / t0, 1.5)
 }
 
 /// Constants of the compressible orifice law for one gas, precomputed once.
@@ -43,8 +45,8 @@ impl OrificeLaw {
     pub const LINEAR_BAND: f64 = 1e-3;
 
     pub fn new(gas_constant: f64, temperature: f64, gamma: f64) -> Self {
-        let critical_ratio = (2.0 / (gamma + 1.0)).powf(gamma / (gamma - 1.0));
-        let choked_factor = gamma.sqrt() * (2.0 / (gamma + 1.0)).powf((gamma + 1.0) / (2.0 * (gamma - 1.0)));
+        let critical_ratio = math::powf(2.0 / (gamma + 1.0), gamma / (gamma - 1.0));
+        let choked_factor = gamma.sqrt() * math::powf(2.0 / (gamma + 1.0), (gamma + 1.0) / (2.0 * (gamma - 1.0)));
         let mut law = Self {
             inverse_sqrt_rt: 1.0 / (gas_constant * temperature).sqrt(),
             critical_ratio,
@@ -102,7 +104,7 @@ impl OrificeLaw {
     /// `psi = sqrt(2 gamma/(gamma-1) (r^(2/gamma) - r^((gamma+1)/gamma)))`.
     fn subsonic_factor_and_slope_exact(&self, ratio: f64) -> (f64, f64) {
         // r^(2/gamma) - r^((gamma+1)/gamma) = q^2 - r q with q = r^(1/gamma): one power.
-        let root = ratio.powf(self.inverse_gamma);
+        let root = math::powf(ratio, self.inverse_gamma);
         let low = root * root;
         let high = ratio * root;
         let psi = (self.coefficient * (low - high).max(0.0)).sqrt();
@@ -305,7 +307,7 @@ mod tests {
         // 10 bar into 1 bar, A = 1e-7 m2, R T = 287 * 470: Cd = 0.85 - 0.25 * 0.01 = 0.8475,
         // psi* (gamma 1.33) = sqrt(1.33) (2/2.33)^(2.33/0.66) = 0.67236...
         let law = OrificeLaw::new(287.0, 470.0, 1.33);
-        let psi_star = 1.33f64.sqrt() * (2.0f64 / 2.33).powf(2.33 / 0.66);
+        let psi_star = 1.33f64.sqrt() * math::powf(2.0f64 / 2.33, 2.33 / 0.66);
         let expected = 0.8475 * 1e-7 * 1e6 / (287.0f64 * 470.0).sqrt() * psi_star;
         let flow = law.mass_flow(1e6, 1e5, 1e-7);
         assert!((flow - expected).abs() < 1e-12 * expected.abs().max(1.0), "{flow} vs {expected}");

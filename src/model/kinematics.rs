@@ -5,6 +5,8 @@
 //! time derivatives, `v = y' omega`, `a = y'' omega^2 + y' omega_dot` (the paper's Eq. 7
 //! prints tan(phi) for tan(alpha) and drops the `omega_dot` term).
 
+use crate::math;
+
 /// Crank geometry: crank radius `r`, rod length `l`, pin offset `delta` (m).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CrankGeometry {
@@ -38,7 +40,7 @@ pub struct PistonMotion {
 impl CrankGeometry {
     /// Pin height and derivatives at crank angle `theta` (rad).
     pub fn pin_position(&self, theta: f64) -> PinPosition {
-        let (sin, cos) = theta.sin_cos();
+        let (sin, cos) = math::sin_cos(theta);
         self.pin_from_sin_cos(sin, cos)
     }
 
@@ -59,7 +61,7 @@ impl CrankGeometry {
     /// Piston motion at crank angle `theta` (rad), speed `omega` (rad/s) and crank
     /// acceleration `omega_dot` (rad/s2).
     pub fn motion(&self, theta: f64, omega: f64, omega_dot: f64) -> PistonMotion {
-        let (sin, cos) = theta.sin_cos();
+        let (sin, cos) = math::sin_cos(theta);
         self.motion_from_sin_cos(sin, cos, omega, omega_dot)
     }
 
@@ -78,7 +80,7 @@ impl CrankGeometry {
     /// (`y'''` by a central difference in angle, with the rotated sine and cosine taken
     /// from the angle-addition identities so no further trigonometric call is needed).
     pub fn jerk(&self, theta: f64, omega: f64, omega_dot: f64) -> f64 {
-        let (sin, cos) = theta.sin_cos();
+        let (sin, cos) = math::sin_cos(theta);
         self.jerk_from_sin_cos(sin, cos, omega, omega_dot)
     }
 

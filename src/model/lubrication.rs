@@ -17,12 +17,13 @@
 //! two to four solves for ring faces.
 
 use super::contact::{f_two, AsperityContact};
+use crate::math;
 
 /// Patir-Cheng pressure flow factor for isotropic roughness (`gamma = 1`, Patir & Cheng
 /// 1978, Table 1): `phi_x = 1 - 0.90 exp(-0.56 H)`, `H = h / sigma`. Tends to 1 for a
 /// thick film; kept positive (`H >= 0.5` is the fit's range, below it is clamped).
 pub fn pressure_flow_factor(film_ratio: f64) -> f64 {
-    1.0 - 0.90 * (-0.56 * film_ratio.max(0.5)).exp()
+    1.0 - 0.90 * math::exp(-0.56 * film_ratio.max(0.5))
 }
 
 /// Patir-Cheng shear flow factor for isotropic roughness (Patir & Cheng 1979, Table 2):
@@ -31,9 +32,9 @@ pub fn pressure_flow_factor(film_ratio: f64) -> f64 {
 pub fn shear_flow_factor(film_ratio: f64) -> f64 {
     let h = film_ratio.max(0.0);
     if h <= 5.0 {
-        1.899 * h.powf(0.98) * (-0.92 * h + 0.05 * h * h).exp()
+        1.899 * math::powf(h, 0.98) * math::exp(-0.92 * h + 0.05 * h * h)
     } else {
-        1.126 * (-0.25 * h).exp()
+        1.126 * math::exp(-0.25 * h)
     }
 }
 
@@ -91,7 +92,7 @@ impl FaceProfile {
                 let s = 2.0 * x / width - 1.0;
                 crown_height * s * s
             }
-            FaceProfile::Taper { angle } => angle.tan() * (width - x),
+            FaceProfile::Taper { angle } => math::tan(angle) * (width - x),
             FaceProfile::Flat => 0.0,
             FaceProfile::Ramp { slope } => slope * x,
             FaceProfile::Rails { rail_width, recess } => {
@@ -280,7 +281,7 @@ pub fn film_load_direct<const N: usize>(conditions: &FilmConditions) -> Option<f
         let (x_cube, x_square, xx_cube) = if (hb - ha).abs() > 1e-4 * ha {
             let slope = (hb - ha) / spacing;
             let offset = xa - ha / slope;
-            let single = (hb / ha).ln() / slope;
+            let single = math::ln(hb / ha) / slope;
             (
                 offset * cube + square / slope,
                 offset * square + single / slope,
@@ -447,16 +448,16 @@ pub fn equilibrium_gap<const N: usize>(template: &FilmConditions, contact: &Aspe
         let conditions = FilmConditions { minimum_gap: gap, squeeze_rate: 0.0, ..*template };
         solve_film::<N>(&conditions).load + asperity_load::<N>(&conditions, contact)
     };
-    let (mut low, mut high) = (1e-9f64.ln(), 1e-3f64.ln());
+    let (mut low, mut high) = (math::ln(1e-9f64), math::ln(1e-3f64));
     for _ in 0..60 {
         let middle = 0.5 * (low + high);
-        if carried(middle.exp()) > applied_load {
+        if carried(math::exp(middle)) > applied_load {
             low = middle;
         } else {
             high = middle;
         }
     }
-    (0.5 * (low + high)).exp()
+    math::exp(0.5 * (low + high))
 }
 
 /// Elastic radial load of a ring on the liner per unit circumference (N/m), from its
@@ -503,7 +504,7 @@ mod tests {
         FilmConditions {
             width,
             minimum_gap: h2,
-            profile: FaceProfile::Taper { angle: ((a - 1.0) * h2 / width).atan() },
+            profile: FaceProfile::Taper { angle: math::atan((a - 1.0) * h2 / width) },
             sliding_velocity: 10.0,
             squeeze_rate: 0.0,
             viscosity: 0.005,
@@ -522,7 +523,7 @@ mod tests {
     /// the textbook `4 ln a - 6 (a-1)/(a+1)`).
     fn inclined_pad_closed_form(c: &FilmConditions, a: f64) -> (f64, f64) {
         let (eta, u, l, h2) = (c.viscosity, c.sliding_velocity, c.width, c.minimum_gap);
-        let ln = a.ln();
+        let ln = math::ln(a);
         let load = 6.0 * eta * u * l * l / (h2 * h2 * (a - 1.0).powi(2)) * (ln - 2.0 * (a - 1.0) / (a + 1.0));
         let friction = eta * u * l / (h2 * (a - 1.0)) * (6.0 * (a - 1.0) / (a + 1.0) - 2.0 * ln);
         (load, friction)
@@ -554,7 +555,7 @@ mod tests {
         let e21 = error(solve_film::<21>(&c).load);
         let e41 = error(solve_film::<41>(&c).load);
         let e81 = error(solve_film::<81>(&c).load);
-        let order = (e41 / e81).log2();
+        let order = math::log2(e41 / e81);
         assert!(e41 < e21 && e81 < e41);
         assert!((1.7..2.3).contains(&order), "observed order {order} ({e21:e} {e41:e} {e81:e})");
     }
@@ -668,7 +669,7 @@ mod tests {
         // Hydrodynamic scaling of a rigid parabolic slider: h ~ (eta U / W)^(1/2) when the
         // film is well above the roughness.
         let (faster, _) = top_ring(24.0);
-        let exponent = (equilibrium_gap::<41>(&faster, &contact, applied) / mid_stroke).ln() / 2f64.ln();
+        let exponent = math::ln(equilibrium_gap::<41>(&faster, &contact, applied) / mid_stroke) / math::ln(2f64);
         assert!((0.3..0.7).contains(&exponent), "film-speed exponent {exponent}");
     }
 
@@ -751,10 +752,10 @@ mod tests {
 
     #[test]
     fn patir_cheng_factors_by_hand() {
-        assert!((pressure_flow_factor(3.0) - (1.0 - 0.9 * (-1.68f64).exp())).abs() < 1e-15);
+        assert!((pressure_flow_factor(3.0) - (1.0 - 0.9 * math::exp(-1.68f64))).abs() < 1e-15);
         assert!((pressure_flow_factor(50.0) - 1.0).abs() < 1e-12);
         // phi_s(1) = 1.899 exp(-0.87) = 0.79575.
-        assert!((shear_flow_factor(1.0) - 1.899 * (-0.87f64).exp()).abs() < 1e-12);
-        assert!((shear_flow_factor(8.0) - 1.126 * (-2.0f64).exp()).abs() < 1e-12);
+        assert!((shear_flow_factor(1.0) - 1.899 * math::exp(-0.87f64)).abs() < 1e-12);
+        assert!((shear_flow_factor(8.0) - 1.126 * math::exp(-2.0f64)).abs() < 1e-12);
     }
 }

@@ -1,6 +1,7 @@
 //! Lubricant properties (paper Eqs. 1-4, canonical form of MODEL.md 2.2).
 
 use super::parameters::OilParameters;
+use crate::math;
 
 /// `ln(eta0 / eta_inf)` offset of Roelands' law: `ln eta_inf = -9.67` (eta_inf = 6.31e-5 Pa s).
 const ROELANDS_LOG_OFFSET: f64 = 9.67;
@@ -12,12 +13,12 @@ const ROELANDS_TEMPERATURE: f64 = 138.0;
 /// Roelands' `ln(eta0) + 9.67`, pressure index `Z` and temperature factor
 /// `((T - 138)/(T0 - 138))^(-S0)` at temperature `t` (Eqs. 3-4).
 fn roelands_terms(oil: &OilParameters, t: f64) -> (f64, f64, f64) {
-    let log_ratio = oil.reference_viscosity.ln() + ROELANDS_LOG_OFFSET;
+    let log_ratio = math::ln(oil.reference_viscosity) + ROELANDS_LOG_OFFSET;
     let pressure_index = oil.pressure_viscosity_coefficient * ROELANDS_PRESSURE / log_ratio;
     let temperature_index =
         oil.temperature_viscosity_coefficient * (oil.reference_temperature - ROELANDS_TEMPERATURE) / log_ratio;
     let temperature_term =
-        ((t - ROELANDS_TEMPERATURE) / (oil.reference_temperature - ROELANDS_TEMPERATURE)).powf(-temperature_index);
+        math::powf((t - ROELANDS_TEMPERATURE) / (oil.reference_temperature - ROELANDS_TEMPERATURE), -temperature_index);
     (log_ratio, pressure_index, temperature_term)
 }
 
@@ -25,8 +26,8 @@ fn roelands_terms(oil: &OilParameters, t: f64) -> (f64, f64, f64) {
 /// `eta = eta0 exp((ln eta0 + 9.67)(((T - 138)/(T0 - 138))^(-S0) (1 + p/1.96e8)^Z - 1))`.
 pub fn roelands_viscosity(oil: &OilParameters, t: f64, p: f64) -> f64 {
     let (log_ratio, pressure_index, temperature_term) = roelands_terms(oil, t);
-    let pressure_term = (1.0 + p.max(0.0) / ROELANDS_PRESSURE).powf(pressure_index);
-    oil.reference_viscosity * (log_ratio * (temperature_term * pressure_term - 1.0)).exp()
+    let pressure_term = math::powf(1.0 + p.max(0.0) / ROELANDS_PRESSURE, pressure_index);
+    oil.reference_viscosity * math::exp(log_ratio * (temperature_term * pressure_term - 1.0))
 }
 
 /// `d ln(eta) / dp` of Roelands' law at temperature `t` and zero gauge pressure (1/Pa):
@@ -63,7 +64,7 @@ mod tests {
         let coefficient = roelands_pressure_coefficient(&oil, 430.0);
         for p in [1e6, 5e6, 1e7] {
             let exact = roelands_viscosity(&oil, 430.0, p);
-            let approximate = roelands_viscosity(&oil, 430.0, 0.0) * (coefficient * p).exp();
+            let approximate = roelands_viscosity(&oil, 430.0, 0.0) * math::exp(coefficient * p);
             assert!((approximate / exact - 1.0).abs() < 1.5e-3, "{p}: {approximate} vs {exact}");
         }
         // At the reference temperature it is alpha0, by construction of Z.
@@ -85,7 +86,7 @@ mod tests {
         let oil = Parameters::default().oil;
         let t = oil.reference_temperature;
         let dp = 1e5;
-        let slope = (roelands_viscosity(&oil, t, dp).ln() - roelands_viscosity(&oil, t, 0.0).ln()) / dp;
+        let slope = (math::ln(roelands_viscosity(&oil, t, dp)) - math::ln(roelands_viscosity(&oil, t, 0.0))) / dp;
         assert!((slope - oil.pressure_viscosity_coefficient).abs() < 1e-3 * oil.pressure_viscosity_coefficient);
     }
 

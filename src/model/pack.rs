@@ -40,6 +40,7 @@ use super::kinematics::{CrankGeometry, PistonMotion};
 use super::lubrication::elastic_pressure_from_free_gap;
 use super::parameters::{Parameters, RING_COUNT};
 use super::twist::{flat_ring_gas_moment, twist_stiffness};
+use crate::math;
 use crate::solver::{Linearisation, OdeSystem};
 
 /// Core (stiff, feeding back) states.
@@ -444,7 +445,7 @@ impl PackConstants {
         let ring = &self.rings[i];
         let applied_load = ring.elastic_load + ring.axial_height * groove;
         let mean_gauge = ring.elastic_pressure + groove - AMBIENT_PRESSURE;
-        let viscosity = viscosity_at_zero_pressure * (pressure_coefficient * mean_gauge.max(0.0)).exp();
+        let viscosity = viscosity_at_zero_pressure * math::exp(pressure_coefficient * mean_gauge.max(0.0));
         let viscosity_by_groove = if mean_gauge > 0.0 { viscosity * pressure_coefficient } else { 0.0 };
         // The liner moves past the ring at -v: along +x (downward) when the piston rises.
         let inputs = FaceInputs {
@@ -696,7 +697,7 @@ impl InputRamp {
             omega,
             omega_rate: 0.0,
             kinematic_omega_rate: 0.0,
-            start_sin_cos: theta.sin_cos(),
+            start_sin_cos: math::sin_cos(theta),
             oil_viscosity: oil.0,
             oil_pressure_coefficient: oil.1,
         }
@@ -724,7 +725,7 @@ impl InputRamp {
             let cos = 1.0 - term(2.0) * (1.0 - term(12.0) * (1.0 - term(30.0) * (1.0 - term(56.0))));
             (sin, cos)
         } else {
-            delta.sin_cos()
+            math::sin_cos(delta)
         };
         let (sin0, cos0) = self.start_sin_cos;
         (sin0 * cos_delta + cos0 * sin_delta, cos0 * cos_delta - sin0 * sin_delta)
@@ -1403,14 +1404,14 @@ mod tests {
                 omega,
                 omega_rate: rate,
                 kinematic_omega_rate: rate,
-                start_sin_cos: f64::sin_cos(theta),
+                start_sin_cos: math::sin_cos(theta),
                 oil_viscosity: 0.004,
                 oil_pressure_coefficient: 1e-8,
             };
             for k in 0..50 {
                 let time = 1.0 + k as f64 * 5e-6;
                 let (sin, cos) = ramp.sin_cos_at(time);
-                let (exact_sin, exact_cos) = ramp.theta_at(time).sin_cos();
+                let (exact_sin, exact_cos) = math::sin_cos(ramp.theta_at(time));
                 assert!((sin - exact_sin).abs() < 1e-14 && (cos - exact_cos).abs() < 1e-14, "{theta} {k}");
             }
         }

@@ -5,6 +5,7 @@
 use super::oil::{roelands_pressure_coefficient, roelands_viscosity};
 use super::pack::*;
 use super::parameters::{ParameterError, Parameters, RING_COUNT};
+use crate::math;
 use crate::solver::{JacobianCache, Rosenbrock, SolverError, SolverState, SolverStatistics};
 
 /// The integrator's kept Jacobian for this model.
@@ -289,7 +290,7 @@ impl Simulation {
             omega: state.inputs.crank_speed,
             omega_rate,
             kinematic_omega_rate,
-            start_sin_cos: state.theta.sin_cos(),
+            start_sin_cos: math::sin_cos(state.theta),
             oil_viscosity: viscosity,
             oil_pressure_coefficient: pressure_coefficient,
         }

@@ -7,12 +7,15 @@
 //! point `(r, z)` of the section (r outward from the centroid, z up) moves by
 //! `psi (z, -r)`, so a force `(f_r, f_z)` acting there has the moment `f_r z - f_z r`.
 
+use crate::math;
+
 /// Torsional stiffness of a ring per unit circumference (N/rad), Eq. 32:
 /// `T_t = b^3 E ln(Do/Di) / (3 (Do + Di))`. `b` is the axial height: a twist `psi` moves a
 /// fibre at height `z` radially by `psi z`, so the hoop strains, and the stiffness, grow
 /// with `z^2` across the section (for a thin ring this is `E a b^3 / (12 R^2)`).
 pub fn twist_stiffness(axial_height: f64, outer_diameter: f64, inner_diameter: f64, modulus: f64) -> f64 {
-    axial_height.powi(3) * modulus * (outer_diameter / inner_diameter).ln() / (3.0 * (outer_diameter + inner_diameter))
+    axial_height.powi(3) * modulus * math::ln(outer_diameter / inner_diameter)
+        / (3.0 * (outer_diameter + inner_diameter))
 }
 
 /// Gas moment on a ring section per unit circumference (N m/m) with `p_above` over it and

@@ -46,11 +46,13 @@ use linear::{DenseLu, EliminationPlan, Factorisation};
 
 #[cfg(test)]
 mod controller_tests {
+    use crate::math;
+
     #[test]
     fn inverse_cube_root_is_accurate_over_the_controller_range() {
         for k in -120..=120 {
-            let x = 10f64.powf(k as f64 / 10.0);
-            let exact = x.powf(-1.0 / 3.0);
+            let x = math::powf(10f64, k as f64 / 10.0);
+            let exact = math::powf(x, -1.0 / 3.0);
             assert!((super::inverse_cube_root(x) - exact).abs() < 1e-9 * exact, "{x}");
         }
     }

@@ -1,7 +1,9 @@
 //! Textbook stiff problems beside the solver, with reference values.
 
-use super::*;
 use nalgebra::{SVector, Vector1, Vector3};
+
+use super::*;
+use crate::math;
 
 const METHODS: [Method; 2] = [Method::Ros2s, Method::Ros34pw2];
 /// Second order takes more steps at these tight tolerances (measured: 845 for Robertson
@@ -67,7 +69,7 @@ struct ProtheroRobinson {
 
 impl OdeSystem<1, 1> for ProtheroRobinson {
     fn rhs(&self, t: f64, y: &SVector<f64, 1>) -> (SVector<f64, 1>, SVector<f64, 1>) {
-        (Vector1::new(self.lambda * (y[0] - t.sin()) + t.cos()), Vector1::new(y[0]))
+        (Vector1::new(self.lambda * (y[0] - math::sin(t)) + math::cos(t)), Vector1::new(y[0]))
     }
     fn core_scale(&self) -> SVector<f64, 1> {
         Vector1::new(1.0)
@@ -92,8 +94,8 @@ fn prothero_robinson_follows_smooth_solution_without_order_collapse() {
         for k in 1..=10 {
             solver.advance_to(&system, &mut state, k as f64).unwrap();
         }
-        assert!((state.core[0] - 10f64.sin()).abs() < 1e-5, "{method:?}: {}", state.core[0]);
-        assert!((state.quadrature[0] - (1.0 - 10f64.cos())).abs() < 1e-4);
+        assert!((state.core[0] - math::sin(10f64)).abs() < 1e-5, "{method:?}: {}", state.core[0]);
+        assert!((state.quadrature[0] - (1.0 - math::cos(10f64))).abs() < 1e-4);
         // A stiff solver should take steps set by sin t, not by lambda.
         let most = if method == Method::Ros2s { STEP_BOUND_PR_ROS2S } else { 2000 };
         assert!(state.statistics.accepted_steps < most, "{method:?}: {:?}", state.statistics);
@@ -126,7 +128,7 @@ fn decay_matches_exponential_and_conserves_the_invariant() {
         });
         let mut state = SolverState::new(0.0, Vector1::new(1.0), Vector1::new(0.0));
         solver.advance_to(&Decay, &mut state, 0.1).unwrap();
-        let exact = (-5.0f64).exp();
+        let exact = math::exp(-5.0f64);
         assert!((state.core[0] - exact).abs() < 1e-7, "{method:?}: {} vs {exact}", state.core[0]);
         assert!((state.core[0] + state.quadrature[0] - 1.0).abs() < 1e-14);
     }
@@ -147,7 +149,7 @@ fn tighter_tolerance_reduces_the_error_with_it() {
             });
             let mut state = SolverState::new(0.0, Vector1::new(1.0), Vector1::new(0.0));
             solver.advance_to(&Decay, &mut state, 0.1).unwrap();
-            errors.push((state.core[0] - (-5.0f64).exp()).abs());
+            errors.push((state.core[0] - math::exp(-5.0f64)).abs());
         }
         assert!(errors[1] < errors[0] / 10.0, "{method:?}: {errors:?}");
         assert!(errors[2] < errors[1] / 10.0, "{method:?}: {errors:?}");
@@ -197,7 +199,7 @@ struct Forced;
 
 impl OdeSystem<1, 0> for Forced {
     fn rhs(&self, t: f64, y: &SVector<f64, 1>) -> (SVector<f64, 1>, SVector<f64, 0>) {
-        (Vector1::new(-2.0 * y[0] + t.cos() + 2.0 * t.sin()), SVector::zeros())
+        (Vector1::new(-2.0 * y[0] + math::cos(t) + 2.0 * math::sin(t)), SVector::zeros())
     }
     fn core_scale(&self) -> SVector<f64, 1> {
         Vector1::new(1.0)
@@ -224,10 +226,10 @@ fn fixed_step_convergence_has_the_methods_order() {
             for k in 1..=steps {
                 solver.advance_to(&Forced, &mut state, k as f64 / steps as f64).unwrap();
             }
-            let exact = 1f64.sin() + (-2.0f64).exp();
+            let exact = math::sin(1f64) + math::exp(-2.0f64);
             errors.push((state.core[0] - exact).abs());
         }
-        let order = (errors[1] / errors[2]).log2();
+        let order = math::log2(errors[1] / errors[2]);
         let expected = if method == Method::Ros2s { 1.8..2.3 } else { 2.7..3.5 };
         assert!(
             expected.contains(&order),
@@ -266,7 +268,7 @@ impl OdeSystem<1, 0> for Kink {
 #[test]
 fn a_step_limit_at_a_kink_ends_the_step_there_and_saves_the_rejections() {
     let growth = 20.0;
-    let exact = 1.0 + ((growth * 0.2f64).exp() - 1.0) / growth;
+    let exact = 1.0 + (math::exp(growth * 0.2f64) - 1.0) / growth;
     let mut outcomes = Vec::new();
     for (method, announce_kink) in METHODS.into_iter().flat_map(|m| [(m, false), (m, true)]) {
         let mut solver = Rosenbrock::<1, 0>::new(SolverSettings {
@@ -329,7 +331,7 @@ fn a_kept_jacobian_is_renewed_when_the_regime_changes() {
         });
         let mut state = SolverState::new(0.0, Vector1::new(1.0), SVector::zeros());
         solver.advance_to(&Regimes { switch: 0.5, report_regime }, &mut state, 1.0).unwrap();
-        assert!((state.core[0] - (-1.0f64).exp()).abs() < 1e-6, "{}", state.core[0]);
+        assert!((state.core[0] - math::exp(-1.0f64)).abs() < 1e-6, "{}", state.core[0]);
         assert!(state.statistics.accepted_steps > 10, "{:?}", state.statistics);
         evaluations.push(state.statistics.jacobian_evaluations);
     }

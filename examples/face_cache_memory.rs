@@ -4,7 +4,9 @@
 //! width, so each brings three new faces), drops each simulation as a sweep worker does,
 //! and prints the peak resident set size (`VmHWM` of `/proc/self/status`) after 100, 500,
 //! 1 000 and 2 000 faces. With the cache bounded at `FACE_CACHE_CAPACITY` faces it stays
-//! flat; the unbounded cache it replaced kept about 150 kB per face (300 MB here).
+//! flat: 12.4 MB at each (64 faces cached). With the capacity raised past the sweep (what
+//! the old, unbounded cache did) it grows by 147 kB a face: 17.3 MB at 100 faces, 46.7 MB
+//! at 300, so about 300 MB at 2 000.
 //!
 //! Run: `cargo run --release --example face_cache_memory [-- --faces N]`. Linux only
 //! (`/proc`). A benchmark, not a test: the figures depend on the allocator and the machine.

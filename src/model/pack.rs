@@ -27,6 +27,7 @@
 //! does not jump at the dead centres.
 
 use std::cell::Cell;
+use std::sync::Arc;
 
 use nalgebra::{SMatrix, SVector};
 
@@ -39,6 +40,7 @@ use super::kinematics::{CrankGeometry, PistonMotion};
 use super::lubrication::elastic_pressure_from_free_gap;
 use super::parameters::{GasParameters, Parameters, RING_COUNT};
 use super::twist::{flat_ring_gas_moment, twist_stiffness};
+use crate::math;
 use crate::solver::{Linearisation, OdeSystem};
 
 /// Core (stiff, feeding back) states.
@@ -136,8 +138,9 @@ pub const JACOBIAN_PATTERN: [[bool; CORE_STATES]; CORE_STATES] = {
 };
 pub type QuadratureState = SVector<f64, QUADRATURES>;
 
-/// Per-ring constants derived once from the parameters.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Per-ring constants derived once from the parameters. Not `Copy`: it holds its face
+/// table (an `Arc`), so that the table outlives its place in the process-wide cache.
+#[derive(Clone, Debug, PartialEq)]
 pub struct RingConstants {
     pub mass: f64,
     pub flank_area: f64,
@@ -162,8 +165,10 @@ pub struct RingConstants {
     /// multiplies where it divided (the division's latency sat on the twist's path).
     pub gas_moment_factor: f64,
     pub friction_moment_arm: f64,
-    /// Running-face tables (shared between instances).
-    pub face: &'static FaceTable,
+    /// Running-face tables, shared between instances ([`FaceTable::shared`]). The
+    /// right-hand side borrows through the `Arc` (no reference count traffic per
+    /// evaluation).
+    pub face: Arc<FaceTable>,
     /// Elastic load on the liner per unit circumference (N/m), `P_k h_ax`, and the elastic
     /// pressure `P_k` (Pa).
     pub elastic_load: f64,
@@ -287,7 +292,7 @@ pub struct FilmPartials {
 }
 
 /// Everything the right-hand side needs that does not change during a step.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct PackConstants {
     pub crank: CrankGeometry,
     pub circumference: f64,
@@ -413,7 +418,7 @@ impl PackConstants {
             core_scale[FILM_GAP[i]] = 30.0 * contact.roughness;
         }
         let land_mass = reference_pressure * engine.land2_volume / rt;
-        Self {
+        let mut constants = Self {
             crank: CrankGeometry {
                 crank_radius: 0.5 * engine.stroke,
                 rod_length: engine.rod_length,
@@ -438,14 +443,15 @@ impl PackConstants {
             }),
             land_temperature: NOMINAL_LAND_TEMPERATURE,
             enthalpy_per_mass: 0.0,
-        }
-        .at_land_temperature(gas, land_temperature)
+        };
+        constants.set_land_temperature(gas, land_temperature);
+        constants
     }
 
-    /// The same constants with the land and groove gas at `temperature` (K): `R T`, the gas
+    /// Take the land and groove gas to `temperature` (K): `R T`, the gas
     /// viscosity in the laminar flank law, the orifice law and `c_p T`. The tolerance scales
     /// stay at [`NOMINAL_LAND_TEMPERATURE`].
-    pub fn at_land_temperature(mut self, gas: &GasParameters, temperature: f64) -> Self {
+    pub fn set_land_temperature(&mut self, gas: &GasParameters, temperature: f64) {
         let rt = gas.gas_constant * temperature;
         let viscosity = sutherland_viscosity(
             temperature,
@@ -457,13 +463,12 @@ impl PackConstants {
         for ring in &mut self.rings {
             ring.laminar_coefficient = circumference / (24.0 * viscosity * rt * ring.radial_width);
         }
-        self.orifice = self.orifice.at_temperature(gas.gas_constant, temperature);
+        self.orifice.set_temperature(gas.gas_constant, temperature);
         self.pressure_per_mass = std::array::from_fn(|k| rt / self.reference_volume[k]);
         self.gas_constant_temperature = rt;
         let gamma = gas.heat_capacity_ratio;
         self.enthalpy_per_mass = gamma / (gamma - 1.0) * rt;
         self.land_temperature = temperature;
-        self
     }
 
     /// Gas pressure (Pa) of each gas-mass state: grooves lose `A_back h` of volume to the
@@ -496,7 +501,7 @@ impl PackConstants {
         let ring = &self.rings[i];
         let applied_load = ring.elastic_load + ring.axial_height * groove;
         let mean_gauge = ring.elastic_pressure + groove - AMBIENT_PRESSURE;
-        let viscosity = viscosity_at_zero_pressure * (pressure_coefficient * mean_gauge.max(0.0)).exp();
+        let viscosity = viscosity_at_zero_pressure * math::exp(pressure_coefficient * mean_gauge.max(0.0));
         let viscosity_by_groove = if mean_gauge > 0.0 { viscosity * pressure_coefficient } else { 0.0 };
         // The liner moves past the ring at -v: along +x (downward) when the piston rises.
         let inputs = FaceInputs {
@@ -527,7 +532,7 @@ impl PackConstants {
         oil: (f64, f64),
     ) -> [(FaceResponse, f64); RING_COUNT] {
         let inputs = std::array::from_fn(|i| self.face_inputs(i, gaps[i], piston_velocity, pressures[i], oil).0);
-        let responses = FaceTable::respond_each(self.rings.each_ref().map(|ring| ring.face), inputs);
+        let responses = FaceTable::respond_each(self.rings.each_ref().map(|ring| &*ring.face), inputs);
         let (direction, _) = friction_direction(piston_velocity);
         std::array::from_fn(|i| {
             let response = responses[i];
@@ -748,7 +753,7 @@ impl InputRamp {
             omega,
             omega_rate: 0.0,
             kinematic_omega_rate: 0.0,
-            start_sin_cos: theta.sin_cos(),
+            start_sin_cos: math::sin_cos(theta),
             oil_viscosity: oil.0,
             oil_pressure_coefficient: oil.1,
         }
@@ -776,7 +781,7 @@ impl InputRamp {
             let cos = 1.0 - term(2.0) * (1.0 - term(12.0) * (1.0 - term(30.0) * (1.0 - term(56.0))));
             (sin, cos)
         } else {
-            delta.sin_cos()
+            math::sin_cos(delta)
         };
         let (sin0, cos0) = self.start_sin_cos;
         (sin0 * cos_delta + cos0 * sin_delta, cos0 * cos_delta - sin0 * sin_delta)
@@ -1468,14 +1473,14 @@ mod tests {
                 omega,
                 omega_rate: rate,
                 kinematic_omega_rate: rate,
-                start_sin_cos: f64::sin_cos(theta),
+                start_sin_cos: math::sin_cos(theta),
                 oil_viscosity: 0.004,
                 oil_pressure_coefficient: 1e-8,
             };
             for k in 0..50 {
                 let time = 1.0 + k as f64 * 5e-6;
                 let (sin, cos) = ramp.sin_cos_at(time);
-                let (exact_sin, exact_cos) = ramp.theta_at(time).sin_cos();
+                let (exact_sin, exact_cos) = math::sin_cos(ramp.theta_at(time));
                 assert!((sin - exact_sin).abs() < 1e-14 && (cos - exact_cos).abs() < 1e-14, "{theta} {k}");
             }
         }

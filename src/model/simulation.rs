@@ -5,6 +5,7 @@
 use super::oil::{roelands_pressure_coefficient, roelands_viscosity};
 use super::pack::*;
 use super::parameters::{ParameterError, Parameters, RING_COUNT};
+use crate::math;
 use crate::solver::{JacobianCache, Rosenbrock, SolverError, SolverState, SolverStatistics};
 
 /// The integrator's kept Jacobian for this model.
@@ -440,7 +441,7 @@ impl Simulation {
             omega: state.inputs.crank_speed,
             omega_rate,
             kinematic_omega_rate,
-            start_sin_cos: state.theta.sin_cos(),
+            start_sin_cos: math::sin_cos(state.theta),
             oil_viscosity: viscosity,
             oil_pressure_coefficient: pressure_coefficient,
         }
@@ -530,7 +531,7 @@ impl Simulation {
     fn follow_land_temperature(&mut self) {
         let temperature = self.state.inputs.land_temperature;
         if temperature != self.constants.land_temperature {
-            self.constants = self.constants.at_land_temperature(&self.parameters.gas, temperature);
+            self.constants.set_land_temperature(&self.parameters.gas, temperature);
             self.solver.invalidate_jacobian();
         }
     }

@@ -2,15 +2,17 @@
 //! in safe Rust. The `extern "C"` functions in `super` only convert pointers and call in.
 
 use std::ffi::CString;
+use std::sync::atomic::{AtomicU64, Ordering};
 
+use super::state::{FmuState, SimulationSnapshot, MAX_START_TIME};
 use super::types::*;
 use crate::model::parameters::Parameters;
-use crate::model::simulation::{visit_jacobian, Input, Inputs, PackJacobian, Simulation, SimulationState, StepError};
+use crate::model::simulation::{Input, Inputs, Simulation, StepError};
 use crate::model_description::{guid, LOG_CATEGORIES};
 use crate::variables::{self, check_parameters, input_value, variables, Access, OutputContext};
 
 /// The FMI 2.0 Co-Simulation states (standard, section 4.2.4).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Mode {
     Instantiated,
     InitializationMode,
@@ -24,15 +26,6 @@ pub enum Mode {
 impl Mode {
     fn bit(self) -> u32 {
         1 << (self as u32)
-    }
-    fn code(self) -> u64 {
-        self as u64
-    }
-    fn from_code(code: u64) -> Option<Self> {
-        use Mode::*;
-        [Instantiated, InitializationMode, StepComplete, StepFailed, Terminated, Error, Fatal]
-            .get(code as usize)
-            .copied()
     }
 }
 
@@ -82,19 +75,10 @@ impl LogFilter {
     }
 }
 
-/// A copy of everything an instance can return to: the FMU state of
-/// `fmi2GetFMUstate`.
-#[derive(Clone, Copy)]
-pub struct StateCopy {
-    mode: Mode,
-    start_time: f64,
-    parameters: Parameters,
-    inputs: Inputs,
-    simulation: Option<(SimulationState, PackJacobian)>,
-    last_successful_time: f64,
-}
-
 pub struct Instance {
+    /// Unique in the process: the owner of the FMU states this instance allocates
+    /// (`super::state`), freed with it.
+    pub id: u64,
     name: CString,
     callbacks: fmi2CallbackFunctions,
     pub logging: LogFilter,
@@ -130,7 +114,9 @@ pub fn refuse(message: impl Into<String>) -> Refusal {
 
 impl Instance {
     pub fn new(name: CString, callbacks: fmi2CallbackFunctions, logging_on: bool) -> Self {
+        static NEXT_ID: AtomicU64 = AtomicU64::new(1);
         Self {
+            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
             name,
             callbacks,
             logging: LogFilter::new(logging_on),
@@ -192,13 +178,26 @@ impl Instance {
         Ok(fmi2Status::fmi2OK)
     }
 
+    /// A tolerance is refused here, where it is given, when it lies outside the range of
+    /// the parameters it sets (`solver.relative_tolerance`, `solver.absolute_tolerance_factor`):
+    /// accepted, it would only fail later at fmi2ExitInitializationMode. A start time beyond
+    /// [`MAX_START_TIME`] is refused: there an `f64` time no longer resolves the solver's steps.
     pub fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64) -> Outcome {
-        if !start_time.is_finite() {
-            return Err(refuse(format!("startTime = {start_time} is not finite")));
+        if !start_time.is_finite() || start_time.abs() > MAX_START_TIME {
+            return Err(refuse(format!(
+                "fmi2SetupExperiment: startTime = {start_time} s must be finite and within +-{MAX_START_TIME:e} s: \
+                 further from 0 the time's resolution cannot carry the solver's steps (shift the master's time axis)"
+            )));
         }
         if let Some(tolerance) = tolerance {
-            if !(tolerance > 0.0 && tolerance < 1.0) {
-                return Err(refuse(format!("tolerance = {tolerance} must lie in (0, 1)")));
+            for name in ["solver.relative_tolerance", "solver.absolute_tolerance_factor"] {
+                let Some(variable) = variables().iter().find(|variable| variable.name == name) else { continue };
+                if !(tolerance.is_finite() && variable.in_range(tolerance)) {
+                    return Err(refuse(format!(
+                        "fmi2SetupExperiment: tolerance = {tolerance:e} sets {name}, whose allowed range is [{:e}, {:e}]",
+                        variable.min, variable.max
+                    )));
+                }
             }
             self.parameters.solver.relative_tolerance = tolerance;
             self.parameters.solver.absolute_tolerance_factor = tolerance;
@@ -246,8 +245,11 @@ impl Instance {
     pub fn reset(&mut self) -> Outcome {
         let logging = self.logging;
         let name = std::mem::take(&mut self.name);
+        let id = self.id;
         *self = Instance::new(name, self.callbacks, false);
         self.logging = logging;
+        // The FMU states it handed out stay its own: freed with it.
+        self.id = id;
         Ok(fmi2Status::fmi2OK)
     }
 
@@ -374,7 +376,11 @@ impl Instance {
     }
 
     pub fn do_step(&mut self, current_time: f64, step: f64) -> Outcome {
-        let simulation = self.simulation.as_mut().expect("a simulation exists after initialization");
+        // Every way into StepComplete builds or restores a simulation; refused, not
+        // assumed, so that no state can turn this into a panic.
+        let Some(simulation) = self.simulation.as_mut() else {
+            return Err(refuse("fmi2DoStep: the instance holds no simulation; restore a valid state or reset it"));
+        };
         let cycles_before = simulation.state.last_cycle;
         self.pending_input_rates.clear();
         match simulation.do_step(current_time, step) {
@@ -382,10 +388,11 @@ impl Instance {
                 self.step_discarded = false;
                 self.last_successful_time = simulation.time();
                 if simulation.state.last_cycle != cycles_before {
-                    if let Some(cycle) = simulation.state.last_cycle {
+                    if let (Some(cycle), Some(mark)) = (simulation.state.last_cycle, simulation.state.cycle_mark) {
+                        // The boundary's own time, not the step's end: a step may run past it.
                         let message = format!(
                             "cycle completed at t = {:.6} s: blow-by {:.4} mg, blow-back {:.4} mg, crevice return {:.4} mg",
-                            simulation.time(),
+                            mark.time,
                             cycle.blowby * 1e6,
                             cycle.blowback * 1e6,
                             cycle.crevice_return * 1e6
@@ -414,34 +421,38 @@ impl Instance {
         self.last_successful_time
     }
 
-    pub fn copy_state(&self) -> StateCopy {
-        StateCopy {
+    /// The FMU state of `fmi2GetFMUstate`. A simulation not yet rebuilt for parameters
+    /// changed in initialization mode is left out: it would not match them.
+    pub fn copy_state(&self) -> FmuState {
+        FmuState {
+            guid: guid().to_string(),
             mode: self.mode,
             start_time: self.start_time,
+            last_successful_time: self.last_successful_time,
             parameters: self.parameters,
             inputs: self.inputs,
-            simulation: self.simulation.as_ref().map(|s| (s.state, s.jacobian())),
-            last_successful_time: self.last_successful_time,
+            pending_input_rates: self.pending_input_rates.clone(),
+            simulation: (!self.needs_rebuild)
+                .then_some(())
+                .and(self.simulation.as_ref())
+                .map(|simulation| SimulationSnapshot { state: simulation.state, jacobian: simulation.jacobian() }),
         }
     }
 
-    pub fn restore_state(&mut self, copy: &StateCopy) -> Outcome {
-        let simulation = match copy.simulation {
-            Some((state, jacobian)) => {
-                let mut simulation = Simulation::new(copy.parameters, copy.inputs, copy.start_time)
-                    .map_err(|error| refuse(format!("the FMU state holds invalid parameters: {error}")))?;
-                simulation.restore(state, jacobian);
-                Some(simulation)
-            }
-            None => None,
-        };
-        self.mode = copy.mode;
-        self.start_time = copy.start_time;
-        self.parameters = copy.parameters;
-        self.inputs = copy.inputs;
+    /// Return to `state` after [`FmuState::validate`]: a refused state leaves the instance
+    /// exactly as it was.
+    pub fn restore_state(&mut self, state: &FmuState) -> Outcome {
+        let simulation = state.validate().map_err(|error| refuse(format!("fmi2SetFMUstate: {error}")))?;
+        self.mode = state.mode;
+        self.start_time = state.start_time;
+        self.parameters = state.parameters;
+        self.inputs = state.inputs;
+        self.pending_input_rates = state.pending_input_rates.clone();
         self.needs_rebuild = simulation.is_none();
         self.simulation = simulation;
-        self.last_successful_time = copy.last_successful_time;
+        self.last_successful_time = state.last_successful_time;
+        // The discarded step belonged to the state left behind.
+        self.step_discarded = false;
         Ok(fmi2Status::fmi2OK)
     }
 }
@@ -453,142 +464,4 @@ fn set_input_field(inputs: &mut Inputs, input: Input, value: f64) {
         Input::CrankcasePressure => inputs.crankcase_pressure = value,
         Input::LinerTemperature => inputs.liner_temperature = value,
     }
-}
-
-/// Serialized FMU state: magic, format version, the GUID of the model description it
-/// belongs to, then every field in a fixed order (little-endian). Pointer-free: it can be
-/// written to disk and read by another process.
-const MAGIC: &[u8; 8] = b"RPKSTATE";
-const FORMAT_VERSION: u32 = 4;
-
-struct Writer(Vec<u8>);
-
-impl crate::model::simulation::FieldVisitor for Writer {
-    fn real(&mut self, value: &mut f64) {
-        self.0.extend_from_slice(&value.to_le_bytes());
-    }
-    fn count(&mut self, value: &mut u64) {
-        self.0.extend_from_slice(&value.to_le_bytes());
-    }
-    fn flag(&mut self, value: &mut bool) {
-        self.0.push(*value as u8);
-    }
-}
-
-struct Reader<'a> {
-    bytes: &'a [u8],
-    position: usize,
-    short: bool,
-}
-
-impl Reader<'_> {
-    fn take(&mut self, count: usize) -> &[u8] {
-        if self.position + count > self.bytes.len() {
-            self.short = true;
-            return &[0; 8][..count.min(8)];
-        }
-        let slice = &self.bytes[self.position..self.position + count];
-        self.position += count;
-        slice
-    }
-    fn word(&mut self) -> [u8; 8] {
-        let slice = self.take(8);
-        let mut word = [0u8; 8];
-        word[..slice.len()].copy_from_slice(slice);
-        word
-    }
-}
-
-impl crate::model::simulation::FieldVisitor for Reader<'_> {
-    fn real(&mut self, value: &mut f64) {
-        *value = f64::from_le_bytes(self.word());
-    }
-    fn count(&mut self, value: &mut u64) {
-        *value = u64::from_le_bytes(self.word());
-    }
-    fn flag(&mut self, value: &mut bool) {
-        *value = self.take(1).first().copied().unwrap_or(0) != 0;
-    }
-}
-
-fn visit_copy(copy: &mut StateCopy, v: &mut impl crate::model::simulation::FieldVisitor) {
-    let mut mode = copy.mode.code();
-    v.count(&mut mode);
-    copy.mode = Mode::from_code(mode).unwrap_or(Mode::Error);
-    v.real(&mut copy.start_time);
-    v.real(&mut copy.last_successful_time);
-    for variable in variables() {
-        if let Access::Parameter(field) = &variable.access {
-            v.real(field(&mut copy.parameters));
-        }
-    }
-    for value in [
-        &mut copy.inputs.cylinder_pressure,
-        &mut copy.inputs.crank_speed,
-        &mut copy.inputs.crankcase_pressure,
-        &mut copy.inputs.liner_temperature,
-    ] {
-        v.real(value);
-    }
-    let mut present = copy.simulation.is_some();
-    v.flag(&mut present);
-    if present {
-        // Reading: start from a blank simulation of these parameters and overwrite it.
-        let (mut state, mut jacobian) = copy.simulation.unwrap_or_else(|| {
-            let blank = Simulation::new(copy.parameters, copy.inputs, copy.start_time).unwrap_or_else(|_| {
-                Simulation::new(Parameters::default(), Inputs::default(), 0.0).expect("defaults are valid")
-            });
-            (blank.state, blank.jacobian())
-        });
-        state.visit(v);
-        visit_jacobian(&mut jacobian, v);
-        copy.simulation = Some((state, jacobian));
-    }
-}
-
-pub fn serialize(copy: &StateCopy) -> Vec<u8> {
-    let mut writer = Writer(Vec::with_capacity(4096));
-    writer.0.extend_from_slice(MAGIC);
-    writer.0.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-    let guid = guid().as_bytes();
-    writer.0.extend_from_slice(&(guid.len() as u32).to_le_bytes());
-    writer.0.extend_from_slice(guid);
-    let mut copy = *copy;
-    visit_copy(&mut copy, &mut writer);
-    writer.0
-}
-
-pub fn deserialize(bytes: &[u8]) -> Result<StateCopy, String> {
-    if bytes.len() < 16 || &bytes[..8] != MAGIC {
-        return Err("the bytes are not a RingPack FMU state (bad magic)".to_string());
-    }
-    let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
-    if version != FORMAT_VERSION {
-        return Err(format!("FMU state format version {version}; this FMU reads version {FORMAT_VERSION}"));
-    }
-    let guid_length = u32::from_le_bytes(bytes[12..16].try_into().expect("4 bytes")) as usize;
-    let guid_end = 16 + guid_length;
-    if bytes.len() < guid_end || &bytes[16..guid_end] != guid().as_bytes() {
-        return Err("the FMU state was written by a different model description (GUID mismatch)".to_string());
-    }
-    let mut copy = StateCopy {
-        mode: Mode::Instantiated,
-        start_time: 0.0,
-        parameters: Parameters::default(),
-        inputs: Inputs::default(),
-        simulation: None,
-        last_successful_time: 0.0,
-    };
-    let mut reader = Reader { bytes, position: guid_end, short: false };
-    visit_copy(&mut copy, &mut reader);
-    if reader.short {
-        return Err(format!("the FMU state is truncated ({} bytes)", bytes.len()));
-    }
-    if reader.position != bytes.len() {
-        return Err(format!("the FMU state has {} unexpected trailing bytes", bytes.len() - reader.position));
-    }
-    if copy.mode == Mode::Fatal {
-        return Err("the FMU state records a fatal error".to_string());
-    }
-    Ok(copy)
 }

@@ -7,16 +7,64 @@
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
 pub mod instance;
+pub mod state;
 pub mod types;
 
+use std::cell::{Cell, RefCell};
 use std::ffi::{CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::Once;
 
 use libc::{c_char, size_t};
 
 use crate::model_description::guid;
-use instance::{allowed, Instance, Mode, Outcome, StateCopy, ALL, ERROR, FATAL};
+use instance::{allowed, Instance, Mode, Outcome, ALL, ERROR, FATAL};
+use state::FmuState;
 use types::*;
+
+thread_local! {
+    /// How many FMI calls this thread is inside (a logger callback may call back in).
+    static FMU_CALL_DEPTH: Cell<u32> = const { Cell::new(0) };
+    /// Where the last panic inside an FMI call happened, for the fmi2Fatal message.
+    static PANIC_LOCATION: RefCell<Option<String>> = const { RefCell::new(None) };
+}
+
+/// Marks the current thread as inside an FMI call for its lifetime (also while unwinding).
+struct FmuCall;
+
+impl FmuCall {
+    fn enter() -> Self {
+        FMU_CALL_DEPTH.with(|depth| depth.set(depth.get() + 1));
+        FmuCall
+    }
+}
+
+impl Drop for FmuCall {
+    fn drop(&mut self) {
+        FMU_CALL_DEPTH.with(|depth| depth.set(depth.get().saturating_sub(1)));
+    }
+}
+
+/// Installs, once per process, a panic hook that keeps panics inside our FMI calls off the
+/// host's stderr: the master hears of them through its logger (`guard` turns them into
+/// fmi2Fatal), and a backtrace on a simulation tool's console is noise to its user. Panics
+/// on threads outside our calls (the host's own, if it is written in Rust and shares this
+/// std) go to the hook that was there before. Called from fmi2Instantiate.
+pub fn silence_panics_inside_fmu_calls() {
+    static INSTALL: Once = Once::new();
+    INSTALL.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            let inside = FMU_CALL_DEPTH.try_with(|depth| depth.get() > 0).unwrap_or(false);
+            if inside {
+                let location = info.location().map(|at| format!("{}:{}", at.file(), at.line()));
+                let _ = PANIC_LOCATION.try_with(|cell| cell.replace(location));
+            } else {
+                previous(info);
+            }
+        }));
+    });
+}
 
 /// Run `body` on the instance behind `component`: refuse a NULL pointer, refuse a call in
 /// the wrong state, catch any panic (it becomes `fmi2Fatal` with its message logged), and
@@ -30,6 +78,7 @@ fn guard(
     if component.is_null() {
         return fmi2Status::fmi2Error;
     }
+    let _inside = FmuCall::enter();
     // SAFETY: a non-null component is a pointer this library returned from
     // fmi2Instantiate and the master has not freed (the standard's contract).
     let instance = unsafe { &mut *(component as *mut Instance) };
@@ -50,9 +99,11 @@ fn guard(
                 .map(|s| s.to_string())
                 .or_else(|| payload.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "unknown panic".to_string());
+            let location = PANIC_LOCATION.try_with(|cell| cell.take()).ok().flatten();
+            let at = location.map(|location| format!(" at {location}")).unwrap_or_default();
             instance.mode = Mode::Fatal;
             let _ = catch_unwind(AssertUnwindSafe(|| {
-                instance.log(fmi2Status::fmi2Fatal, FATAL, &format!("{function}: internal error: {message}"))
+                instance.log(fmi2Status::fmi2Fatal, FATAL, &format!("{function}: internal error{at}: {message}"))
             }));
             fmi2Status::fmi2Fatal
         }
@@ -114,6 +165,8 @@ pub extern "C" fn fmi2Instantiate(
     _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
 ) -> fmi2Component {
+    silence_panics_inside_fmu_calls();
+    let _inside = FmuCall::enter();
     let result = catch_unwind(|| {
         if functions.is_null() {
             return std::ptr::null_mut();
@@ -153,9 +206,14 @@ pub extern "C" fn fmi2FreeInstance(component: fmi2Component) {
     if component.is_null() {
         return;
     }
+    let _inside = FmuCall::enter();
     let _ = catch_unwind(|| {
         // SAFETY: the pointer came from fmi2Instantiate and is freed exactly once here.
-        drop(unsafe { Box::from_raw(component as *mut Instance) });
+        let instance = unsafe { Box::from_raw(component as *mut Instance) };
+        // The FMU states it allocated and the master did not free go with it: a state
+        // pointer used after its instance is freed is refused, not read.
+        state::free_all_of(instance.id);
+        drop(instance);
     });
 }
 
@@ -333,33 +391,55 @@ fn no_variables_of_type(kind: &str, references: &[fmi2ValueReference]) -> Outcom
     }
 }
 
+/// The state behind `pointer` if this library handed it out and it is not freed; a
+/// pointer it never handed out (NULL, 0x1, a freed one) is refused, never dereferenced.
+fn live_state<'a>(pointer: fmi2FMUstate) -> Result<&'a FmuState, instance::Refusal> {
+    let pointer = pointer as *const FmuState;
+    if pointer.is_null() {
+        return Err(instance::refuse("FMUstate is NULL"));
+    }
+    if !state::is_live(pointer) {
+        return Err(instance::refuse(format!(
+            "FMUstate {pointer:p} was not handed out by this FMU or was already freed: \
+             use a state from fmi2GetFMUstate or fmi2DeSerializeFMUstate"
+        )));
+    }
+    // SAFETY: a live state is a Box this library allocated and has not freed.
+    Ok(unsafe { &*pointer })
+}
+
+/// Store `copy` at `*target`: a new state when `*target` is NULL, else over the live
+/// state there (FMI 2.0, 2.1.8: fmi2GetFMUstate with a non-NULL state reuses it).
+fn store_state(instance: &Instance, target: *mut fmi2FMUstate, copy: FmuState) -> Outcome {
+    if target.is_null() {
+        return Err(instance::refuse("FMUstate is NULL"));
+    }
+    // SAFETY: `target` is non-null: the master's fmi2FMUstate variable.
+    let existing = unsafe { *target };
+    if existing.is_null() {
+        // SAFETY: as above.
+        unsafe { *target = state::allocate(copy, instance.id) as fmi2FMUstate };
+    } else {
+        live_state(existing)?;
+        // SAFETY: live: a Box this library allocated, not freed; the master does not use
+        // it elsewhere during this call (the standard's contract).
+        unsafe { *(existing as *mut FmuState) = copy };
+    }
+    Ok(fmi2Status::fmi2OK)
+}
+
 #[no_mangle]
 pub extern "C" fn fmi2GetFMUstate(component: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     guard(component, "fmi2GetFMUstate", allowed::GET_STATE, |instance| {
-        if state.is_null() {
-            return Err(instance::refuse("FMUstate is NULL"));
-        }
         let copy = instance.copy_state();
-        // SAFETY: `state` is non-null; *state is NULL or a state this library allocated.
-        unsafe {
-            if (*state).is_null() {
-                *state = Box::into_raw(Box::new(copy)) as fmi2FMUstate;
-            } else {
-                *(*state as *mut StateCopy) = copy;
-            }
-        }
-        Ok(fmi2Status::fmi2OK)
+        store_state(instance, state, copy)
     })
 }
 
 #[no_mangle]
 pub extern "C" fn fmi2SetFMUstate(component: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     guard(component, "fmi2SetFMUstate", allowed::SET_STATE, |instance| {
-        if state.is_null() {
-            return Err(instance::refuse("FMUstate is NULL"));
-        }
-        // SAFETY: a non-null state came from fmi2GetFMUstate or fmi2DeSerializeFMUstate.
-        let copy = unsafe { &*(state as *const StateCopy) };
+        let copy = live_state(state)?;
         instance.restore_state(copy)
     })
 }
@@ -370,13 +450,18 @@ pub extern "C" fn fmi2FreeFMUstate(component: fmi2Component, state: *mut fmi2FMU
         if state.is_null() {
             return Ok(fmi2Status::fmi2OK);
         }
-        // SAFETY: *state is NULL or a state this library allocated; freed once, then NULL.
-        unsafe {
-            if !(*state).is_null() {
-                drop(Box::from_raw(*state as *mut StateCopy));
-                *state = std::ptr::null_mut();
-            }
+        // SAFETY: `state` is non-null: the master's fmi2FMUstate variable.
+        let pointer = unsafe { *state };
+        if pointer.is_null() {
+            return Ok(fmi2Status::fmi2OK);
         }
+        if !state::free(pointer as *mut FmuState) {
+            return Err(instance::refuse(format!(
+                "fmi2FreeFMUstate: FMUstate {pointer:p} was not handed out by this FMU or was already freed; nothing freed"
+            )));
+        }
+        // SAFETY: as above.
+        unsafe { *state = std::ptr::null_mut() };
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -388,11 +473,12 @@ pub extern "C" fn fmi2SerializedFMUstateSize(
     size: *mut size_t,
 ) -> fmi2Status {
     guard(component, "fmi2SerializedFMUstateSize", allowed::ANY, |_| {
-        if state.is_null() || size.is_null() {
-            return Err(instance::refuse("FMUstate or size is NULL"));
+        let copy = live_state(state)?;
+        if size.is_null() {
+            return Err(instance::refuse("size is NULL"));
         }
-        // SAFETY: as in fmi2SetFMUstate; `size` is non-null.
-        unsafe { *size = instance::serialize(&*(state as *const StateCopy)).len() };
+        // SAFETY: `size` is non-null.
+        unsafe { *size = state::encode(copy).len() };
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -405,11 +491,7 @@ pub extern "C" fn fmi2SerializeFMUstate(
     size: size_t,
 ) -> fmi2Status {
     guard(component, "fmi2SerializeFMUstate", allowed::ANY, |_| {
-        if state.is_null() {
-            return Err(instance::refuse("FMUstate is NULL"));
-        }
-        // SAFETY: as in fmi2SetFMUstate.
-        let blob = instance::serialize(unsafe { &*(state as *const StateCopy) });
+        let blob = state::encode(live_state(state)?);
         if blob.len() != size {
             return Err(instance::refuse(format!(
                 "serializedState has {size} bytes but the state needs {} (ask fmi2SerializedFMUstateSize)",
@@ -422,6 +504,9 @@ pub extern "C" fn fmi2SerializeFMUstate(
     })
 }
 
+/// Bytes become a state only after the checks of [`state::decode`] and the same
+/// [`FmuState::validate`] that fmi2SetFMUstate runs: a corrupt blob is refused here,
+/// where the master can still tell which one it was.
 #[no_mangle]
 pub extern "C" fn fmi2DeSerializeFMUstate(
     component: fmi2Component,
@@ -429,21 +514,15 @@ pub extern "C" fn fmi2DeSerializeFMUstate(
     size: size_t,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    guard(component, "fmi2DeSerializeFMUstate", allowed::ANY, |_| {
+    guard(component, "fmi2DeSerializeFMUstate", allowed::ANY, |instance| {
         if state.is_null() {
             return Err(instance::refuse("FMUstate is NULL"));
         }
         let blob = slice(bytes as *const u8, size, "serializedState")?;
-        let copy = instance::deserialize(blob).map_err(instance::refuse)?;
-        // SAFETY: `state` is non-null; *state is NULL or a state this library allocated.
-        unsafe {
-            if (*state).is_null() {
-                *state = Box::into_raw(Box::new(copy)) as fmi2FMUstate;
-            } else {
-                *(*state as *mut StateCopy) = copy;
-            }
-        }
-        Ok(fmi2Status::fmi2OK)
+        let refuse = |error: state::StateError| instance::refuse(format!("fmi2DeSerializeFMUstate: {error}"));
+        let copy = state::decode(blob).map_err(refuse)?;
+        copy.validate().map_err(refuse)?;
+        store_state(instance, state, copy)
     })
 }
 

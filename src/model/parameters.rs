@@ -9,7 +9,7 @@ use crate::solver::SolverSettings;
 /// (taper face), 2 = oil control ring.
 pub const RING_COUNT: usize = 3;
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EngineParameters {
     /// Cylinder bore (m); also the ring's outer diameter.
     pub bore: f64,
@@ -37,7 +37,7 @@ pub struct EngineParameters {
     pub land3_volume: f64,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RingParameters {
     /// Axial height of the ring (m).
     pub axial_height: f64,
@@ -74,7 +74,7 @@ pub struct RingParameters {
 }
 
 /// Running-face shapes of MODEL.md 4.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum FaceKind {
     Barrel,
     Taper,
@@ -96,7 +96,7 @@ impl RingParameters {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct GasParameters {
     /// SPECIFIC gas constant (J/(kg K)), never the universal one.
     pub gas_constant: f64,
@@ -113,7 +113,7 @@ pub struct GasParameters {
     pub flank_leak_gap: f64,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct OilParameters {
     /// Dynamic viscosity at the reference temperature (Pa s), SAE 15W-40 at 40 C.
     pub reference_viscosity: f64,
@@ -129,7 +129,7 @@ pub struct OilParameters {
     pub thermal_expansion: f64,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ContactParameters {
     /// Composite RMS roughness `sigma` (m) of the Greenwood-Tripp contact.
     pub roughness: f64,
@@ -156,7 +156,7 @@ pub struct ContactParameters {
     pub asperity_friction_coefficient: f64,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Parameters {
     pub engine: EngineParameters,
     pub rings: [RingParameters; RING_COUNT],

@@ -13,7 +13,7 @@ pub type PackJacobian = JacobianCache<CORE_STATES, QUADRATURES>;
 pub const FOUR_PI: f64 = 4.0 * std::f64::consts::PI;
 
 /// The model's inputs (SI).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Inputs {
     /// Cylinder pressure (Pa, absolute).
     pub cylinder_pressure: f64,
@@ -32,7 +32,7 @@ impl Default for Inputs {
 }
 
 /// Which input a value or derivative belongs to.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Input {
     CylinderPressure,
     CrankSpeed,
@@ -99,7 +99,7 @@ impl std::fmt::Display for StepError {
 }
 
 /// Totals over one completed 720-degree cycle.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CycleTotals {
     pub blowby: f64,
     pub blowback: f64,
@@ -111,7 +111,7 @@ pub struct CycleTotals {
 }
 
 /// Running values at the last cycle boundary.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CycleMark {
     pub time: f64,
     pub blowby: f64,
@@ -121,7 +121,7 @@ pub struct CycleMark {
 }
 
 /// Everything that evolves: plain data, so a copy is an FMU state.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SimulationState {
     pub integrator: SolverState<CORE_STATES, QUADRATURES>,
     pub inputs: Inputs,
@@ -316,7 +316,8 @@ impl Simulation {
         }
         let expected = self.state.integrator.time;
         let drift_allowed = 1e-9 * expected.abs().max(step).max(1e-6);
-        if (current_time - expected).abs() > drift_allowed {
+        // Written negated so that a NaN point (every comparison false) is refused too.
+        if !((current_time - expected).abs() <= drift_allowed) {
             return Err(StepError::TimeMismatch { expected, actual: current_time });
         }
         let saved = self.state;
@@ -482,102 +483,4 @@ fn crossing_time(ramp: &InputRamp, target: f64) -> Option<f64> {
     }
     let denominator = omega + discriminant.sqrt();
     (denominator > 0.0).then(|| ramp.start_time + 2.0 * angle / denominator)
-}
-
-/// Visits every field of a [`SimulationState`] in one fixed order, for the serialized FMU
-/// state: the writer and the reader both go through [`SimulationState::visit`], so the
-/// layout is defined once.
-pub trait FieldVisitor {
-    fn real(&mut self, value: &mut f64);
-    fn count(&mut self, value: &mut u64);
-    fn flag(&mut self, value: &mut bool);
-}
-
-impl SimulationState {
-    pub fn visit(&mut self, v: &mut impl FieldVisitor) {
-        let integrator = &mut self.integrator;
-        v.real(&mut integrator.time);
-        integrator.core.iter_mut().for_each(|x| v.real(x));
-        integrator.quadrature.iter_mut().for_each(|x| v.real(x));
-        v.real(&mut integrator.next_step);
-        let statistics = &mut integrator.statistics;
-        for counter in [
-            &mut statistics.accepted_steps,
-            &mut statistics.rejected_steps,
-            &mut statistics.rhs_evaluations,
-            &mut statistics.jacobian_evaluations,
-            &mut statistics.lu_factorisations,
-        ] {
-            v.count(counter);
-        }
-        let inputs = &mut self.inputs;
-        for value in [
-            &mut inputs.cylinder_pressure,
-            &mut inputs.crank_speed,
-            &mut inputs.crankcase_pressure,
-            &mut inputs.liner_temperature,
-        ] {
-            v.real(value);
-        }
-        self.input_rates.iter_mut().for_each(|x| v.real(x));
-        self.input_rates_given.iter_mut().for_each(|x| v.flag(x));
-        v.real(&mut self.theta);
-        v.real(&mut self.previous_crank_speed);
-        v.real(&mut self.previous_step);
-        visit_option(v, &mut self.cycle_mark, |v, mark| {
-            for value in [
-                &mut mark.time,
-                &mut mark.blowby,
-                &mut mark.blowback,
-                &mut mark.crevice_return,
-                &mut mark.friction_work,
-            ] {
-                v.real(value);
-            }
-        });
-        visit_option(v, &mut self.last_cycle, |v, cycle| {
-            for value in [
-                &mut cycle.blowby,
-                &mut cycle.blowback,
-                &mut cycle.crevice_return,
-                &mut cycle.friction_work,
-                &mut cycle.duration,
-            ] {
-                v.real(value);
-            }
-        });
-        v.real(&mut self.trapped_mass);
-        for index in [&mut self.next_cycle_boundary, &mut self.next_inlet_valve_closing] {
-            let mut bits = *index as u64;
-            v.count(&mut bits);
-            *index = bits as i64;
-        }
-        self.twist_start.iter_mut().for_each(|x| v.real(x));
-    }
-}
-
-/// Visits the kept Jacobian in a fixed order (the serialized FMU state's second part).
-pub fn visit_jacobian(jacobian: &mut PackJacobian, v: &mut impl FieldVisitor) {
-    let linearisation = &mut jacobian.linearisation;
-    linearisation.core_by_core.iter_mut().for_each(|x| v.real(x));
-    linearisation.quadrature_by_core.iter_mut().for_each(|x| v.real(x));
-    linearisation.core_by_time.iter_mut().for_each(|x| v.real(x));
-    linearisation.quadrature_by_time.iter_mut().for_each(|x| v.real(x));
-    let mut age = jacobian.jacobian_age as u64;
-    v.count(&mut age);
-    jacobian.jacobian_age = age.min(u32::MAX as u64) as u32;
-    v.count(&mut jacobian.regime);
-    v.real(&mut jacobian.lu_step);
-}
-
-fn visit_option<T: Default, V: FieldVisitor>(v: &mut V, value: &mut Option<T>, fields: impl FnOnce(&mut V, &mut T)) {
-    let mut present = value.is_some();
-    v.flag(&mut present);
-    if present {
-        let mut inner = value.take().unwrap_or_default();
-        fields(v, &mut inner);
-        *value = Some(inner);
-    } else {
-        *value = None;
-    }
 }

@@ -120,7 +120,7 @@ pub trait OdeSystem<const NC: usize, const NQ: usize> {
 
 /// Partial derivatives of the rates: `d f / d core` and `d f / d t`, for the core and the
 /// quadratures.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Linearisation<const NC: usize, const NQ: usize> {
     pub core_by_core: SMatrix<f64, NC, NC>,
     pub quadrature_by_core: SMatrix<f64, NQ, NC>,
@@ -172,7 +172,7 @@ impl Method {
 
 /// Numerical knobs, one `Copy` struct. Defaults are chosen for the ring-pack model at
 /// 1-degree communication steps; each says what it costs.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SolverSettings {
     /// The method by its order: 2 = [`Method::Ros2s`], 3 = [`Method::Ros34pw2`] (a number,
     /// so that it is an FMU parameter like the others; anything else is refused by the
@@ -232,7 +232,7 @@ impl SolverSettings {
 }
 
 /// Counters, for benchmarks and diagnostics.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct SolverStatistics {
     pub accepted_steps: u64,
     pub rejected_steps: u64,
@@ -273,7 +273,7 @@ impl std::fmt::Display for SolverError {
 }
 
 /// The solution the integrator carries from step to step. Plain data.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SolverState<const NC: usize, const NQ: usize> {
     pub time: f64,
     pub core: SVector<f64, NC>,
@@ -292,7 +292,7 @@ impl<const NC: usize, const NQ: usize> SolverState<NC, NQ> {
 /// The Jacobian the integrator keeps between steps, apart from the solution: a failed
 /// communication step rolls back the (small) [`SolverState`] and simply invalidates this,
 /// while an FMU state copy takes both, so that a restored run repeats bit for bit.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct JacobianCache<const NC: usize, const NQ: usize> {
     /// The Jacobian (core and quadratures by core) and the rates' time derivatives at the
     /// Jacobian's point. A system with [`OdeSystem::rhs_and_linearisation`] writes it in

@@ -513,7 +513,11 @@ fn build_table() -> Vec<Variable> {
         |c| {
             let simulation = c.simulation;
             match simulation.state.last_cycle {
-                Some(cycle) if simulation.state.trapped_mass > 0.0 => cycle.blowby / simulation.state.trapped_mass,
+                // A subnormal trapped mass (from a cylinder pressure near 1e-310 Pa) traps
+                // nothing: dividing by it overflowed to inf (issue 12, fuzzer finding 8).
+                Some(cycle) if simulation.state.trapped_mass.is_normal() => {
+                    cycle.blowby / simulation.state.trapped_mass
+                }
                 _ => 0.0,
             }
         },

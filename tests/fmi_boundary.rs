@@ -258,3 +258,292 @@ fn functions_that_do_not_apply_say_so() {
     assert_eq!(version.to_str().unwrap(), "2.0");
     fmi2FreeInstance(c);
 }
+
+// --------------------------------------------------------------------------------------
+// Regression tests of issue 12 (validated FMU states, refusals at the boundary); the
+// seeded random test of the C API is tests/c_api_fuzz.rs.
+
+#[path = "support/harness.rs"]
+mod harness;
+
+use harness::{repair_checksum, same_bits, Fmu};
+use ringpack::fmi2::instance::{Instance, Mode};
+use ringpack::fmi2::state::{decode, encode, FmuState};
+
+/// The outputs after `steps` more 1-degree steps of the reference case from `start`.
+fn continue_reference(c: fmi2Component, start: usize, steps: usize) -> Vec<f64> {
+    run(c, start, steps);
+    let references = harness::all_references();
+    let mut values = vec![f64::NAN; references.len()];
+    assert_eq!(fmi2GetReal(c, references.as_ptr(), references.len(), values.as_mut_ptr()), OK);
+    values
+}
+
+/// An instance 120 degrees into the reference case and the bytes of its state there.
+fn reference_at_120() -> (Fmu, Vec<u8>) {
+    let fmu = Fmu::initialised();
+    run(fmu.c, 0, 120);
+    let bytes = fmu.snapshot();
+    (fmu, bytes)
+}
+
+/// `bytes` decoded, changed by `change`, encoded again (a valid checksum).
+fn altered(bytes: &[u8], change: impl FnOnce(&mut FmuState)) -> Vec<u8> {
+    let mut state = decode(bytes).expect("the FMU's own bytes decode");
+    change(&mut state);
+    encode(&state)
+}
+
+/// Refused by both restore paths with a message containing `expected`, and the instance
+/// goes on exactly as an untouched one.
+fn refused_without_a_trace(bytes: &[u8], expected: &str) {
+    let (fmu, _) = reference_at_120();
+    let untouched = Fmu::initialised();
+    run(untouched.c, 0, 120);
+    fmu.clear();
+    let (status, state) = fmu.deserialize(bytes);
+    assert_eq!(status, ERROR);
+    assert!(state.is_null());
+    let messages = fmu.texts_at_least(ERROR);
+    assert!(messages.len() == 1 && messages[0].contains(expected), "{messages:?}, expected {expected:?}");
+    // fmi2SetFMUstate runs the same validate() on a state it is given.
+    let decoded = decode(bytes).expect("these bytes decode; validate() refuses them");
+    // SAFETY: the component is a live Instance of this library.
+    let instance = unsafe { &mut *(fmu.c as *mut Instance) };
+    let refusal = instance.restore_state(&decoded).expect_err("refused by fmi2SetFMUstate's path too");
+    assert!(refusal.message.contains(expected), "{}", refusal.message);
+    assert!(same_bits(&continue_reference(fmu.c, 120, 60), &continue_reference(untouched.c, 120, 60)));
+}
+
+#[test]
+fn a_restored_state_with_nan_groove_clearance_is_refused() {
+    let (_, bytes) = reference_at_120();
+    for ring in 0..3 {
+        let poisoned = altered(&bytes, |s| s.parameters.rings[ring].groove_clearance = f64::NAN);
+        refused_without_a_trace(&poisoned, &format!("ring{}.groove_clearance", ring + 1));
+    }
+}
+
+#[test]
+fn a_restored_state_with_an_out_of_range_parameter_is_refused() {
+    // It was accepted with only the consistency check; every later step was Discard.
+    let (_, bytes) = reference_at_120();
+    let poisoned = altered(&bytes, |s| s.parameters.rings[0].axial_height = -0.002);
+    refused_without_a_trace(&poisoned, "ring1.axial_height");
+}
+
+#[test]
+fn a_serialized_state_with_its_mode_altered_is_refused() {
+    // Mode StepComplete without a simulation made the next fmi2DoStep panic (fmi2Fatal)
+    // and fmi2Reset fail.
+    let fmu = Fmu::new(false);
+    assert_eq!(fmi2SetupExperiment(fmu.c, 0, 0.0, 0.0, 0, 0.0), OK);
+    assert_eq!(fmi2EnterInitializationMode(fmu.c), OK);
+    let initialising = fmu.snapshot();
+    assert!(decode(&initialising).unwrap().simulation.is_none(), "no simulation built yet");
+    let step_complete = altered(&initialising, |s| s.mode = Mode::StepComplete);
+    refused_without_a_trace(&step_complete, "needs a simulation");
+    let (_, running) = reference_at_120();
+    refused_without_a_trace(&altered(&running, |s| s.mode = Mode::Instantiated), "before any simulation");
+    refused_without_a_trace(&altered(&running, |s| s.mode = Mode::Fatal), "fatal");
+    refused_without_a_trace(&altered(&running, |s| s.mode = Mode::InitializationMode), "initialization mode");
+}
+
+#[test]
+fn a_restored_state_holding_an_impossible_simulation_is_refused() {
+    use ringpack::model::pack::{FILM_GAP, GAS_MASSES, RING_LIFT};
+    let (_, bytes) = reference_at_120();
+    let cases: Vec<(Box<dyn Fn(&mut FmuState)>, &str)> = vec![
+        (Box::new(|s| s.simulation.as_mut().unwrap().state.integrator.core[GAS_MASSES[1]] = -1e-9), "gas mass 1"),
+        (Box::new(|s| s.simulation.as_mut().unwrap().state.integrator.core[FILM_GAP[0]] = 0.0), "ring1 film"),
+        (Box::new(|s| s.simulation.as_mut().unwrap().state.integrator.core[RING_LIFT[2]] = 1e-3), "ring3 lift"),
+        (Box::new(|s| s.simulation.as_mut().unwrap().state.integrator.quadrature[1] = f64::INFINITY), "quadrature 1"),
+        (Box::new(|s| s.simulation.as_mut().unwrap().state.theta = f64::NAN), "crank angle"),
+        (Box::new(|s| s.simulation.as_mut().unwrap().state.next_cycle_boundary += 1), "next cycle boundary"),
+        (Box::new(|s| s.simulation.as_mut().unwrap().state.next_inlet_valve_closing -= 1), "inlet valve closing"),
+        (Box::new(|s| s.simulation.as_mut().unwrap().state.trapped_mass = -1.0), "trapped mass"),
+        (Box::new(|s| s.simulation.as_mut().unwrap().state.twist_start[0] = 1.0), "ring1 twist start"),
+        (Box::new(|s| s.simulation.as_mut().unwrap().state.inputs.liner_temperature = 100.0), "T_liner"),
+        (
+            Box::new(|s| s.simulation.as_mut().unwrap().jacobian.linearisation.core_by_core[(3, 4)] = f64::NAN),
+            "Jacobian",
+        ),
+        (Box::new(|s| s.inputs.crank_speed = -1.0), "omega"),
+        (Box::new(|s| s.start_time = 1.0), "start time"),
+        (Box::new(|s| s.last_successful_time += 1.0), "last successful time"),
+        (Box::new(|s| s.start_time = 1e12), "start time"),
+    ];
+    for (change, expected) in cases {
+        refused_without_a_trace(&altered(&bytes, change), expected);
+    }
+}
+
+#[test]
+fn a_state_with_a_changed_payload_byte_is_refused_by_its_checksum() {
+    let (_, bytes) = reference_at_120();
+    let mut flipped = bytes.clone();
+    *flipped.last_mut().unwrap() ^= 0x10;
+    refused_without_a_trace_bytes_only(&flipped, "checksum");
+    // With the checksum repaired, the change reaches validate(): here the last float (the
+    // kept LU's step) turned negative.
+    let mut negative = bytes.clone();
+    *negative.last_mut().unwrap() ^= 0x80;
+    repair_checksum(&mut negative);
+    refused_without_a_trace(&negative, "kept LU's step");
+}
+
+/// As [`refused_without_a_trace`] for bytes that do not decode.
+fn refused_without_a_trace_bytes_only(bytes: &[u8], expected: &str) {
+    let (fmu, _) = reference_at_120();
+    fmu.clear();
+    assert_eq!(fmu.deserialize(bytes).0, ERROR);
+    assert!(fmu.texts_at_least(ERROR)[0].contains(expected), "{:?}", fmu.texts_at_least(ERROR));
+    let untouched = Fmu::initialised();
+    run(untouched.c, 0, 120);
+    assert!(same_bits(&continue_reference(fmu.c, 120, 60), &continue_reference(untouched.c, 120, 60)));
+}
+
+#[test]
+fn a_nan_or_infinite_communication_point_is_refused() {
+    let (fmu, _) = reference_at_120();
+    let untouched = Fmu::initialised();
+    run(untouched.c, 0, 120);
+    let h = 1f64.to_radians() / OMEGA;
+    for point in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        fmu.clear();
+        assert_eq!(fmi2DoStep(fmu.c, point, h, 1), ERROR, "{point}");
+        let message = &fmu.texts_at_least(ERROR)[0];
+        assert!(message.contains("currentCommunicationPoint"), "{message}");
+    }
+    assert!(same_bits(&continue_reference(fmu.c, 120, 30), &continue_reference(untouched.c, 120, 30)));
+}
+
+#[test]
+fn a_tolerance_outside_the_solver_range_is_refused_at_setup_experiment() {
+    for tolerance in [0.5, 0.2, 1e-11, f64::NAN, -1e-3] {
+        let fmu = Fmu::new(false);
+        assert_eq!(fmi2SetupExperiment(fmu.c, 1, tolerance, 0.0, 0, 0.0), ERROR, "{tolerance}");
+        let message = &fmu.texts_at_least(ERROR)[0];
+        assert!(message.contains("solver.relative_tolerance") && message.contains("range"), "{message}");
+        // Still instantiated: a good call goes on.
+        assert_eq!(fmi2SetupExperiment(fmu.c, 1, 1e-4, 0.0, 0, 0.0), OK);
+        assert_eq!(fmi2EnterInitializationMode(fmu.c), OK);
+        assert_eq!(fmi2ExitInitializationMode(fmu.c), OK);
+        assert_eq!(fmu.get("solver.relative_tolerance"), 1e-4);
+    }
+}
+
+#[test]
+fn a_start_time_beyond_1e9_s_is_refused_at_setup_experiment() {
+    for start in [1e12, 1e300, -1e10, f64::NAN, f64::INFINITY] {
+        let fmu = Fmu::new(false);
+        assert_eq!(fmi2SetupExperiment(fmu.c, 0, 0.0, start, 0, 0.0), ERROR, "{start}");
+        assert!(fmu.texts_at_least(ERROR)[0].contains("1e9"), "{:?}", fmu.texts_at_least(ERROR));
+    }
+    let fmu = Fmu::new(false);
+    assert_eq!(fmi2SetupExperiment(fmu.c, 0, 0.0, 1e6, 0, 0.0), OK);
+}
+
+#[test]
+fn state_pointers_never_handed_out_are_refused() {
+    let (fmu, _) = reference_at_120();
+    let bogus = 0x1 as fmi2FMUstate;
+    let mut size = 0;
+    let mut bytes = [0 as fmi2Byte; 16];
+    fmu.clear();
+    assert_eq!(fmi2SetFMUstate(fmu.c, bogus), ERROR);
+    assert_eq!(fmi2SerializedFMUstateSize(fmu.c, bogus, &mut size), ERROR);
+    assert_eq!(fmi2SerializeFMUstate(fmu.c, bogus, bytes.as_mut_ptr(), 16), ERROR);
+    let mut pointer = bogus;
+    assert_eq!(fmi2GetFMUstate(fmu.c, &mut pointer), ERROR, "no state is written over 0x1");
+    assert_eq!(fmi2FreeFMUstate(fmu.c, &mut pointer), ERROR);
+    assert_eq!(pointer, bogus, "a refused free leaves the master's pointer alone");
+    assert_eq!(fmu.texts_at_least(ERROR).len(), 5);
+    assert!(fmu.texts_at_least(ERROR).iter().all(|m| m.contains("0x1")));
+    // A freed state is refused, not freed twice.
+    let mut state = fmu.get_state();
+    let freed = state;
+    assert_eq!(fmi2FreeFMUstate(fmu.c, &mut state), OK);
+    let mut again = freed;
+    assert_eq!(fmi2FreeFMUstate(fmu.c, &mut again), ERROR);
+    assert_eq!(fmi2SetFMUstate(fmu.c, freed), ERROR);
+    // A state outlives neither its instance: freed with it, refused after.
+    let other = Fmu::initialised();
+    let orphan = {
+        let owner = Fmu::initialised();
+        owner.get_state()
+    };
+    assert_eq!(fmi2SetFMUstate(other.c, orphan), ERROR);
+    // While its instance lives, another instance may use it.
+    let shared = fmu.get_state();
+    assert_eq!(fmi2SetFMUstate(other.c, shared), OK);
+}
+
+#[test]
+fn the_cycle_completed_message_gives_the_boundary_time() {
+    let fmu = Fmu::new(true);
+    assert_eq!(fmi2SetupExperiment(fmu.c, 0, 0.0, 0.0, 0, 0.0), OK);
+    assert_eq!(fmi2EnterInitializationMode(fmu.c), OK);
+    assert_eq!(fmi2ExitInitializationMode(fmu.c), OK);
+    // 7-degree steps: the 720-degree boundaries (1440, 2160 deg) fall inside steps.
+    let h = 7f64.to_radians() / OMEGA;
+    for _ in 0..320 {
+        assert_eq!(fmu.step(h), OK);
+    }
+    let times: Vec<f64> = fmu
+        .messages()
+        .iter()
+        .filter(|m| m.text.starts_with("cycle completed at t = "))
+        .map(|m| m.text["cycle completed at t = ".len()..].split(' ').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(times.len() >= 2, "{times:?}");
+    let period = 4.0 * std::f64::consts::PI / OMEGA;
+    for (k, time) in times.iter().enumerate() {
+        // The boundaries lie at whole periods of 720 degrees from t = 0 (firing TDC).
+        let boundary = (time / period).round() * period;
+        assert!((time - boundary).abs() < 1e-6, "message {k}: t = {time} s, boundary {boundary} s");
+        let step_end = (boundary / h).ceil() * h;
+        assert!((step_end - boundary).abs() > 1e-5, "the step's end {step_end} s would be told apart");
+    }
+}
+
+#[test]
+fn input_derivatives_that_ramp_an_input_out_of_range_are_refused() {
+    // Accepted before, they drove the inputs out of range inside an OK step (T_liner to
+    // -33 K, omega to 46 672 rad/s, p_cyl to 4.6e10 Pa), and the outputs went NaN.
+    let h = 1f64.to_radians() / OMEGA;
+    // A deceleration that would stop the crank within the step, hidden by clipping the
+    // end speed at 0, turned it backwards by 54 rad (found by tests/c_api_fuzz.rs).
+    for (name, rate, expected) in
+        [("T_liner", -1e7, "T_liner"), ("omega", 1e9, "omega"), ("p_cyl", 1e15, "p_cyl"), ("omega", -1e7, "omega")]
+    {
+        let (fmu, _) = reference_at_120();
+        let untouched = Fmu::initialised();
+        run(untouched.c, 0, 120);
+        assert_eq!(fmi2SetRealInputDerivatives(fmu.c, &vr(name), 1, &1, &rate), OK);
+        let before = fmu.get_all().1;
+        fmu.clear();
+        assert_eq!(fmi2DoStep(fmu.c, 120.0 * h, h, 1), ERROR, "{name}");
+        let message = &fmu.texts_at_least(ERROR)[0];
+        assert!(message.contains(expected) && message.contains("derivative"), "{message}");
+        assert!(same_bits(&fmu.get_all().1, &before), "{name}: the refused step left the outputs");
+        // The derivative holds until a step takes it; taken back, the run goes on as before.
+        assert_eq!(fmi2SetRealInputDerivatives(fmu.c, &vr(name), 1, &1, &0.0), OK);
+        assert!(same_bits(&continue_reference(fmu.c, 120, 30), &continue_reference(untouched.c, 120, 30)));
+    }
+}
+
+#[test]
+fn a_vanishing_cylinder_pressure_leaves_every_output_finite() {
+    // A cylinder pressure of 1e-310 Pa (in range) at inlet valve closing gave a subnormal
+    // trapped mass, and blowby.fraction overflowed to -inf at the next cycle boundary: an
+    // OK step whose fmi2GetReal failed (issue 12, fuzzer finding 8).
+    let fmu = Fmu::initialised();
+    assert_eq!(fmu.set("p_cyl", 1e-310), OK);
+    let h = 10f64.to_radians() / OMEGA;
+    for k in 0..150 {
+        assert_eq!(fmu.step(h), OK);
+        let (status, values) = fmu.get_all();
+        assert!(status == OK && values.iter().all(|v| v.is_finite()), "step {k}: {:?}", fmu.texts_at_least(ERROR));
+    }
+}

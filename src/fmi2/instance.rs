@@ -4,7 +4,7 @@
 use std::ffi::CString;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use super::state::{FmuState, SimulationSnapshot, MAX_START_TIME};
+use super::state::{check_inputs, FmuState, SimulationSnapshot, StateError, MAX_START_TIME};
 use super::types::*;
 use crate::model::parameters::Parameters;
 use crate::model::simulation::{Input, Inputs, Simulation, StepError};
@@ -298,14 +298,14 @@ impl Instance {
                         )));
                     }
                     if !value.is_finite() {
-                        return Err(refuse(format!("parameter {} = {value} is not a finite number", variable.name)));
+                        return Err(refuse(format!("parameter {} = {value:?} is not a finite number", variable.name)));
                     }
                 }
                 Access::Input(input) => {
                     Simulation::check_input(*input, value).map_err(|error| refuse(error.to_string()))?;
                     if !variable.in_range(value) {
                         return Err(refuse(format!(
-                            "input {} = {value} is outside [{}, {}]",
+                            "input {} = {value:?} is outside [{:?}, {:?}]",
                             variable.name, variable.min, variable.max
                         )));
                     }
@@ -360,6 +360,8 @@ impl Instance {
             }
             parsed.push((input, value));
         }
+        // Built (or refused) before anything is recorded: a refusal changes nothing.
+        self.ensure_simulation()?;
         if self.mode != Mode::StepComplete {
             // Before the first step the simulation may still be rebuilt: remember the rates.
             for &(input, rate) in &parsed {
@@ -367,7 +369,6 @@ impl Instance {
                 self.pending_input_rates.push((input, rate));
             }
         }
-        self.ensure_simulation()?;
         let simulation = self.simulation.as_mut().expect("built above");
         for (input, rate) in parsed {
             simulation.set_input_rate(input, rate).map_err(|error| refuse(error.to_string()))?;
@@ -381,6 +382,9 @@ impl Instance {
         let Some(simulation) = self.simulation.as_mut() else {
             return Err(refuse("fmi2DoStep: the instance holds no simulation; restore a valid state or reset it"));
         };
+        if step.is_finite() && step > 0.0 {
+            check_input_ramps(simulation, step)?;
+        }
         let cycles_before = simulation.state.last_cycle;
         self.pending_input_rates.clear();
         match simulation.do_step(current_time, step) {
@@ -454,6 +458,31 @@ impl Instance {
         // The discarded step belonged to the state left behind.
         self.step_discarded = false;
         Ok(fmi2Status::fmi2OK)
+    }
+}
+
+/// Input derivatives ramp the inputs linearly through a step, so the inputs stay in range
+/// throughout exactly when they are in range at its end. A ramp that leaves an input's
+/// range (a liner at -33 K, a crank turning backwards, 46 000 rad/s) is refused before the
+/// step, not run on values the model is not made for, nor hidden by clipping the end
+/// value; the master can give a smaller derivative or a shorter step.
+fn check_input_ramps(simulation: &Simulation, step: f64) -> Result<(), Refusal> {
+    let state = &simulation.state;
+    let mut end = state.inputs;
+    for variable in variables() {
+        if let Access::Input(input) = variable.access {
+            if state.input_rates_given[input as usize] {
+                let value = input_value(&end, input) + state.input_rates[input as usize] * step;
+                set_input_field(&mut end, input, value);
+            }
+        }
+    }
+    match check_inputs(&end, "") {
+        Err(StateError::Value { field, value, requirement }) => Err(refuse(format!(
+            "fmi2DoStep: the input derivatives would take {field} to {value:?} by the step's end ({requirement}); \
+             the step is refused: give a smaller derivative or a shorter step"
+        ))),
+        _ => Ok(()),
     }
 }
 

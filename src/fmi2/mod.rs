@@ -727,6 +727,44 @@ mod tests {
     }
 
     #[test]
+    fn a_step_without_a_simulation_is_refused_not_a_panic() {
+        let c = component();
+        // SAFETY: `c` came from Box::into_raw in `component`.
+        unsafe { &mut *(c as *mut Instance) }.mode = Mode::StepComplete;
+        assert_eq!(fmi2DoStep(c, 0.0, 1e-5, 1), fmi2Status::fmi2Error);
+        assert_eq!(fmi2Reset(c), fmi2Status::fmi2OK, "the instance is not fatal");
+        fmi2FreeInstance(c);
+    }
+
+    /// The child half of the test below: a panic inside an FMI call, then one outside.
+    #[test]
+    fn panic_child() {
+        if std::env::var_os("RINGPACK_PANIC_CHILD").is_none() {
+            return;
+        }
+        silence_panics_inside_fmu_calls();
+        let c = component();
+        let status = guard(c, "test", allowed::ANY, |_| panic!("inside-an-fmi-call"));
+        assert_eq!(status, fmi2Status::fmi2Fatal);
+        fmi2FreeInstance(c);
+        let _ = std::panic::catch_unwind(|| panic!("outside-any-fmi-call"));
+    }
+
+    #[test]
+    fn no_panic_message_reaches_stderr_from_an_fmi_call() {
+        // In a child process, so that the process-wide hook and stderr are its own.
+        let output = std::process::Command::new(std::env::current_exe().unwrap())
+            .args(["fmi2::tests::panic_child", "--exact", "--nocapture", "--test-threads=1"])
+            .env("RINGPACK_PANIC_CHILD", "1")
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(output.status.success(), "{stderr}");
+        assert!(!stderr.contains("inside-an-fmi-call"), "the FMI call's panic was printed: {stderr}");
+        assert!(stderr.contains("outside-any-fmi-call"), "the host's own panics still print: {stderr}");
+    }
+
+    #[test]
     fn refusals_return_their_status() {
         let c = component();
         let status = guard(c, "test", allowed::ANY, |_| Err(instance::refuse("no")));

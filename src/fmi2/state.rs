@@ -230,11 +230,11 @@ pub fn check_inputs(inputs: &Inputs, owner: &str) -> Result<(), StateError> {
     for variable in variables() {
         if let Access::Input(input) = variable.access {
             let value = input_value(inputs, input);
-            let field = format!("{owner} {}", variable.name);
+            let field = if owner.is_empty() { variable.name.clone() } else { format!("{owner} {}", variable.name) };
             if let Err(error) = Simulation::check_input(input, value) {
                 return Err(StateError::Value { field, value, requirement: error.to_string() });
             }
-            let range = format!("must lie in [{}, {}]", variable.min, variable.max);
+            let range = format!("must lie in [{:?}, {:?}]", variable.min, variable.max);
             require(variable.in_range(value), field, value, &range)?;
         }
     }
@@ -287,7 +287,19 @@ impl FmuState {
             &format!("must be finite and within +-{MAX_START_TIME:e} s"),
         )?;
         finite("last successful time", self.last_successful_time)?;
-        check_parameters(&self.parameters).map_err(StateError::Parameter)?;
+        if self.simulation.is_some() {
+            check_parameters(&self.parameters).map_err(StateError::Parameter)?;
+        } else {
+            // Before the simulation is built, a parameter may be out of range (fmi2SetReal
+            // takes it, fmi2ExitInitializationMode refuses it): a state taken then must
+            // restore, and the range check waits for the same exit.
+            let mut parameters = self.parameters;
+            for variable in variables() {
+                if let Access::Parameter(field) = &variable.access {
+                    finite(format!("parameter {}", variable.name), *field(&mut parameters))?;
+                }
+            }
+        }
         check_inputs(&self.inputs, "input")?;
         for (k, &(input, rate)) in self.pending_input_rates.iter().enumerate() {
             finite(format!("the derivative of input {}", input.name()), rate)?;

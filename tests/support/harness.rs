@@ -11,7 +11,7 @@ use std::ptr::{null, null_mut};
 use ringpack::fmi2::types::*;
 use ringpack::fmi2::*;
 use ringpack::model_description::guid;
-use ringpack::variables::{value_reference, variables, Access};
+use ringpack::variables::{value_reference, variables, Access, Variable};
 
 pub const OK: fmi2Status = fmi2Status::fmi2OK;
 pub const ERROR: fmi2Status = fmi2Status::fmi2Error;
@@ -53,7 +53,8 @@ unsafe extern "C" fn record(
 }
 
 pub fn logger() -> fmi2CallbackLogger {
-    type Plain = unsafe extern "C" fn(*mut c_void, *const c_char, fmi2Status, *const c_char, *const c_char, *const c_char);
+    type Plain =
+        unsafe extern "C" fn(*mut c_void, *const c_char, fmi2Status, *const c_char, *const c_char, *const c_char);
     // SAFETY: see `record`; the two function types differ only in the variadic tail.
     Some(unsafe { std::mem::transmute::<Plain, _>(record as Plain) })
 }
@@ -65,6 +66,14 @@ pub fn vr(name: &str) -> fmi2ValueReference {
 /// Every variable's value reference, for fmi2GetReal of all.
 pub fn all_references() -> Vec<fmi2ValueReference> {
     variables().iter().filter_map(|variable| value_reference(&variable.name)).collect()
+}
+
+/// The variable a value reference names.
+pub fn variable(reference: fmi2ValueReference) -> &'static Variable {
+    variables()
+        .iter()
+        .find(|variable| value_reference(&variable.name) == Some(reference))
+        .unwrap_or_else(|| panic!("no variable has value reference {reference}"))
 }
 
 /// Value references of the inputs and of the parameters.
@@ -94,7 +103,8 @@ impl Fmu {
         };
         let name = CString::new("harness").unwrap();
         let id = CString::new(guid()).unwrap();
-        let c = fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, id.as_ptr(), null(), &functions, 0, logging_on as i32);
+        let c =
+            fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, id.as_ptr(), null(), &functions, 0, logging_on as i32);
         assert!(!c.is_null(), "instantiate");
         Self { c, log }
     }
@@ -139,9 +149,12 @@ impl Fmu {
         fmi2SetReal(self.c, &vr(name), 1, &value)
     }
 
+    /// The last successful time, or 0 where fmi2GetRealStatus is not allowed.
     pub fn time(&self) -> f64 {
-        let mut time = f64::NAN;
-        assert_eq!(fmi2GetRealStatus(self.c, FMI2_LAST_SUCCESSFUL_TIME, &mut time), OK);
+        let mut time = 0.0;
+        if fmi2GetRealStatus(self.c, FMI2_LAST_SUCCESSFUL_TIME, &mut time) != OK {
+            return 0.0;
+        }
         time
     }
 

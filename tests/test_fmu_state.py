@@ -4,15 +4,20 @@ floating-point operations as the reference run, so results must agree bit for bi
 import ctypes
 import json
 import pathlib
+import struct
 import subprocess
 import sys
 import threading
+import zlib
 
 import numpy as np
 import pytest
 
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import fmi2LastSuccessfulTime
+
 import helpers_fmu as h
-from helpers_fmu import VR, FMI2_ERROR, LOG
+from helpers_fmu import VR, FMI2_ERROR, FMI2_FATAL, FMI2_OK, LOG
 
 SNAPSHOT_STEP = 1500      # mid cycle 3 (1500 deg)
 CONTINUE_STEPS = 1500     # to 3000 deg, across cycle boundaries 4 and 5 (incl. IVC)
@@ -218,13 +223,24 @@ def test_serialized_state_carries_its_parameters(fmu):
         h.dispose(fresh)
 
 
+HEADER = 20   # magic (8), format version, payload length, CRC-32 of the payload (4 each)
+
+
+def _with_checksum(blob):
+    """The blob with its header's CRC-32 recomputed (zlib's CRC-32 is the FMU's), so that an
+    altered payload gets past the checksum to the checks behind it."""
+    changed = bytearray(blob)
+    changed[16:20] = zlib.crc32(bytes(changed[HEADER:])).to_bytes(4, "little")
+    return bytes(changed)
+
+
 def _other_guid(blob, guid):
-    """The blob with one character of the GUID it records changed."""
+    """The blob with one character of the GUID it records changed, checksum repaired."""
     position = blob.find(guid.encode())
     assert position >= 0, "the serialized state records the GUID of its model description"
     changed = bytearray(blob)
     changed[position + 1] ^= 1
-    return bytes(changed)
+    return _with_checksum(bytes(changed))
 
 
 @pytest.mark.parametrize("corruption", ["garbage", "truncated", "trailing byte", "empty", "other GUID"])
@@ -240,6 +256,105 @@ def test_corrupt_serialized_state_is_refused(fmu, serialized_snapshot, corruptio
         assert len(LOG.errors(name)) == 1
         # The instance itself is untouched and still steps.
         slave.doStep(0.0, h.STEP_1DEG)
+    finally:
+        h.dispose(slave)
+
+
+def _refused_and_the_instance_goes_on(fmu, reference_run, schedule, bad, expected):
+    """`bad` is refused by fmi2DeSerializeFMUstate (fmpy raises for fmi2Error) with one
+    error message containing `expected`; the instance it was given to continues the
+    reference run bit for bit."""
+    name = h.unique_name("corrupt")
+    slave = h.initialized_slave(fmu, name)
+    try:
+        h.advance(slave, schedule, 0, 100)
+        LOG.clear(name)
+        assert h.call_status(slave.deSerializeFMUstate, bad) == FMI2_ERROR
+        errors = LOG.errors(name)
+        assert len(errors) == 1 and expected in errors[0].message, [e.message for e in errors]
+        assert_identical(h.advance(slave, schedule, 100, 160), expected_after(reference_run, 100, 160))
+    finally:
+        h.dispose(slave)
+
+
+def test_a_changed_payload_byte_is_refused_by_the_checksum(fmu, reference_run, schedule, serialized_snapshot):
+    blob, _ = serialized_snapshot
+    changed = bytearray(blob)
+    changed[HEADER + 200] ^= 0x04
+    _refused_and_the_instance_goes_on(fmu, reference_run, schedule, bytes(changed), "checksum")
+
+
+def test_a_state_of_another_guid_is_refused_behind_a_valid_checksum(fmu, reference_run, schedule,
+                                                                   serialized_snapshot):
+    blob, _ = serialized_snapshot
+    _refused_and_the_instance_goes_on(fmu, reference_run, schedule, _other_guid(blob, fmu.guid),
+                                      "different model description")
+
+
+def test_a_state_of_the_previous_format_version_is_refused(fmu, reference_run, schedule, serialized_snapshot):
+    blob, _ = serialized_snapshot
+    old = blob[:8] + (4).to_bytes(4, "little") + blob[12:]
+    _refused_and_the_instance_goes_on(fmu, reference_run, schedule, old, "version 4")
+
+
+@pytest.mark.parametrize("length", [0, 7, 12, HEADER, HEADER + 1, "half", "all but one"])
+def test_a_truncated_state_is_refused(fmu, reference_run, schedule, serialized_snapshot, length):
+    blob, _ = serialized_snapshot
+    cut = {"half": len(blob) // 2, "all but one": len(blob) - 1}.get(length, length)
+    expected = "bad magic" if cut < 8 else "truncated"
+    _refused_and_the_instance_goes_on(fmu, reference_run, schedule, blob[:cut], expected)
+
+
+# The mode follows the GUID in the payload: its length (one byte, 38) and its 38 bytes.
+MODE_OFFSET = HEADER + 1 + 38
+MODES = {"Instantiated": 0, "InitializationMode": 1, "StepComplete": 2, "Fatal": 6}
+
+
+@pytest.mark.parametrize("mode, expected", [("Instantiated", "before any simulation"),
+                                            ("InitializationMode", "initialization mode"),
+                                            ("Fatal", "fatal")])
+def test_a_state_with_its_mode_word_altered_is_refused(fmu, reference_run, schedule, serialized_snapshot,
+                                                        mode, expected):
+    """It was accepted, and the next fmi2DoStep was fmi2Fatal."""
+    blob, _ = serialized_snapshot
+    assert blob[MODE_OFFSET] == MODES["StepComplete"], "the snapshot was taken stepping"
+    changed = bytearray(blob)
+    changed[MODE_OFFSET] = MODES[mode]
+    _refused_and_the_instance_goes_on(fmu, reference_run, schedule, _with_checksum(bytes(changed)), expected)
+
+
+def test_nan_over_payload_words_is_refused_or_runs_with_finite_outputs(fmu, serialized_snapshot):
+    """NaN written over 8-byte words of the payload (checksum repaired), at two alignments:
+    each state is refused, or restores and steps with every output finite. One instance
+    takes them all and still steps at the end."""
+    blob, _ = serialized_snapshot
+    nan = struct.pack("<d", float("nan"))
+    name = h.unique_name("nan")
+    slave = h.new_slave(fmu, name)
+    accepted = refused = 0
+    try:
+        for alignment in (0, 3):
+            for at in range(HEADER + alignment, len(blob) - 8, 8 * 5):
+                bad = _with_checksum(blob[:at] + nan + blob[at + 8:])
+                try:
+                    state = slave.deSerializeFMUstate(bad)
+                except FMICallException as error:
+                    assert error.status == FMI2_ERROR
+                    refused += 1
+                    continue
+                accepted += 1
+                slave.setFMUstate(state)
+                slave.freeFMUstate(state)
+                time = slave.getRealStatus(fmi2LastSuccessfulTime)
+                if h.call_status(slave.doStep, time, h.STEP_1DEG) == FMI2_OK:
+                    values = slave.getReal(list(VR.values()))
+                    assert np.all(np.isfinite(values)), at
+        assert refused > 0 and refused + accepted > 100
+        assert not [r for r in LOG.records(name) if r.status >= FMI2_FATAL]
+        state = slave.deSerializeFMUstate(blob)
+        slave.setFMUstate(state)
+        slave.freeFMUstate(state)
+        slave.doStep(slave.getRealStatus(fmi2LastSuccessfulTime), h.STEP_1DEG)
     finally:
         h.dispose(slave)
 

@@ -353,7 +353,8 @@ fn a_serialized_state_with_its_mode_altered_is_refused() {
 fn a_restored_state_holding_an_impossible_simulation_is_refused() {
     use ringpack::model::pack::{FILM_GAP, GAS_MASSES, RING_LIFT};
     let (_, bytes) = reference_at_120();
-    let cases: Vec<(Box<dyn Fn(&mut FmuState)>, &str)> = vec![
+    type Change = Box<dyn Fn(&mut FmuState)>;
+    let cases: Vec<(Change, &str)> = vec![
         (Box::new(|s| s.simulation.as_mut().unwrap().state.integrator.core[GAS_MASSES[1]] = -1e-9), "gas mass 1"),
         (Box::new(|s| s.simulation.as_mut().unwrap().state.integrator.core[FILM_GAP[0]] = 0.0), "ring1 film"),
         (Box::new(|s| s.simulation.as_mut().unwrap().state.integrator.core[RING_LIFT[2]] = 1e-3), "ring3 lift"),

@@ -557,6 +557,8 @@ mod tests {
     }
 
     #[test]
+    // 0x1 is exactly the pointer a master bug passed: not a dangling pointer by accident.
+    #[allow(clippy::manual_dangling_ptr)]
     fn a_live_state_is_freed_once_and_an_unknown_pointer_never() {
         let state = FmuState {
             guid: guid().to_string(),

@@ -56,6 +56,7 @@ pub fn logger() -> fmi2CallbackLogger {
     type Plain =
         unsafe extern "C" fn(*mut c_void, *const c_char, fmi2Status, *const c_char, *const c_char, *const c_char);
     // SAFETY: see `record`; the two function types differ only in the variadic tail.
+    #[allow(clippy::missing_transmute_annotations)]
     Some(unsafe { std::mem::transmute::<Plain, _>(record as Plain) })
 }
 

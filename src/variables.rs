@@ -626,15 +626,18 @@ fn build_table() -> TableBuilder {
         "blowby.Vdot",
         CubicMetrePerSecond,
         Some("L/min"),
-        "Volumetric blow-by at crankcase conditions (the current p_crankcase and engine.T_crankcase), averaged over the last completed cycle",
+        "Volumetric blow-by at crankcase conditions (the current p_crankcase and engine.T_crankcase), averaged over the last completed cycle (0 until one is complete, and at a crankcase pressure too low for a finite volume)",
         &[CrankcasePressure, CrankcaseGasTemperature],
         |c| {
             let simulation = c.simulation;
             let density = simulation.state.inputs.crankcase_pressure
                 / (simulation.parameters.gas.gas_constant * simulation.state.inputs.crankcase_gas_temperature);
             simulation.state.last_cycle.map_or(0.0, |cycle| {
-                if cycle.duration > 0.0 && density > 0.0 {
-                    cycle.blowby / cycle.duration / density
+                let volume_flow = cycle.blowby / cycle.duration / density;
+                // A crankcase pressure of 0, or a subnormal one the input range admits
+                // (1e-310 Pa), has no finite volume flow: reported as 0, like p = 0 always was.
+                if cycle.duration > 0.0 && density > 0.0 && volume_flow.is_finite() {
+                    volume_flow
                 } else {
                     0.0
                 }
@@ -650,7 +653,11 @@ fn build_table() -> TableBuilder {
         |c| {
             let simulation = c.simulation;
             match simulation.state.last_cycle {
-                Some(cycle) if simulation.state.trapped_mass > 0.0 => cycle.blowby / simulation.state.trapped_mass,
+                // A subnormal trapped mass (from a cylinder pressure near 1e-310 Pa) traps
+                // nothing: dividing by it overflowed to inf (issue 12, fuzzer finding 8).
+                Some(cycle) if simulation.state.trapped_mass.is_normal() => {
+                    cycle.blowby / simulation.state.trapped_mass
+                }
                 _ => 0.0,
             }
         },

@@ -1,7 +1,11 @@
-"""Checks of the reference run script (examples/reference_run.py) on a 4-cycle run.
+"""The reference run (examples/reference_run.py, the project's main job) on 4 cycles: what it
+writes, and what the physics of a pack filling from crankcase pressure says about it.
 
-The FMU is taken from $RINGPACK_FMU, else <repo>/target/fmu/RingPack.fmu
-(scripts/test.sh builds it before running pytest).
+The FMU is taken from $RINGPACK_FMU, else <repo>/target/fmu/RingPack.fmu (scripts/test.sh
+builds it before running pytest). A missing FMU fails these tests: the run is what they
+check, so without it nothing has been checked. Magnitudes (blow-by, pressures, friction)
+are bracketed in tests/test_fmu_physics.py; here the relations between the cycles, the
+lands and the rings that any sound ring-pack model shows.
 """
 import os
 import pathlib
@@ -13,6 +17,7 @@ import pytest
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "examples"))
 
+import reference_engine  # noqa: E402
 import reference_run  # noqa: E402
 
 FMU = pathlib.Path(os.environ.get("RINGPACK_FMU", ROOT / "target" / "fmu" / "RingPack.fmu"))
@@ -22,9 +27,18 @@ CYCLES = 4
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
     if not FMU.is_file():
-        pytest.skip(f"FMU not found: {FMU} (build it with `cargo run --release -p fmu-build`)")
+        pytest.fail(f"FMU not found: {FMU} (build it with `cargo run --release -p fmu-build`, "
+                    "or point RINGPACK_FMU at one)", pytrace=False)
     out_dir = tmp_path_factory.mktemp("reference_run")
     return reference_run.run(cycles=CYCLES, fmu_path=FMU, out_dir=out_dir, verbose=False)
+
+
+def cycle_rows(run, cycle):
+    """The samples of `cycle` (1-based), both boundaries included, and their crank angle in
+    degrees from the cycle's firing TDC."""
+    start, end = run.boundary_index(cycle - 1), run.boundary_index(cycle)
+    rows = run.result[start:end + 1]
+    return rows, np.arange(rows.size) * run.step_degrees
 
 
 def test_plots_written(run):
@@ -38,35 +52,61 @@ def test_one_summary_row_per_cycle(run):
     assert run.result.size == CYCLES * run.samples_per_cycle + 1
 
 
-def test_per_cycle_blowby_matches_cumulative_mass(run):
-    mass = run.result["blowby.mass"]
-    boundaries = mass[[run.boundary_index(cycle) for cycle in range(CYCLES + 1)]]
-    per_cycle = np.array([row.blowby_mass for row in run.summary])
-    np.testing.assert_allclose(per_cycle, np.diff(boundaries), rtol=1e-9, atol=0.0)
-
-
-def test_blowby_fraction_of_trapped_mass(run):
-    fourth = run.summary[3]
-    assert 0.003 <= fourth.blowby_fraction <= 0.02
-    assert fourth.blowby_fraction == pytest.approx(fourth.blowby_mass / fourth.trapped_mass, rel=1e-9)
-
-
-def test_peak_land2_pressure_relative_to_cylinder(run):
-    fourth = run.summary[3]
-    assert 0.05 <= fourth.peak_land2_pressure / fourth.peak_cylinder_pressure <= 0.40
-
-
-def test_friction_summary(run):
-    """Ring-pack FMEP (friction.fmep, read with the other per-cycle outputs) and the peak
-    top-ring friction force of every cycle: some tenths of a bar and tens of newtons
-    (see tests/test_fmu_physics.py for the sources)."""
+def test_the_run_is_the_reference_operating_point(run):
+    """The script gives the FMU the reference engine's speed and charge: the trapped mass the
+    FMU reports is the one the single-zone engine model computes on its own (p V / (R T) at
+    inlet valve closing), and the cylinder peak is its 74.0 bar at 7 deg after TDC."""
     for row in run.summary:
-        assert row.friction_fmep == run.result["friction.fmep"][row.readout_sample]
-        assert 0.1 * reference_run.BAR <= row.friction_fmep <= 0.8 * reference_run.BAR, row
-        start, end = run.boundary_index(row.cycle - 1), run.boundary_index(row.cycle)
-        peak = np.abs(run.result["ring1.F_friction"][start:end + 1]).max()
-        assert row.peak_top_ring_friction == peak
-        assert 5.0 <= row.peak_top_ring_friction <= 60.0, row
+        assert row.trapped_mass == pytest.approx(reference_engine.trapped_mass(), rel=1e-9), row
+        assert row.peak_cylinder_pressure == pytest.approx(74.0 * reference_run.BAR, rel=0.01), row
+    rows, angle = cycle_rows(run, CYCLES)
+    assert angle[np.argmax(rows["p_cyl"])] == pytest.approx(7.0, abs=1.0)
+
+
+def test_the_pack_fills_over_the_first_cycles(run):
+    """The pack starts at crankcase pressure, so the lands fill over the first cycles: the
+    second-land peak and the blow-by rise from cycle 1 to cycle 3 (measured 3.18, 4.05, 4.25
+    bar and 0.72, 1.27, 1.37 mg). The oil ring's film thickens as it settles, so the
+    friction mean effective pressure falls every cycle (0.273, 0.264, 0.256, 0.250 bar)."""
+    land2 = [row.peak_land2_pressure for row in run.summary]
+    blowby = [row.blowby_mass for row in run.summary]
+    fmep = [row.friction_fmep for row in run.summary]
+    assert land2[0] < land2[1] < land2[2], land2
+    assert blowby[0] < blowby[1] < blowby[2], blowby
+    assert all(a > b for a, b in zip(fmep, fmep[1:])), fmep
+
+
+def test_the_lands_fill_in_series_behind_the_cylinder(run):
+    """Gas reaches land 2 only through ring 1 and land 3 only through ring 2: each land is a
+    volume behind an orifice, filled from the one above, so its pressure peaks lower and later
+    than the one above (measured, cycle 4: cylinder 74.0 bar at 7 deg, land 2 4.29 bar at 22
+    deg, land 3 3.25 bar at 50 deg), in every cycle."""
+    for cycle in range(1, CYCLES + 1):
+        rows, angle = cycle_rows(run, cycle)
+        peaks = [rows[name].max() for name in ("p_cyl", "land2.p", "land3.p")]
+        at = [angle[np.argmax(rows[name])] for name in ("p_cyl", "land2.p", "land3.p")]
+        assert peaks[0] > peaks[1] > peaks[2] > reference_run.CRANKCASE_PRESSURE, (cycle, peaks)
+        assert at[0] < at[1] < at[2] < 90.0, (cycle, at)
+
+
+def test_the_crevice_returns_more_than_blows_by(run):
+    """The top-land crevice and groove 1 fill to near cylinder pressure at firing and give
+    most of that gas back to the cylinder in the expansion stroke; what passes ring 1's gap
+    and goes on past rings 2 and 3 is a small part of it (MODEL.md 2.4: the crevice return
+    is about ten times the blow-by; measured 21, 12, 11 and 13 times in cycles 1-4)."""
+    for row in run.summary:
+        assert row.crevice_return_mass > 5.0 * row.blowby_mass, row
+        assert row.blowback_mass > 0.0, row
+
+
+def test_the_top_ring_rubs_hardest_at_firing(run):
+    """Ring 1's friction peaks at the cylinder pressure peak (measured at 7-9 deg after firing
+    TDC): the gas behind it presses it onto the liner hardest there, while the piston is
+    nearly still and the oil film, with no wedge to build it, is at its thinnest."""
+    for cycle in range(1, CYCLES + 1):
+        rows, angle = cycle_rows(run, cycle)
+        at = angle[np.argmax(np.abs(rows["ring1.F_friction"]))]
+        assert at <= 20.0 or at >= 700.0, (cycle, at)
 
 
 def test_summary_prints_friction(run, capsys):

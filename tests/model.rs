@@ -275,16 +275,35 @@ fn reference_case_blowby_and_land_pressures_are_in_the_expected_ranges() {
     let settled = &blowby[3..];
     let mean = settled.iter().sum::<f64>() / settled.len() as f64;
     let trapped = simulation.state.trapped_mass;
-    // Trapped mass from p_cyl at IVC (1 bar, 330 K): the reference engine's 0.31 g.
-    assert!((0.29e-3..0.33e-3).contains(&trapped), "trapped mass {trapped}");
+    // Trapped mass from p_cyl at IVC (1 bar, 330 K): p V / (R T), algebra on the trace and
+    // the geometry with no integration in it, so to round-off: measured 0.311621 g, the
+    // reference engine's own figure (tests/test_fmu_physics.py compares the two to 1e-9).
+    assert!((trapped / 0.311_621e-3 - 1.0).abs() < 1e-5, "trapped mass {trapped}");
+    // Blow-by over cycles 4-8, while the pack still settles (cycles 4 and 5 overshoot by up
+    // to 16 %): measured 1.2206 mg, 0.392 % of the trapped mass. The settled orbit does not
+    // depend on the tolerance (examples/orbit_check.rs, within 0.1 %), but the settling
+    // overshoots can move by a cycle (tests/test_fmu_physics.py), which moves this five-cycle
+    // mean by a few per cent: 7 % either side. That excludes the 1.50 mg of the model with
+    // a static twist and the 1.96 mg of the one without a film; the old bracket, 0.3-2 %,
+    // took both and five times more.
     let fraction = mean / trapped;
-    assert!((0.003..0.02).contains(&fraction), "blow-by {:.3} mg/cycle = {:.3} %", mean * 1e6, fraction * 100.0);
+    assert!((0.00364..0.00419).contains(&fraction), "blow-by {:.4} mg/cycle = {:.3} %", mean * 1e6, fraction * 100.0);
+    // Peak second-land pressure over cycles 4-8: measured 4.288 bar, 0.0579 of the 74.0 bar
+    // cylinder peak (the cycles' peaks 4.19-4.29 bar; settled 4.193, 0.0567). 5 % either
+    // side, the spread between communication-step strategies
+    // (test_variable_steps_agree_with_fixed_steps). The old 0.05-0.40 took 3.7 to 30 bar.
     let peak = trace.peak();
-    assert!((0.05..0.40).contains(&(land2_peak / peak)), "land 2 peak {:.2} bar", land2_peak * 1e-5);
-    assert!(land3_peak < land2_peak && land3_peak > 1.013e5);
+    let ratio = land2_peak / peak;
+    assert!((0.0550..0.0608).contains(&ratio), "land 2 peak {:.3} bar = {ratio:.4} of p_cyl", land2_peak * 1e-5);
+    // Land 3 fills through ring 2 from land 2: measured 3.247 bar, 0.757 of land 2; 5 %.
+    assert!((3.08e5..3.41e5).contains(&land3_peak), "land 3 peak {:.3} bar", land3_peak * 1e-5);
+    assert!(land3_peak < land2_peak);
     // MODEL.md 2.4: the crevice return is about 15 mg per cycle, ten times the blow-by.
+    // Measured 15.73 mg in cycle 8 (15.3-15.8 in every cycle): the top-land crevice and
+    // groove 1 fill to near cylinder pressure and empty back, set by their volumes and the
+    // trace, not by ring 2's flutter. 5 % either side.
     let crevice = simulation.state.last_cycle.unwrap().crevice_return;
-    assert!((10e-6..20e-6).contains(&crevice), "crevice return {crevice}");
+    assert!((14.94e-6..16.52e-6).contains(&crevice), "crevice return {crevice}");
 }
 
 #[test]

@@ -37,10 +37,13 @@ def test_blowby_per_cycle(reference_run):
     report(blowby_mg_per_cycle=np.round(per_cycle / MG, 4).tolist())
     settled = per_cycle[SETTLED]
     mean = settled.mean()
-    # 1.17 mg settled with the ring-face film, friction and twist (issue 3); 1.50 mg with
-    # film and friction but static twist, 1.96 mg without the film; MODEL.md 5's independent
-    # implementation without friction gave about 2.1 mg.
-    assert 1.0 * MG <= mean <= 2.1 * MG, f"mean blow-by over cycles 11-14 = {mean / MG:.4f} mg"
+    # Measured 1.163 mg (cycles 11-14: 1.160, 1.164, 1.167, 1.160). The settled orbit is the
+    # same for tolerances 1e-4 to 1e-7 within 0.1 % (examples/orbit_check.rs) and the run is
+    # bit-identical on every host, so 5 % is room for changes of round-off and step sequence
+    # only; it excludes the earlier models' 1.50 mg (film and friction, static twist), 1.96
+    # mg (no film) and MODEL.md 5's 2.1 mg (no friction). A value outside is a change of the
+    # physics or of the orbit the pack settles on: look at it, do not widen this.
+    assert 1.10 * MG <= mean <= 1.22 * MG, f"mean blow-by over cycles 11-14 = {mean / MG:.4f} mg"
     # Periodic by cycle 11: within 1 % from cycle to cycle.
     assert np.all(np.abs(settled / mean - 1.0) < 0.01), settled / MG
     # While the pack settles (cycles 4-10) it overshoots by about 17 % in odd cycles at
@@ -59,7 +62,12 @@ def test_blowby_fraction_of_trapped_mass(reference_run):
     assert 0.25e-3 < trapped < 0.35e-3
     fraction = reference_run.per_cycle("blowby.fraction")
     report(blowby_fraction_percent=np.round(100 * fraction, 3).tolist())
-    assert np.all((0.003 <= fraction[2:]) & (fraction[2:] <= 0.02)), fraction
+    # Settled, the blow-by bracket over the trapped 0.3116 g: 0.353-0.392 % (measured 0.372-
+    # 0.374 %); while the pack settles (cycles 3-10, measured 0.374-0.438 %) up to the
+    # overshoot test_blowby_per_cycle allows, 25 % above.
+    settled = fraction[SETTLED]
+    assert np.all((0.00353 <= settled) & (settled <= 0.00392)), fraction
+    assert np.all((0.0030 <= fraction[2:]) & (fraction[2:] <= 1.25 * settled.mean())), fraction
     np.testing.assert_allclose(fraction, reference_run.per_cycle() / trapped, rtol=1e-9)
 
 
@@ -80,8 +88,14 @@ def test_land_pressure_peaks(reference_run):
     land3 = reference_run.cycle_peaks("land3.p")
     report(land2_peak_bar=np.round(land2 / BAR, 3).tolist(), land3_peak_bar=np.round(land3 / BAR, 3).tolist(),
            p_cyl_peak_bar=round(p_cyl_peak / BAR, 3))
+    # Measured 0.0567 settled (4.19 bar) and up to 0.0580 (4.29 bar) while the pack settles
+    # (cycles 3-10); 5 % either side, the spread test_variable_steps_agree_with_fixed_steps
+    # allows between step strategies. The old bracket, 0.05-0.40, took any land-2 peak from
+    # 3.7 to 30 bar.
     ratio = land2[2:] / p_cyl_peak
-    assert np.all((0.05 <= ratio) & (ratio <= 0.40)), ratio
+    assert np.all((0.054 <= ratio) & (ratio <= 0.061)), ratio
+    # Land 3 settles at 3.09-3.12 bar (3.12-3.25 while settling): within 5 % of 3.10 bar.
+    assert np.all((2.95 * BAR <= land3[SETTLED]) & (land3[SETTLED] <= 3.26 * BAR)), land3 / BAR
     assert np.all(land3 < land2), (land3, land2)
     # The third land is filled through rings 1 and 2: its peak is still well above the
     # crankcase pressure.
@@ -141,7 +155,11 @@ def test_crevice_and_blowback_per_cycle(reference_run):
     crevice = reference_run.per_cycle("crevice.per_cycle")
     blowback = reference_run.per_cycle("blowback.per_cycle")
     report(crevice_mg=np.round(crevice / MG, 3).tolist(), blowback_mg=np.round(blowback / MG, 3).tolist())
-    assert np.all((10 * MG <= crevice[SETTLED]) & (crevice[SETTLED] <= 20 * MG)), crevice / MG
+    # Measured 15.73-15.78 mg settled (15.3-15.7 while settling): the top-land crevice and
+    # groove 1 fill to near cylinder pressure and empty back, so their volumes and the
+    # pressure trace set it, not ring 2's flutter. 5 % either side of 15.74 mg (MODEL.md 2.4
+    # estimates "about 15 mg").
+    assert np.all((14.95 * MG <= crevice[SETTLED]) & (crevice[SETTLED] <= 16.53 * MG)), crevice / MG
     # Blow-back (the upward part of ring 1's flows) is non-negative by definition, and
     # present: gas does return from the second land every cycle.
     assert np.all(blowback >= 0.0)
@@ -152,8 +170,10 @@ def test_volumetric_blowby(reference_run):
     vdot = reference_run.per_cycle("blowby.Vdot")
     litres_per_minute = vdot * 60000.0
     report(blowby_L_per_min=np.round(litres_per_minute, 3).tolist())
-    # 2.2-2.6 L/min measured (1.2 mg/cycle at 373 K and 1.013 bar); 3.7 before the film.
-    assert np.all((2.0 <= litres_per_minute[SETTLED]) & (litres_per_minute[SETTLED] <= 4.0)), litres_per_minute
+    # Measured 2.207-2.220 L/min settled (1.16 mg/cycle at 373 K and 1.013 bar); 5 % either
+    # side of 2.214, as the blow-by mass it is made of. 3.7 before the film, outside.
+    settled = litres_per_minute[SETTLED]
+    assert np.all((2.10 <= settled) & (settled <= 2.33)), litres_per_minute
     # At crankcase conditions (p_crankcase, engine.T_crankcase, gas.R) over one cycle period.
     density = VARIABLES["p_crankcase"].start / (VARIABLES["gas.R"].start * VARIABLES["engine.T_crankcase"].start)
     period = FOUR_PI / OMEGA
@@ -346,12 +366,17 @@ def test_friction_force_and_fmep_magnitudes(reference_run):
     report(peak_friction_N={k: round(v, 2) for k, v in peaks.items()},
            fmep_bar=np.round(fmep / BAR, 4).tolist())
     # Floating-liner measurements on small engines give ring-pack friction forces of tens
-    # of newtons (e.g. Tomanik & Ferrarese, ASME ICEF2006-1566): measured 36.5 N.
-    assert 5.0 <= peaks[1] <= 60.0, peaks
+    # of newtons (e.g. Tomanik & Ferrarese, ASME ICEF2006-1566). Ours: 37.09 N, the same
+    # 37.0-37.2 N in every cycle from the second (README): the gas load at firing presses
+    # ring 1 onto a 0.34 um film, in mixed lubrication, the same way each cycle. 5 % either
+    # side.
+    assert 35.2 <= peaks[1] <= 38.9, peaks
     # The ring pack makes about 20 % of a small diesel's mechanical friction (Richardson,
-    # J. Eng. Gas Turbines Power 122 (2000) 506-519), some tenths of a bar: measured
-    # 0.23 bar in cycle 10 (0.27 in cycle 1, falling as ring 3's film thickens).
-    assert 0.1 * BAR <= fmep[-1] <= 0.8 * BAR, fmep / BAR
+    # J. Eng. Gas Turbines Power 122 (2000) 506-519), some tenths of a bar. Ours: 0.2143 bar
+    # in cycle 14 (0.273 in cycle 1), still falling by under 1 % a cycle as ring 3's film
+    # settles: 5 % either side of 0.2143, and falling.
+    assert 0.2036 * BAR <= fmep[-1] <= 0.2250 * BAR, fmep / BAR
+    assert np.all(np.diff(fmep) < 0.0), fmep / BAR
 
 
 def test_fmep_is_the_cycle_integral_of_friction_power(reference_run):

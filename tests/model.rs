@@ -89,9 +89,17 @@ fn ring_lift_stays_within_the_groove_and_reaches_both_flanks() {
     for ring in 0..RING_COUNT {
         // The hard stop allows a fraction of a micron; the clearance is 40-70 um.
         assert!(lowest[ring] > -0.01 && highest[ring] < 1.01, "ring {ring}: {} .. {}", lowest[ring], highest[ring]);
-        assert!(highest[ring] > 0.5, "ring {ring} never lifts off its lower flank");
+        // Each ring reaches both flanks: it comes into the flank's oil layer (5 um), where
+        // the squeeze film carries it the rest of the way, at the bottom and at the top of
+        // its groove. Measured over cycles 1-4: 0.014-0.959, 0.056-0.943 and 0.055-0.924 of
+        // the clearances, against layers of 0.071, 0.083 and 0.125 of them. (It asserted a
+        // lift above half the clearance before, and the lower flank for ring 1 only.)
+        let layer = simulation.parameters.rings[ring].flank_oil_layer / clearances[ring];
+        assert!(lowest[ring] < layer, "ring {ring} never reaches its lower flank: {} > {layer}", lowest[ring]);
+        assert!(highest[ring] > 1.0 - layer, "ring {ring} never reaches its upper flank: {}", highest[ring]);
     }
-    // The top ring is pressed onto its lower flank by combustion pressure.
+    // The top ring is pressed onto its lower flank by combustion pressure: closer than the
+    // others (measured 1 um of its 70).
     assert!(lowest[0] < 0.05);
 }
 
@@ -253,7 +261,7 @@ fn analytic_linearisation_matches_finite_differences_along_a_run() {
 }
 
 #[test]
-fn reference_case_blowby_and_land_pressures_are_in_the_expected_ranges() {
+fn reference_case_blowby_land_pressures_and_crevice_return_are_the_measured_ones() {
     let mut simulation = reference_simulation();
     let trace = PressureTrace::reference().unwrap();
     let mut land2_peak: f64 = 0.0;
@@ -507,7 +515,7 @@ fn the_regime_changes_where_a_ring_enters_its_oil_layer_a_film_touches_or_the_pi
 }
 
 #[test]
-fn coarse_communication_steps_take_no_more_solver_steps_than_fine_ones() {
+fn coarse_communication_steps_take_under_1500_solver_steps_a_cycle() {
     // A ring lifting slowly off its flank inside the oil layer turns back towards it again
     // and again; each turn is a step end (pack::TURN_OVERSHOOT). Without that, a Jacobian
     // from the separating side (no squeeze damping) met trial stages on the approaching

@@ -51,7 +51,7 @@ fn blowby_rises_with_load() {
 }
 
 #[test]
-fn coarse_and_fine_communication_steps_agree_within_a_few_percent() {
+fn quarter_degree_steps_agree_within_5_and_ten_degree_steps_within_15_percent() {
     // 10-degree steps sample the pressure trace coarsely (the peak is cut), so allow more.
     let reference = blowby(3600.0, 1.0, 1.0, 0.0);
     let fine = blowby(3600.0, 1.0, 0.25, 0.0);

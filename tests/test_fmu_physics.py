@@ -27,7 +27,7 @@ def report(**numbers):
 # --------------------------------------------------------------------------------------
 # Reference case: ranges.
 
-def test_reference_run_covers_ten_cycles(reference_run):
+def test_reference_run_covers_fourteen_cycles(reference_run):
     assert reference_run.completed_cycles == 14
     assert len(reference_run.schedule) == 14 * 720
 
@@ -477,7 +477,7 @@ def test_larger_end_gaps_blow_by_more(five_cycle_runs):
     assert land2[0.5] < land2[1.0] < land2[2.0]
 
 
-def test_no_pressure_difference_no_blowby(fmu):
+def test_no_pressure_difference_blows_by_next_to_nothing(fmu):
     """p_cyl = p_crankcase throughout: the pack stays near crankcase pressure and next to
     nothing blows by.
 

@@ -581,3 +581,30 @@ fn a_subnormal_crankcase_pressure_leaves_every_output_finite() {
     assert!(values.iter().all(|v| v.is_finite()));
     assert_eq!(get(fmu.c, "blowby.Vdot"), 0.0);
 }
+
+#[test]
+fn a_parameter_the_model_cannot_be_built_with_reads_back_in_initialization_mode() {
+    // Found by the dispatch test of tests/model_description.rs: with solver.order = 2.01 set
+    // (checked only at exit), every fmi2GetReal failed, the parameter's own included,
+    // because reading built the simulation first.
+    let fmu = Fmu::new(false);
+    assert_eq!(fmi2SetupExperiment(fmu.c, 0, 0.0, 0.0, 0, 0.0), OK);
+    assert_eq!(fmi2EnterInitializationMode(fmu.c), OK);
+    let order = 2.01;
+    assert_eq!(fmi2SetReal(fmu.c, &vr("solver.order"), 1, &order), OK);
+    assert_eq!(get(fmu.c, "solver.order"), order);
+    assert_eq!(get(fmu.c, "p_cyl"), 1.013e5);
+    let mut value = 0.0;
+    fmu.clear();
+    assert_eq!(fmi2GetReal(fmu.c, &vr("land2.p"), 1, &mut value), ERROR);
+    let messages = fmu.texts_at_least(ERROR);
+    assert!(
+        messages.iter().any(|m| m.contains("outputs cannot be evaluated yet") && m.contains("solver.order")),
+        "{messages:?}"
+    );
+    assert_eq!(fmi2ExitInitializationMode(fmu.c), ERROR);
+    let order = 2.0;
+    assert_eq!(fmi2SetReal(fmu.c, &vr("solver.order"), 1, &order), OK);
+    assert_eq!(fmi2ExitInitializationMode(fmu.c), OK);
+    assert!(get(fmu.c, "land2.p") > 0.0);
+}

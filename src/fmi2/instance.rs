@@ -262,19 +262,31 @@ impl Instance {
 
     pub fn get_real(&mut self, references: &[fmi2ValueReference], values: &mut [f64]) -> Outcome {
         // Validate every reference before touching the output array.
+        let mut wants_output = false;
         for &reference in references {
-            self.variable(reference)?;
+            wants_output |= matches!(self.variable(reference)?.access, Access::Output(..));
         }
-        self.ensure_simulation()?;
-        let simulation = self.simulation.as_ref().expect("built above");
-        let evaluation = simulation.evaluate();
-        let context = OutputContext { simulation, evaluation: &evaluation };
+        // Parameters and inputs read back what was set without building a simulation: in
+        // initialization mode a parameter may hold a value the model cannot be built with
+        // until the master corrects it (it is checked at exit), and reading it must not fail.
+        if wants_output {
+            self.ensure_simulation()
+                .map_err(|refusal| refuse(format!("outputs cannot be evaluated yet: {}", refusal.message)))?;
+        }
+        let simulation = if self.needs_rebuild { None } else { self.simulation.as_ref() };
+        let evaluation = if wants_output { simulation.map(Simulation::evaluate) } else { None };
         for (&reference, value) in references.iter().zip(values.iter_mut()) {
             let variable = self.variable(reference)?;
             *value = match &variable.access {
                 Access::Parameter(field) => *field(&mut { self.parameters }),
-                Access::Input(input) => input_value(&simulation.state.inputs, *input),
-                Access::Output(output, _) => output(&context),
+                // The simulation's inputs once it runs (ramps move them), the instance's before.
+                Access::Input(input) => input_value(simulation.map_or(&self.inputs, |s| &s.state.inputs), *input),
+                Access::Output(output, _) => {
+                    let (Some(simulation), Some(evaluation)) = (simulation, evaluation.as_ref()) else {
+                        return Err(refuse("outputs cannot be evaluated: no simulation is built"));
+                    };
+                    output(&OutputContext { simulation, evaluation })
+                }
             };
             if !value.is_finite() {
                 return Err(Refusal {

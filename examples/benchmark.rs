@@ -11,9 +11,9 @@
 use std::ffi::CString;
 use std::time::Instant;
 
+use ringpack::cosim::{Inputs, Parameters, Simulation};
 use ringpack::fmi2::types::*;
 use ringpack::fmi2::*;
-use ringpack::model::{Inputs, Parameters, Simulation};
 use ringpack::model_description::guid;
 use ringpack::reference::PressureTrace;
 use ringpack::variables::{value_reference, variables, Causality};

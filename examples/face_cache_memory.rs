@@ -13,8 +13,9 @@
 
 use std::time::Instant;
 
+use ringpack::cosim::{Inputs, Parameters, Simulation};
 use ringpack::model::film::{FACE_CACHE, FACE_CACHE_CAPACITY};
-use ringpack::model::{Inputs, Parameters, Simulation, RING_COUNT};
+use ringpack::model::RING_COUNT;
 
 /// A field of `/proc/self/status` in kB.
 fn status_kilobytes(field: &str) -> u64 {

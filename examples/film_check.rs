@@ -8,7 +8,8 @@ use ringpack::model::lubrication::*;
 
 fn main() {
     let contact = AsperityContact::new(0.5e-6, 0.04, 0.001, equivalent_modulus(110e9, 0.3, 110e9, 0.3), 10.0);
-    let viscosity = ringpack::model::oil::roelands_viscosity(&ringpack::model::Parameters::default().oil, 430.0, 0.0);
+    let viscosity =
+        ringpack::model::oil::roelands_viscosity(&ringpack::model::ModelParameters::default().oil, 430.0, 0.0);
     let applied = elastic_load(10.0, 0.078) + 5e5 * 2e-3;
     println!("top ring, 10 N tangential force, 5 bar behind, 5 -> 2 bar across, eta {:.2} mPa s", viscosity * 1e3);
     println!("speed m/s   h_min um   viscous N   boundary N   active-set solves");

@@ -3,8 +3,8 @@
 //! and where it costs). `FROM=a FINE=b` prints every degree in `[a, b)`.
 //! Run: `cargo run --release --example film_trace [-- CYCLES]`.
 
+use ringpack::cosim::{Inputs, Parameters, Simulation};
 use ringpack::model::pack::FILM_GAP;
-use ringpack::model::{Inputs, Parameters, Simulation};
 use ringpack::reference::PressureTrace;
 
 fn main() {

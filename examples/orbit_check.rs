@@ -3,8 +3,8 @@
 //! periodic orbit a setting settles on.
 //! Run: `cargo run --release --example orbit_check -- 1e-3 0.02 12`.
 
-use ringpack::model::simulation::{Inputs, Simulation};
-use ringpack::model::Parameters;
+use ringpack::cosim::simulation::{Inputs, Simulation};
+use ringpack::cosim::Parameters;
 use ringpack::reference::PressureTrace;
 
 fn main() {

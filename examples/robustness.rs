@@ -3,7 +3,7 @@
 //! ramp. Prints blow-by per cycle and the solver's work; exits non-zero on a failure.
 //! Run: `cargo run --release --example robustness`.
 
-use ringpack::model::{Input, Inputs, Parameters, Simulation};
+use ringpack::cosim::{Input, Inputs, Parameters, Simulation};
 use ringpack::reference::PressureTrace;
 
 struct Case {

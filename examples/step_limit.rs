@@ -45,7 +45,7 @@
 
 use std::time::Instant;
 
-use ringpack::model::{Input, Inputs, Parameters, Simulation};
+use ringpack::cosim::{Input, Inputs, Parameters, Simulation};
 use ringpack::reference::PressureTrace;
 
 const OMEGA: f64 = 3600.0 * std::f64::consts::PI / 30.0;
@@ -91,7 +91,8 @@ fn run(
     let probe_step = step / probe_count as f64;
     // A grid shifted by `phase` steps: its points sit `phase * step` before each firing TDC.
     let theta_start = if phase == 0.0 { 0.0 } else { FOUR_PI - phase * angle };
-    let parameters = Parameters { theta_start, ..Parameters::default() };
+    let mut parameters = Parameters::default();
+    parameters.theta_start = theta_start;
     // Cycle k runs from firing TDC at 720 k degrees to the next; cycle number 1 is the first
     // whole one.
     let cycle_index = |theta: f64| (theta / FOUR_PI - 1e-12).floor() as i64;

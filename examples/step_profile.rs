@@ -3,7 +3,7 @@
 //! cylinder pressure piecewise linear (value and derivative at each 1-degree point).
 //! Run: `cargo run --release --example step_profile [-- JACOBIAN_REUSE_ERROR]`.
 
-use ringpack::model::{Inputs, Parameters, Simulation};
+use ringpack::cosim::{Inputs, Parameters, Simulation};
 use ringpack::reference::PressureTrace;
 
 fn main() {

@@ -7,10 +7,10 @@
 // standard; each checks for NULL before it dereferences anything.
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
+use crate::cosim::simulation::Inputs;
+use crate::cosim::Parameters;
 use crate::model::oil::{roelands_pressure_coefficient, roelands_viscosity};
 use crate::model::pack::{CoreState, InputRamp, PackConstants, PackSystem, CORE_STATES, QUADRATURES};
-use crate::model::parameters::Parameters;
-use crate::model::simulation::Inputs;
 use crate::solver::OdeSystem;
 
 /// Number of core states and quadratures (for the caller's buffers).

@@ -16,8 +16,9 @@
 
 use std::fmt::Write;
 
-use crate::model::parameters::{Parameters, RING_COUNT};
-use crate::model::simulation::{Input, Inputs, Simulation};
+use crate::cosim::simulation::{Input, Inputs, Simulation};
+use crate::cosim::Parameters;
+use crate::model::parameters::RING_COUNT;
 use crate::model_description::{capability, DESCRIPTION, LOG_CATEGORIES, MODEL_NAME, VERSION};
 use crate::reference::PressureTrace;
 use crate::solver::Method;
@@ -26,7 +27,7 @@ use crate::variables::{retired, variables, Causality, Variable};
 /// The longest communication step (degrees of crank angle) at which the model follows the
 /// cylinder pressure closely enough, measured by `examples/step_limit.rs` (one home: the
 /// shell's coarse-step warning reads the same constant).
-pub use crate::model::simulation::COMMUNICATION_STEP_LIMIT_DEG;
+pub use crate::cosim::simulation::COMMUNICATION_STEP_LIMIT_DEG;
 
 /// The README, the one source of the page's scope sections.
 const README: &str = include_str!("../README.md");
@@ -481,7 +482,7 @@ resolution.</li>
         limit_seconds =
             format!("{:.3e}", COMMUNICATION_STEP_LIMIT_DEG.to_radians() / (3600.0 * std::f64::consts::PI / 30.0)),
         variable_steps = variable_steps,
-        max_cycles = number(crate::model::simulation::MAX_CYCLES_PER_STEP),
+        max_cycles = number(crate::cosim::simulation::MAX_CYCLES_PER_STEP),
     );
 
     let _ = write!(

@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use crate::model::simulation::{Input, InputError, Simulation};
+use crate::cosim::simulation::{Input, InputError, Simulation};
 
 /// A periodic pressure trace over one 720-degree cycle, uniformly sampled.
 #[derive(Clone, Debug)]

@@ -16,9 +16,10 @@
 
 use std::sync::OnceLock;
 
+use crate::cosim::simulation::{Input, Inputs, Simulation, FOUR_PI};
+use crate::cosim::Parameters;
 use crate::model::pack::{PackEvaluation, FILM_GAP};
-use crate::model::parameters::{Parameters, RING_COUNT};
-use crate::model::simulation::{Input, Inputs, Simulation, FOUR_PI};
+use crate::model::parameters::RING_COUNT;
 
 /// Units of the table, each with its SI base-unit exponents and display units.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -2,10 +2,9 @@
 //! step-mean flows and the land-temperature input (issue 12, items 1, 3, 9 and fuzzer
 //! findings 1-4), through the `Simulation` API that the FMI shell wraps one-to-one.
 
+use ringpack::cosim::simulation::{StepError, MAX_CYCLES_PER_STEP};
+use ringpack::cosim::{Input, Inputs, Parameters, Simulation};
 use ringpack::model::pack::*;
-use ringpack::model::parameters::RING_COUNT;
-use ringpack::model::simulation::{StepError, MAX_CYCLES_PER_STEP};
-use ringpack::model::{Input, Inputs, Parameters, Simulation};
 use ringpack::reference::PressureTrace;
 
 const OMEGA: f64 = 3600.0 * std::f64::consts::PI / 30.0;

@@ -4,11 +4,11 @@
 //! the variable table.
 
 use quick_xml::events::Event;
+use ringpack::cosim::Parameters;
 use ringpack::documentation::{
     self, default_integrator, markdown_items, markdown_section, page, SettledCycle, LIMITATIONS_HEADING,
     MODELLED_HEADING,
 };
-use ringpack::model::Parameters;
 use ringpack::variables::{retired, variables, Causality};
 
 fn readme() -> String {

@@ -6,7 +6,7 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-use ringpack::model::{Inputs, Parameters, Simulation};
+use ringpack::cosim::{Inputs, Parameters, Simulation};
 use ringpack::reference::PressureTrace;
 use ringpack::variables::{check_parameters, variables, Access, OutputContext, Variable};
 

@@ -17,8 +17,8 @@ use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::fmi2::Fmi2Error;
 use fmi::traits::FmiImport;
+use ringpack::cosim::{Input, Inputs, Parameters, Simulation};
 use ringpack::model::pack::BLOWBY_MASS;
-use ringpack::model::{Input, Inputs, Parameters, Simulation};
 use ringpack::reference::PressureTrace;
 use ringpack::variables::value_reference;
 

@@ -1,9 +1,9 @@
 //! Whole-model tests of the ring pack: conservation, equilibrium, bounds, Jacobian, and the
 //! reference case's numbers.
 
+use ringpack::cosim::{Input, Inputs, Parameters, Simulation};
 use ringpack::model::pack::*;
 use ringpack::model::parameters::RING_COUNT;
-use ringpack::model::{Input, Inputs, Parameters, Simulation};
 use ringpack::reference::PressureTrace;
 
 const OMEGA: f64 = 3600.0 * std::f64::consts::PI / 30.0;

@@ -2,7 +2,7 @@
 //! ramp must run without a solver failure, and blow-by must follow the physics: more time
 //! per cycle (lower speed) or more pressure (load) lets more gas through.
 
-use ringpack::model::{Input, Inputs, Parameters, Simulation};
+use ringpack::cosim::{Input, Inputs, Parameters, Simulation};
 use ringpack::reference::PressureTrace;
 
 /// Mean blow-by (kg/cycle) of cycles 4 and 5.

@@ -6,8 +6,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::state::{FmuState, SimulationSnapshot, MAX_START_TIME};
 use super::types::*;
-use crate::model::parameters::Parameters;
-use crate::model::simulation::{Input, Inputs, Simulation, StepError, COMMUNICATION_STEP_LIMIT_DEG};
+use crate::cosim::simulation::{Input, Inputs, Simulation, StepError, COMMUNICATION_STEP_LIMIT_DEG};
+use crate::cosim::Parameters;
 use crate::model_description::{guid, LOG_CATEGORIES};
 use crate::variables::{self, check_parameters, input_value, variables, Access, OutputContext};
 

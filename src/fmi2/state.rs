@@ -26,9 +26,10 @@ use std::sync::Mutex;
 use serde::{Deserialize, Serialize};
 
 use super::instance::Mode;
+use crate::cosim::simulation::{Input, Inputs, PackJacobian, Simulation, SimulationState, FOUR_PI};
+use crate::cosim::Parameters;
 use crate::model::pack::{FILM_GAP, GAS_MASSES, MAX_FLANK_PENETRATION, RING_LIFT, RING_LIFT_RATE};
-use crate::model::parameters::{ParameterError, Parameters, RING_COUNT};
-use crate::model::simulation::{Input, Inputs, PackJacobian, Simulation, SimulationState, FOUR_PI};
+use crate::model::parameters::{ParameterError, RING_COUNT};
 use crate::model_description::guid;
 use crate::variables::{check_parameters, input_value, variables, Access};
 
@@ -455,7 +456,7 @@ fn check_simulation(parameters: &Parameters, snapshot: &SimulationSnapshot) -> R
         // A cycle takes at least 4 pi over the fastest crank speed the input range allows,
         // and no longer than the run so far: outside that, the per-cycle rates (blow-by in
         // L/min) would not be finite numbers a user can trust.
-        let shortest = 4.0 * std::f64::consts::PI / crate::model::Input::CrankSpeed.range().1;
+        let shortest = 4.0 * std::f64::consts::PI / crate::cosim::Input::CrankSpeed.range().1;
         require(
             cycle.duration.is_finite()
                 && cycle.duration >= shortest * (1.0 - 1e-9)

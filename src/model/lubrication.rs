@@ -643,7 +643,7 @@ mod tests {
             profile: FaceProfile::Barrel { crown_height: 5e-6 },
             sliding_velocity: speed,
             squeeze_rate: 0.0,
-            viscosity: crate::model::oil::roelands_viscosity(&crate::model::Parameters::default().oil, 430.0, 0.0),
+            viscosity: crate::model::oil::roelands_viscosity(&crate::model::ModelParameters::default().oil, 430.0, 0.0),
             pressure_upper: 5e5,
             pressure_lower: 2e5,
             cavitation_pressure: 0.3e5,

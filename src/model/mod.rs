@@ -10,8 +10,6 @@ pub mod lubrication;
 pub mod oil;
 pub mod pack;
 pub mod parameters;
-pub mod simulation;
 pub mod twist;
 
-pub use parameters::{Parameters, RING_COUNT};
-pub use simulation::{Input, Inputs, Simulation};
+pub use parameters::{ModelParameters, RING_COUNT};

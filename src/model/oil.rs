@@ -50,18 +50,18 @@ pub fn roelands_pressure_coefficient(oil: &OilParameters, t: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::parameters::Parameters;
+    use crate::model::parameters::ModelParameters;
 
     #[test]
     fn roelands_returns_reference_viscosity_at_reference_point() {
-        let oil = Parameters::default().oil;
+        let oil = ModelParameters::default().oil;
         let eta = roelands_viscosity(&oil, oil.reference_temperature, 0.0);
         assert!((eta - oil.reference_viscosity).abs() < 1e-15);
     }
 
     #[test]
     fn pressure_coefficient_matches_roelands_at_film_pressures() {
-        let oil = Parameters::default().oil;
+        let oil = ModelParameters::default().oil;
         let coefficient = roelands_pressure_coefficient(&oil, 430.0);
         for p in [1e6, 5e6, 1e7] {
             let exact = roelands_viscosity(&oil, 430.0, p);
@@ -76,7 +76,7 @@ mod tests {
     #[test]
     fn roelands_gives_sae_15w40_at_100_c() {
         // SAE J300: 15W-40 kinematic viscosity 12.5-16.3 cSt at 100 C; 11.9 mPa s target.
-        let oil = Parameters::default().oil;
+        let oil = ModelParameters::default().oil;
         let eta = roelands_viscosity(&oil, 373.15, 0.0);
         assert!((eta - 0.0119).abs() < 0.05 * 0.0119, "{eta}");
     }
@@ -84,7 +84,7 @@ mod tests {
     #[test]
     fn roelands_pressure_term_approaches_barus_at_low_pressure() {
         // d ln(eta)/dp at p = 0 equals alpha0 at T0 (Roelands' Z is defined so).
-        let oil = Parameters::default().oil;
+        let oil = ModelParameters::default().oil;
         let t = oil.reference_temperature;
         let dp = 1e5;
         let slope = (math::ln(roelands_viscosity(&oil, t, dp)) - math::ln(roelands_viscosity(&oil, t, 0.0))) / dp;

@@ -38,10 +38,10 @@ use super::film::{FaceInputs, FaceKey, FaceResponse, FaceTable};
 use super::gas::{flank_flow, flank_flow_with_derivatives, sutherland_viscosity, OrificeLaw};
 use super::kinematics::{CrankGeometry, PistonMotion};
 use super::lubrication::elastic_pressure_from_free_gap;
-use super::parameters::{GasParameters, Parameters, RING_COUNT};
+use super::parameters::{GasParameters, ModelParameters, RING_COUNT};
 use super::twist::{flat_ring_gas_moment, twist_stiffness};
 use crate::math;
-use crate::solver::{Linearisation, OdeSystem};
+use crate::ode::{Linearisation, OdeSystem};
 
 /// Core (stiff, feeding back) states.
 pub const GROOVE1_MASS: usize = 0;
@@ -320,7 +320,7 @@ pub struct PackConstants {
 
 impl PackConstants {
     /// The constants of `parameters` with the land and groove gas at `land_temperature` (K).
-    pub fn new(parameters: &Parameters, land_temperature: f64) -> Self {
+    pub fn new(parameters: &ModelParameters, land_temperature: f64) -> Self {
         let engine = &parameters.engine;
         let gas = &parameters.gas;
         let contact = &parameters.contact;

@@ -3,7 +3,6 @@
 //! below is typical for a 78 mm bore, with its source in the comment.
 
 use super::lubrication::FaceProfile;
-use crate::solver::SolverSettings;
 
 /// Index of a ring: 0 = top compression ring (barrel face), 1 = second compression ring
 /// (taper face), 2 = oil control ring.
@@ -148,7 +147,7 @@ pub struct ContactParameters {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Parameters {
+pub struct ModelParameters {
     pub engine: EngineParameters,
     pub rings: [RingParameters; RING_COUNT],
     pub gas: GasParameters,
@@ -156,10 +155,9 @@ pub struct Parameters {
     pub contact: ContactParameters,
     /// Crank angle at the start time (rad), 0 = firing TDC.
     pub theta_start: f64,
-    pub solver: SolverSettings,
 }
 
-impl Default for Parameters {
+impl Default for ModelParameters {
     fn default() -> Self {
         const CM3: f64 = 1e-6;
         let ring =
@@ -247,7 +245,6 @@ impl Default for Parameters {
                 asperity_friction_coefficient: 0.17,
             },
             theta_start: 0.0,
-            solver: SolverSettings::default(),
         }
     }
 }
@@ -270,15 +267,10 @@ impl std::fmt::Display for ParameterError {
     }
 }
 
-impl Parameters {
+impl ModelParameters {
     /// Checks between parameters that a per-variable range cannot express. Ranges of
     /// single values are checked from the variable table (`crate::variables`).
     pub fn check_consistency(&self) -> Result<(), ParameterError> {
-        if crate::solver::Method::of_order(self.solver.order).is_none() {
-            return Err(ParameterError::Inconsistent {
-                message: format!("solver.order = {} must be 2 (ROS2S) or 3 (ROS34PW2)", self.solver.order),
-            });
-        }
         let engine = &self.engine;
         let crank_radius = 0.5 * engine.stroke;
         if engine.rod_length <= crank_radius + engine.pin_offset.abs() {
@@ -344,11 +336,6 @@ impl Parameters {
                     ),
                 });
             }
-        }
-        if self.solver.relative_tolerance <= 0.0 || self.solver.max_step <= 0.0 {
-            return Err(ParameterError::Inconsistent {
-                message: "solver tolerances and max step must be positive".to_string(),
-            });
         }
         Ok(())
     }

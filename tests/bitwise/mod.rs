@@ -10,8 +10,9 @@
 //! bit through cycle 5, part in the last bits of cycle 6, and by 1e-4 (land pressures, ring
 //! lifts, 7 of 10 600 steps) after cycle 10. Two seconds in the test profile.
 
+use ringpack::cosim::{Inputs, Parameters, Simulation};
 use ringpack::model::pack::{BLOWBY_MASS, CYLINDER_OUTFLOW, FILM_GAP, FRICTION_WORK, RING_LIFT};
-use ringpack::model::{Inputs, Parameters, Simulation, RING_COUNT};
+use ringpack::model::RING_COUNT;
 use ringpack::reference::PressureTrace;
 
 /// Where the checked-in figures live.

@@ -2,10 +2,11 @@
 //! bookkeeping, advanced one communication step at a time. Pure Rust; the FMI shell wraps
 //! it one-to-one.
 
-use super::oil::{roelands_pressure_coefficient, roelands_viscosity};
-use super::pack::*;
-use super::parameters::{ParameterError, Parameters, RING_COUNT};
+use super::Parameters;
 use crate::math;
+use crate::model::oil::{roelands_pressure_coefficient, roelands_viscosity};
+use crate::model::pack::*;
+use crate::model::parameters::{ParameterError, RING_COUNT};
 use crate::solver::{JacobianCache, Rosenbrock, SolverError, SolverState, SolverStatistics};
 
 /// The integrator's kept Jacobian for this model.

@@ -188,6 +188,62 @@ pub fn settled_cycle(cycles: usize) -> Result<SettledCycle, String> {
     Ok(samples)
 }
 
+/// The settled cycle the shipped page plots: written by `cargo run --release --example
+/// settled_cycle -- --write` from [`settled_cycle`]`(PLOT_CYCLES)`, checked in, and read here,
+/// so that packaging runs no simulation. `tests/documentation.rs` fails when it is stale.
+pub const CHECKED_IN_CYCLE: &str = include_str!("../examples/figures/settled_cycle.csv");
+
+/// Cycles the plotted run takes (the pack settles over about seven).
+pub const PLOT_CYCLES: usize = 10;
+
+const CSV_HEADER: &str = "angle_deg,land2_bar,land3_bar,ring1_lift,ring2_lift,ring3_lift";
+
+impl SettledCycle {
+    /// The samples as CSV, every number in Rust's shortest round-trip form (read back bit
+    /// for bit), the cycle's number in a comment line.
+    pub fn to_csv(&self) -> String {
+        let mut text = format!("# cycle {} of the reference run, 1-degree steps\n{CSV_HEADER}\n", self.cycle);
+        for k in 0..self.angle.len() {
+            let row =
+                [self.angle[k], self.land2[k], self.land3[k], self.lifts[0][k], self.lifts[1][k], self.lifts[2][k]];
+            let row: Vec<String> = row.iter().map(|value| value.to_string()).collect();
+            text.push_str(&row.join(","));
+            text.push('\n');
+        }
+        text
+    }
+
+    /// Read what [`Self::to_csv`] wrote.
+    pub fn from_csv(text: &str) -> Result<Self, String> {
+        let mut lines = text.lines();
+        let cycle = lines
+            .next()
+            .and_then(|line| line.strip_prefix("# cycle "))
+            .and_then(|rest| rest.split_whitespace().next())
+            .and_then(|number| number.parse().ok())
+            .ok_or("settled cycle CSV: the first line must be '# cycle N ...'")?;
+        if lines.next() != Some(CSV_HEADER) {
+            return Err(format!("settled cycle CSV: the second line must be {CSV_HEADER:?}"));
+        }
+        let mut samples =
+            SettledCycle { cycle, angle: Vec::new(), land2: Vec::new(), land3: Vec::new(), lifts: Default::default() };
+        for (number, line) in lines.enumerate() {
+            let values: Result<Vec<f64>, _> = line.split(',').map(str::parse).collect();
+            let values = values.map_err(|error| format!("settled cycle CSV, row {}: {error}", number + 1))?;
+            let [angle, land2, land3, lift1, lift2, lift3] = values[..] else {
+                return Err(format!("settled cycle CSV, row {}: expected 6 columns", number + 1));
+            };
+            samples.angle.push(angle);
+            samples.land2.push(land2);
+            samples.land3.push(land3);
+            for (lifts, lift) in samples.lifts.iter_mut().zip([lift1, lift2, lift3]) {
+                lifts.push(lift);
+            }
+        }
+        Ok(samples)
+    }
+}
+
 /// One curve of a panel.
 struct Series<'a> {
     label: String,

@@ -278,3 +278,18 @@ fn the_readme_states_the_table_s_parameter_count() {
         .expect("a number before \"parameters\"");
     assert_eq!(stated, count, "README says {stated} parameters, the table has {count}");
 }
+
+#[test]
+fn the_checked_in_settled_cycle_is_the_one_a_fresh_run_gives() {
+    // Packaging reads the plotted cycle from examples/figures/settled_cycle.csv instead of
+    // running the model; this keeps it true: any change of the model's numbers shows here.
+    let fresh = documentation::settled_cycle(documentation::PLOT_CYCLES).expect("the reference run");
+    assert!(
+        fresh.to_csv() == documentation::CHECKED_IN_CYCLE,
+        "examples/figures/settled_cycle.csv is stale: run `cargo run --release --example settled_cycle -- --write`"
+    );
+    let read = documentation::SettledCycle::from_csv(documentation::CHECKED_IN_CYCLE).expect("it parses");
+    assert_eq!(read.cycle, documentation::PLOT_CYCLES);
+    assert_eq!(read.to_csv(), documentation::CHECKED_IN_CYCLE, "CSV round trip bit for bit");
+    assert!(documentation::SettledCycle::from_csv("# cycle 3\nwrong header\n").is_err());
+}

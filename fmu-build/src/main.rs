@@ -70,11 +70,9 @@ fn run() -> Result<(), String> {
     Ok(())
 }
 
-/// Cycles of the reference case run for the page's plot: the pack settles over about seven
-/// (README, "The reference run"), so the tenth is a settled one.
-const PLOT_CYCLES: usize = 10;
-
+/// The page, with the settled cycle checked in as `examples/figures/settled_cycle.csv`.
 fn documentation_page(guid: &str) -> Result<String, String> {
-    let cycle = documentation::settled_cycle(PLOT_CYCLES)?;
+    // The checked-in settled cycle: packaging runs no simulation.
+    let cycle = documentation::SettledCycle::from_csv(documentation::CHECKED_IN_CYCLE)?;
     Ok(documentation::page(guid, &cycle))
 }

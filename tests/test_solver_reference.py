@@ -31,7 +31,7 @@ OMEGA = 3600.0 * np.pi / 30.0
 CYCLE = 4.0 * np.pi / OMEGA
 GAS_CONSTANT, LAND_TEMPERATURE = 287.0, 470.0
 LAND2_VOLUME, LAND3_VOLUME = 0.40e-6, 0.40e-6
-# State layout of the exported right-hand side (src/model/pack.rs): core = 5 gas masses,
+# State layout of the exported right-hand side (src/model/pack/state.rs): core = 5 gas masses,
 # (lift, lift rate) of rings 1-3, film thickness of rings 1-3; quadratures = cylinder
 # outflow, blow-by, blow-back, crevice return (kg), friction work (J), then the reporting
 # quadratures: each ring's end-gap, lower-flank and upper-flank mass (kg) and the enthalpy

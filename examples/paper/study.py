@@ -117,7 +117,7 @@ def case_parameters(key, base, defaults):
 
 def geometric_mass(ring, values):
     """A ring's mass from its geometry when its mass parameter is 0, as the FMU computes
-    it (src/model/pack.rs): rho pi (D - a) a h."""
+    it (src/model/pack/constants.rs): rho pi (D - a) a h."""
     width, height = values[f"{ring}.radial_width"], values[f"{ring}.axial_height"]
     return values["contact.rho_ring"] * math.pi * (values["engine.bore"] - width) * width * height
 

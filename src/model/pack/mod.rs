@@ -1,0 +1,88 @@
+//! The ring pack as one ODE system: gas network (MODEL.md 2.4) and axial ring dynamics
+//! (MODEL.md 2.5), assembled from the sub-model functions.
+//!
+//! Control volumes, top to bottom: cylinder (input), groove 1, land 2, groove 2, land 3,
+//! groove 3, crankcase (input). Ring `i` has region `U` above (cylinder, land 2, land 3),
+//! its groove `G_i` behind, region `B` below (land 2, land 3, crankcase) and three flow
+//! paths, positive downward: upper flank `U -> G_i`, lower flank `G_i -> B`, end gap
+//! `U -> B`.
+//!
+//! Each ring's running-face film (MODEL.md 2.7) is a state too: its rate comes from the
+//! radial balance through the face tables of [`super::film`], and its friction enters the
+//! ring's axial balance. A thicker film moves the ring inward and takes gas volume from
+//! its groove.
+//!
+//! Each ring's twist (MODEL.md 2.6) is quasi-static: Newton's method on the moment balance
+//! in every right-hand side, with the Greenwood-Tripp contact integrated over the tilted
+//! flanks; the flank flows use the sealing edge (the smallest gap along each flank).
+//!
+//! Choices where MODEL.md is silent: flank contact and squeeze use the ring/liner `E'`
+//! pair of the contact parameters; the gas force keeps the flat-ring mean-pressure rule
+//! and the gas moment the flat ring's linear flank pressures; the flank squeeze films are
+//! taken at mid-flank (at the sealing edge they would make a tilted flank as thin as its
+//! edge); the film's hydrodynamic pressure adds no twisting moment; oil viscosity for the flank squeeze films is Roelands
+//! at the liner temperature and zero pressure, for the running face at the face's mean
+//! pressure (the applied load over the face width), both at the liner temperature; the
+//! boundary friction's direction is smoothed over [`FRICTION_SMOOTHING_SPEED`] so that it
+//! does not jump at the dead centres.
+
+//!
+//! The files, one seam each: [`state`] the layout of the state vector (named indices, the
+//! Jacobian's pattern); [`constants`] what is derived once from the parameters; [`face`] the
+//! running-face film and its friction as the ring's balance sees them; [`ramp`] the inputs
+//! over a step and the crank they drive; [`evaluate`] the flows and forces at one state and
+//! the rates they give; [`linearise`] their analytic Jacobian; [`system`] the `OdeSystem`
+//! the solver integrates, with the step limits at the squeeze films' kinks. The twist's
+//! Newton is in [`super::twist`].
+
+use std::cell::Cell;
+
+use super::kinematics::PistonMotion;
+use super::parameters::RING_COUNT;
+
+mod constants;
+mod evaluate;
+mod face;
+mod linearise;
+mod ramp;
+mod state;
+mod system;
+
+pub use self::constants::*;
+pub use self::evaluate::*;
+pub use self::face::*;
+pub use self::ramp::*;
+pub use self::state::*;
+pub use self::system::*;
+// The twist's balance was solved here before it had its file; its types keep this path.
+use self::ramp::CrankAt;
+pub use super::twist::{RingTwist, COLD_START_ITERATIONS, WARM_START_ITERATIONS};
+
+/// The ODE system for one communication step.
+pub struct PackSystem<'a> {
+    pub constants: &'a PackConstants,
+    pub inputs: InputRamp,
+    /// Each ring's last twist solved in contact: the next Newton's start. It starts from
+    /// the simulation state, so a restored run repeats its iterations bit for bit.
+    pub twist_start: Cell<[f64; RING_COUNT]>,
+    /// The crank at the last time asked for: a step's last stage and the next step's first
+    /// (and its regime) fall on the same time.
+    crank: Cell<Option<(f64, CrankAt, PistonMotion)>>,
+}
+
+impl<'a> PackSystem<'a> {
+    pub fn new(constants: &'a PackConstants, inputs: InputRamp, twist_start: [f64; RING_COUNT]) -> Self {
+        Self { constants, inputs, twist_start: Cell::new(twist_start), crank: Cell::new(None) }
+    }
+
+    /// Twist of ring `i` from the last seated twist, which it then replaces.
+    fn solve_twist(&self, i: usize, lift: f64, edges: (f64, f64), friction_force: f64) -> RingTwist {
+        let mut starts = self.twist_start.get();
+        let twist = self.constants.ring_twist(i, lift, edges, friction_force, starts[i]);
+        if twist.iterations > 0 {
+            starts[i] = twist.twist;
+            self.twist_start.set(starts);
+        }
+        twist
+    }
+}

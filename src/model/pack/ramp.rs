@@ -1,0 +1,139 @@
+//! The inputs over one communication step, linear in time, and the crank they drive: the
+//! crank angle and the piston's motion at any time inside the step.
+
+use super::PackSystem;
+use crate::math;
+use crate::model::kinematics::PistonMotion;
+
+/// Inputs over one communication step, linear in time from `start_time` (the master's
+/// first-order input derivatives, or zero-order hold when none were given).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InputRamp {
+    pub start_time: f64,
+    pub cylinder_pressure: f64,
+    pub cylinder_pressure_rate: f64,
+    pub crankcase_pressure: f64,
+    pub crankcase_pressure_rate: f64,
+    /// Crank angle at `start_time` (rad, unwrapped).
+    pub theta: f64,
+    pub omega: f64,
+    /// `d omega / dt` used to integrate `theta` (master's derivative, else 0).
+    pub omega_rate: f64,
+    /// `d omega / dt` used in the piston acceleration (master's derivative, else the
+    /// change between communication points).
+    pub kinematic_omega_rate: f64,
+    /// `(sin, cos)` of `theta`: the crank angle at any time inside the step follows by the
+    /// angle-addition identities, without a trigonometric call per right-hand side.
+    pub start_sin_cos: (f64, f64),
+    /// Oil viscosity at the liner temperature and zero gauge pressure (Pa s).
+    pub oil_viscosity: f64,
+    /// `d ln(eta) / dp` at the liner temperature (1/Pa), for the running-face film.
+    pub oil_pressure_coefficient: f64,
+}
+
+impl InputRamp {
+    /// Inputs held at their values from `start_time` on (no rates): for evaluating the
+    /// model at one operating point. `pressures` are (cylinder, crankcase), `oil` the
+    /// viscosity at zero gauge pressure and its pressure coefficient.
+    pub fn held(start_time: f64, theta: f64, omega: f64, pressures: (f64, f64), oil: (f64, f64)) -> Self {
+        Self {
+            start_time,
+            cylinder_pressure: pressures.0,
+            cylinder_pressure_rate: 0.0,
+            crankcase_pressure: pressures.1,
+            crankcase_pressure_rate: 0.0,
+            theta,
+            omega,
+            omega_rate: 0.0,
+            kinematic_omega_rate: 0.0,
+            start_sin_cos: math::sin_cos(theta),
+            oil_viscosity: oil.0,
+            oil_pressure_coefficient: oil.1,
+        }
+    }
+
+    pub fn theta_at(&self, time: f64) -> f64 {
+        self.theta + self.angle_since_start(time)
+    }
+
+    fn angle_since_start(&self, time: f64) -> f64 {
+        let tau = time - self.start_time;
+        tau * (self.omega + 0.5 * self.omega_rate * tau)
+    }
+
+    /// `(sin, cos)` of the crank angle at `time`.
+    pub fn sin_cos_at(&self, time: f64) -> (f64, f64) {
+        let delta = self.angle_since_start(time);
+        let (sin_delta, cos_delta) = if delta.abs() < 0.05 {
+            // Taylor series to the ninth order: error below 1e-17 for |delta| < 0.05.
+            let d2 = delta * delta;
+            // Multiplied by the reciprocals, not divided: eight divisions sat on the path of
+            // every new crank angle (with the twist's reciprocals, 3.6 % of the benchmark).
+            let term = |k: f64| d2 * (1.0 / k);
+            let sin = delta * (1.0 - term(6.0) * (1.0 - term(20.0) * (1.0 - term(42.0) * (1.0 - term(72.0)))));
+            let cos = 1.0 - term(2.0) * (1.0 - term(12.0) * (1.0 - term(30.0) * (1.0 - term(56.0))));
+            (sin, cos)
+        } else {
+            math::sin_cos(delta)
+        };
+        let (sin0, cos0) = self.start_sin_cos;
+        (sin0 * cos_delta + cos0 * sin_delta, cos0 * cos_delta - sin0 * sin_delta)
+    }
+}
+
+/// The crank at one instant: its speed (rad/s) and the sine and cosine of its angle.
+#[derive(Clone, Copy)]
+pub(super) struct CrankAt {
+    pub(super) omega: f64,
+    pub(super) sin: f64,
+    pub(super) cos: f64,
+}
+
+impl PackSystem<'_> {
+    /// The crank and the piston's motion at `time`.
+    pub(super) fn crank_at(&self, time: f64) -> (CrankAt, PistonMotion) {
+        if let Some((cached, crank, motion)) = self.crank.get() {
+            if cached == time {
+                return (crank, motion);
+            }
+        }
+        let inputs = &self.inputs;
+        let omega = inputs.omega + inputs.omega_rate * (time - inputs.start_time);
+        let (sin, cos) = inputs.sin_cos_at(time);
+        let motion = self.constants.crank.motion_from_sin_cos(sin, cos, omega, inputs.kinematic_omega_rate);
+        let crank = CrankAt { omega, sin, cos };
+        self.crank.set(Some((time, crank, motion)));
+        (crank, motion)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn crank_angle_by_angle_addition_matches_direct_sine_and_cosine() {
+        for (theta, omega, rate) in [(0.3, 377.0, 0.0), (12.0, 377.0, 5000.0), (-1.0, 10.0, -100.0)] {
+            let ramp = InputRamp {
+                start_time: 1.0,
+                cylinder_pressure: 1e5,
+                cylinder_pressure_rate: 0.0,
+                crankcase_pressure: 1e5,
+                crankcase_pressure_rate: 0.0,
+                theta,
+                omega,
+                omega_rate: rate,
+                kinematic_omega_rate: rate,
+                start_sin_cos: math::sin_cos(theta),
+                oil_viscosity: 0.004,
+                oil_pressure_coefficient: 1e-8,
+            };
+            for k in 0..50 {
+                let time = 1.0 + k as f64 * 5e-6;
+                let (sin, cos) = ramp.sin_cos_at(time);
+                let (exact_sin, exact_cos) = math::sin_cos(ramp.theta_at(time));
+                assert!((sin - exact_sin).abs() < 1e-14 && (cos - exact_cos).abs() < 1e-14, "{theta} {k}");
+            }
+        }
+    }
+}

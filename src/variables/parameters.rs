@@ -1,0 +1,314 @@
+//! The parameters, declared after the outputs, with the value references of the two
+//! retired oil-density parameters and of the two inputs that were parameters once.
+
+use super::units::*;
+use super::TableBuilder;
+use crate::cosim::simulation::{Input, FOUR_PI};
+use crate::model::parameters::RING_COUNT;
+
+/// Why the oil density's two parameters went.
+const DENSITY_RETIRED: &str = "the oil density entered nothing (the Reynolds equation, paper Eq. 18, is \
+                               incompressible), so its parameters were removed";
+
+pub(super) fn declare(t: &mut TableBuilder) {
+    use Input::*;
+    use Unit::*;
+    // Parameters.
+    t.parameter("theta_start", Radian, DEG, (0.0, FOUR_PI), "Crank angle at the start time, 0 = firing TDC", |p| {
+        &mut p.theta_start
+    });
+    t.parameter("engine.bore", Metre, MM, (0.02, 0.5), "Cylinder bore, also the rings' outer diameter", |p| {
+        &mut p.engine.bore
+    });
+    t.parameter("engine.stroke", Metre, MM, (0.02, 0.6), "Piston stroke (crank radius is half)", |p| {
+        &mut p.engine.stroke
+    });
+    t.parameter("engine.rod_length", Metre, MM, (0.03, 1.5), "Connecting rod length", |p| &mut p.engine.rod_length);
+    t.parameter("engine.pin_offset", Metre, MM, (-0.01, 0.01), "Piston pin offset from the cylinder axis", |p| {
+        &mut p.engine.pin_offset
+    });
+    t.parameter(
+        "engine.compression_ratio",
+        Dimensionless,
+        None,
+        (2.0, 40.0),
+        "Geometric compression ratio (for the trapped mass)",
+        |p| &mut p.engine.compression_ratio,
+    );
+    t.parameter(
+        "engine.ivc_angle",
+        Radian,
+        DEG,
+        (0.0, FOUR_PI),
+        "Crank angle of inlet valve closing, where the trapped mass is taken",
+        |p| &mut p.engine.inlet_valve_closing,
+    );
+    t.parameter("engine.T_ivc", Kelvin, None, (200.0, 600.0), "Charge temperature at inlet valve closing", |p| {
+        &mut p.engine.charge_temperature_at_ivc
+    });
+    // Were parameters before they became inputs: their value references stay where they were.
+    t.input(
+        CrankcaseGasTemperature,
+        Kelvin,
+        None,
+        CrankcaseGasTemperature.range(),
+        "Crankcase gas temperature, for the volumetric blow-by",
+    );
+    t.input(
+        LandTemperature,
+        Kelvin,
+        None,
+        LandTemperature.range(),
+        "Piston land temperature: land and groove gas is isothermal at it (held over a step; follows the engine's warm-up)",
+    );
+    t.parameter("land2.volume", CubicMetre, CM3, (1e-9, 1e-4), "Second-land gas volume", |p| {
+        &mut p.engine.land2_volume
+    });
+    t.parameter("land3.volume", CubicMetre, CM3, (1e-9, 1e-4), "Third-land gas volume", |p| &mut p.engine.land3_volume);
+    for i in 0..RING_COUNT {
+        let n = i + 1;
+        t.parameter(
+            format!("groove{n}.volume"),
+            CubicMetre,
+            CM3,
+            (1e-9, 1e-4),
+            format!("Free gas volume of the groove behind ring {n}"),
+            move |p| &mut p.rings[i].groove_volume,
+        );
+        t.parameter(
+            format!("ring{n}.axial_height"),
+            Metre,
+            MM,
+            (0.3e-3, 10e-3),
+            format!("Ring {n} axial height"),
+            move |p| &mut p.rings[i].axial_height,
+        );
+        t.parameter(
+            format!("ring{n}.radial_width"),
+            Metre,
+            MM,
+            (0.3e-3, 10e-3),
+            format!("Ring {n} radial width (= radial flank length)"),
+            move |p| &mut p.rings[i].radial_width,
+        );
+        t.parameter(
+            format!("ring{n}.end_gap"),
+            Metre,
+            MM,
+            (1e-6, 5e-3),
+            format!("Ring {n} end gap in the running bore"),
+            move |p| &mut p.rings[i].end_gap,
+        );
+        t.parameter(
+            format!("ring{n}.gap_depth"),
+            Metre,
+            MM,
+            (1e-6, 5e-3),
+            format!("Ring {n} radial depth of the end-gap flow area"),
+            move |p| &mut p.rings[i].gap_depth,
+        );
+        t.parameter(
+            format!("ring{n}.groove_clearance"),
+            Metre,
+            UM,
+            (5e-6, 1e-3),
+            format!("Ring {n} axial clearance in its groove"),
+            move |p| &mut p.rings[i].groove_clearance,
+        );
+        t.parameter(
+            format!("ring{n}.static_twist"),
+            Radian,
+            DEG,
+            (-0.05, 0.05),
+            format!("Ring {n} static twist, positive = inner diameter up"),
+            move |p| &mut p.rings[i].static_twist,
+        );
+        t.parameter(
+            format!("ring{n}.mass"),
+            Kilogram,
+            Some("g"),
+            (0.0, 1.0),
+            format!("Ring {n} mass; 0 = from geometry and contact.ring_density"),
+            move |p| &mut p.rings[i].mass,
+        );
+        t.parameter(
+            format!("ring{n}.tangential_force"),
+            Newton,
+            None,
+            (0.0, 1000.0),
+            format!("Ring {n} tangential force; > 0 sets the elastic pressure 2 F_t / (D h_ax), 0 = from the free gap"),
+            move |p| &mut p.rings[i].tangential_force,
+        );
+        t.parameter(
+            format!("ring{n}.free_gap"),
+            Metre,
+            MM,
+            (0.0, 0.1),
+            format!("Ring {n} free gap minus closed gap, for the elastic pressure (Eqs. 29-30)"),
+            move |p| &mut p.rings[i].free_gap,
+        );
+        match i {
+            0 => t.parameter(
+                "ring1.crown_height".to_string(),
+                Metre,
+                UM,
+                (0.0, 1e-4),
+                "Ring 1 barrel face: crown height over the face width".to_string(),
+                |p| &mut p.rings[0].crown_height,
+            ),
+            1 => t.parameter(
+                "ring2.taper_angle".to_string(),
+                Radian,
+                DEG,
+                (0.0, 0.05),
+                "Ring 2 taper face angle, gap growing towards the upper edge".to_string(),
+                |p| &mut p.rings[1].taper_angle,
+            ),
+            _ => t.parameter(
+                "ring3.rail_width".to_string(),
+                Metre,
+                MM,
+                (1e-5, 5e-3),
+                "Ring 3 width of each of its two rails".to_string(),
+                |p| &mut p.rings[2].rail_width,
+            ),
+        }
+        t.parameter(
+            format!("ring{n}.flank_oil_layer"),
+            Metre,
+            UM,
+            (1e-8, 1e-2),
+            format!("Oil layer on ring {n}'s flanks; the squeeze film acts below this gap"),
+            move |p| &mut p.rings[i].flank_oil_layer,
+        );
+    }
+    t.parameter(
+        "gas.R",
+        JoulePerKilogramKelvin,
+        None,
+        (50.0, 5000.0),
+        "Specific gas constant of the blow-by gas",
+        |p| &mut p.gas.gas_constant,
+    );
+    t.parameter("gas.gamma", Dimensionless, None, (1.01, 1.7), "Ratio of specific heats", |p| {
+        &mut p.gas.heat_capacity_ratio
+    });
+    t.parameter("gas.mu0", PascalSecond, None, (1e-6, 1e-4), "Sutherland reference viscosity", |p| {
+        &mut p.gas.sutherland_viscosity
+    });
+    t.parameter("gas.T0", Kelvin, None, (100.0, 500.0), "Sutherland reference temperature", |p| {
+        &mut p.gas.sutherland_temperature
+    });
+    t.parameter("gas.S", Kelvin, None, (1.0, 1000.0), "Sutherland constant", |p| &mut p.gas.sutherland_constant);
+    t.parameter(
+        "gas.flank_leak_gap",
+        Metre,
+        UM,
+        (1e-9, 1e-5),
+        "Smallest flank gap for leakage (composite flank roughness)",
+        |p| &mut p.gas.flank_leak_gap,
+    );
+    t.parameter("oil.eta0", PascalSecond, Some("mPa.s"), (1e-4, 10.0), "Oil viscosity at oil.T0", |p| {
+        &mut p.oil.reference_viscosity
+    });
+    t.parameter("oil.T0", Kelvin, None, (250.0, 450.0), "Reference temperature of the oil properties", |p| {
+        &mut p.oil.reference_temperature
+    });
+    t.parameter("oil.beta0", PerKelvin, None, (1e-4, 1.0), "Roelands temperature-viscosity coefficient", |p| {
+        &mut p.oil.temperature_viscosity_coefficient
+    });
+    t.parameter("oil.alpha0", PerPascal, None, (0.0, 1e-7), "Pressure-viscosity coefficient", |p| {
+        &mut p.oil.pressure_viscosity_coefficient
+    });
+    // The oil density (Dowson-Higginson, paper Eq. 1) entered nothing: the paper's Reynolds
+    // equation (Eq. 18) is incompressible and no other part of its model uses it
+    // (`src/model/oil.rs`).
+    t.retire(120, "oil.rho0", DENSITY_RETIRED);
+    t.retire(121, "oil.thermal_expansion", DENSITY_RETIRED);
+    t.parameter(
+        "contact.sigma",
+        Metre,
+        UM,
+        (1e-9, 1e-5),
+        "Composite RMS roughness of the Greenwood-Tripp contact",
+        |p| &mut p.contact.roughness,
+    );
+    t.parameter("contact.sigma_beta_xi", Dimensionless, None, (1e-4, 1.0), "Roughness parameter sigma beta xi", |p| {
+        &mut p.contact.roughness_density
+    });
+    t.parameter(
+        "contact.sigma_over_beta",
+        Dimensionless,
+        None,
+        (1e-6, 1.0),
+        "Asperity slope parameter sigma/beta",
+        |p| &mut p.contact.asperity_slope,
+    );
+    t.parameter("contact.E_ring", Pascal, None, (1e9, 1e12), "Young's modulus of the rings", |p| {
+        &mut p.contact.ring_modulus
+    });
+    t.parameter("contact.E_liner", Pascal, None, (1e9, 1e12), "Young's modulus of the liner", |p| {
+        &mut p.contact.liner_modulus
+    });
+    t.parameter("contact.nu_ring", Dimensionless, None, (0.0, 0.5), "Poisson ratio of the rings", |p| {
+        &mut p.contact.ring_poisson
+    });
+    t.parameter("contact.nu_liner", Dimensionless, None, (0.0, 0.5), "Poisson ratio of the liner", |p| {
+        &mut p.contact.liner_poisson
+    });
+    t.parameter("contact.rho_ring", KilogramPerCubicMetre, None, (1000.0, 25000.0), "Ring material density", |p| {
+        &mut p.contact.ring_density
+    });
+    t.parameter(
+        "contact.penalty_factor",
+        Dimensionless,
+        None,
+        (1.0, 1e4),
+        "Flank hard-stop stiffness below zero gap, in Greenwood-Tripp slopes at contact",
+        |p| &mut p.contact.penalty_factor,
+    );
+    t.parameter(
+        "contact.tau0",
+        Pascal,
+        Some("MPa"),
+        (0.0, 1e9),
+        "Limiting shear stress of the boundary film (Eq. 20)",
+        |p| &mut p.contact.limiting_shear_stress,
+    );
+    t.parameter("contact.zeta", Dimensionless, None, (0.0, 1.0), "Asperity friction coefficient (Eq. 20)", |p| {
+        &mut p.contact.asperity_friction_coefficient
+    });
+    t.parameter(
+        "solver.order",
+        Dimensionless,
+        None,
+        (2.0, 3.0),
+        "Integration method by its order: 2 = two-stage Rosenbrock (ROS2S, the default), 3 = ROS34PW2 (for tight tolerances)",
+        |p| &mut p.solver.order,
+    );
+    t.parameter(
+        "solver.relative_tolerance",
+        Dimensionless,
+        None,
+        (1e-10, 0.1),
+        "Relative tolerance of the integrator's local error",
+        |p| &mut p.solver.relative_tolerance,
+    );
+    t.parameter(
+        "solver.absolute_tolerance_factor",
+        Dimensionless,
+        None,
+        (1e-12, 0.1),
+        "Absolute tolerance as a fraction of each state's typical size",
+        |p| &mut p.solver.absolute_tolerance_factor,
+    );
+    t.parameter("solver.max_step", Second, None, (1e-9, 1.0), "Largest internal step", |p| &mut p.solver.max_step);
+    t.parameter(
+        "solver.jacobian_reuse_error",
+        Dimensionless,
+        None,
+        (0.0, 1e3),
+        "Keep the Jacobian for the next step only while the error norm is below this and the regime (contacts, directions) is unchanged (0 = a fresh one every step)",
+        |p| &mut p.solver.jacobian_reuse_error,
+    );
+}

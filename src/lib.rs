@@ -5,8 +5,10 @@
 //! get/set and start values come), [`cosim`] (the co-simulation driver: inputs, ramps,
 //! events, rollback, the solver and its settings), [`model`] (pure physics) and [`solver`]
 //! (a stiff integrator), which meet only in [`ode`]. [`math`] is where the model and the
-//! solver take their transcendental functions from (the same bits on every host).
+//! solver take their transcendental functions from (the same bits on every host), [`cache`]
+//! the bounded cache the model keeps its face tables in.
 
+pub mod cache;
 pub mod cosim;
 pub mod diagnostics;
 pub mod documentation;

@@ -67,8 +67,10 @@ pub fn guid() -> &'static str {
     &model_description().1
 }
 
-/// A GUID-shaped digest (two FNV-1a 64-bit hashes with different offsets).
-fn guid_of(text: &str) -> String {
+/// A GUID-shaped digest (two FNV-1a 64-bit hashes with different offsets): the GUID is this
+/// digest of the description with an empty GUID. Public so that tests can take it of a
+/// description the table did not produce.
+pub fn guid_of(text: &str) -> String {
     let hash =
         |offset: u64| text.bytes().fold(offset, |hash, byte| (hash ^ byte as u64).wrapping_mul(0x0000_0100_0000_01b3));
     let (a, b) = (hash(0xcbf2_9ce4_8422_2325), hash(0x84222325cbf29ce4));

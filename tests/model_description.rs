@@ -185,22 +185,9 @@ fn the_description_read_back_states_every_table_entry() {
 // ---------------------------------------------------------------------------------------
 // The GUID.
 
-/// The digest `src/model_description.rs` takes of the description with an empty GUID (two
-/// FNV-1a 64-bit hashes). Written out here so that a test can take it of a description that
-/// the table did not produce; `the_guid_is_the_digest_of_the_description_alone` ties it to
-/// the real one.
+/// The digest the GUID is taken with, of any description text.
 fn digest(text: &str) -> String {
-    let hash =
-        |offset: u64| text.bytes().fold(offset, |hash, byte| (hash ^ byte as u64).wrapping_mul(0x0000_0100_0000_01b3));
-    let (a, b) = (hash(0xcbf2_9ce4_8422_2325), hash(0x8422_2325_cbf2_9ce4));
-    format!(
-        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
-        a >> 32,
-        (a >> 16) & 0xffff,
-        a & 0xffff,
-        b >> 48,
-        b & 0xffff_ffff_ffff
-    )
+    ringpack::model_description::guid_of(text)
 }
 
 /// The description with its GUID attribute emptied: what the GUID is computed from.

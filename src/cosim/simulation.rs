@@ -6,7 +6,7 @@ use super::Parameters;
 use crate::math;
 use crate::model::oil::{roelands_pressure_coefficient, roelands_viscosity};
 use crate::model::pack::*;
-use crate::model::parameters::{ParameterError, RING_COUNT};
+use crate::model::parameters::{ParameterError, ATMOSPHERIC_PRESSURE, RING_COUNT};
 use crate::solver::{JacobianCache, Rosenbrock, SolverError, SolverState, SolverStatistics};
 
 /// The integrator's kept Jacobian for this model.
@@ -39,9 +39,9 @@ pub const REFERENCE_CRANK_SPEED: f64 = 120.0 * std::f64::consts::PI;
 impl Default for Inputs {
     fn default() -> Self {
         Self {
-            cylinder_pressure: 1.013e5,
+            cylinder_pressure: ATMOSPHERIC_PRESSURE,
             crank_speed: REFERENCE_CRANK_SPEED,
-            crankcase_pressure: 1.013e5,
+            crankcase_pressure: ATMOSPHERIC_PRESSURE,
             liner_temperature: 430.0,
             // MODEL.md 4 (lands 470 K).
             land_temperature: 470.0,
@@ -584,6 +584,45 @@ impl Simulation {
         Ok(())
     }
 
+    /// Volumetric blow-by (m3/s) at the current crankcase pressure and gas temperature,
+    /// averaged over the last completed cycle; 0 before one is complete, and where the
+    /// crankcase density is too small for a finite volume (p = 0, or a subnormal pressure
+    /// the input range admits, 1e-310 Pa).
+    pub fn volumetric_blowby(&self) -> f64 {
+        let inputs = &self.state.inputs;
+        let density = inputs.crankcase_pressure / (self.parameters.gas.gas_constant * inputs.crankcase_gas_temperature);
+        self.state.last_cycle.map_or(0.0, |cycle| {
+            let volume_flow = cycle.blowby / cycle.duration / density;
+            if cycle.duration > 0.0 && density > 0.0 && volume_flow.is_finite() {
+                volume_flow
+            } else {
+                0.0
+            }
+        })
+    }
+
+    /// The last cycle's blow-by over the mass trapped at inlet valve closing; 0 until both
+    /// are known. A subnormal trapped mass (from a cylinder pressure near 1e-310 Pa) traps
+    /// nothing: dividing by it overflowed to inf (issue 12, fuzzer finding 8).
+    pub fn blowby_fraction(&self) -> f64 {
+        match self.state.last_cycle {
+            Some(cycle) if self.state.trapped_mass.is_normal() => cycle.blowby / self.state.trapped_mass,
+            _ => 0.0,
+        }
+    }
+
+    /// Ring-pack friction mean effective pressure over the last completed cycle (Pa): its
+    /// friction work over the displacement; 0 until a cycle is complete.
+    pub fn friction_mean_effective_pressure(&self) -> f64 {
+        let displacement = self.parameters.engine.displacement();
+        self.state.last_cycle.map_or(0.0, |cycle| cycle.friction_work / displacement)
+    }
+
+    /// Oil viscosity at the liner-temperature input and zero gauge pressure (Pa s, Roelands).
+    pub fn oil_viscosity(&self) -> f64 {
+        roelands_viscosity(&self.parameters.oil, self.state.inputs.liner_temperature, 0.0)
+    }
+
     /// Cylinder volume above the piston at crank angle `theta` (m3).
     pub fn cylinder_volume(&self, theta: f64) -> f64 {
         cylinder_volume(&self.parameters, &self.constants, theta)
@@ -620,9 +659,8 @@ impl Simulation {
 /// the compression ratio plus the swept part.
 fn cylinder_volume(parameters: &Parameters, constants: &PackConstants, theta: f64) -> f64 {
     let engine = &parameters.engine;
-    let piston_area = 0.25 * std::f64::consts::PI * engine.bore * engine.bore;
-    let displaced = piston_area * engine.stroke;
-    let clearance = displaced / (engine.compression_ratio - 1.0);
+    let piston_area = engine.piston_area();
+    let clearance = engine.displacement() / (engine.compression_ratio - 1.0);
     let crank = &constants.crank;
     clearance + piston_area * (crank.top_dead_centre_height() - crank.pin_position(theta).height)
 }

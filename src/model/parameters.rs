@@ -8,6 +8,11 @@ use super::lubrication::FaceProfile;
 /// (taper face), 2 = oil control ring.
 pub const RING_COUNT: usize = 3;
 
+/// Standard atmospheric pressure (Pa): the default crankcase and cylinder pressure, the
+/// gauge of the film viscosity, and the pressure at which the tolerances' typical masses are
+/// taken.
+pub const ATMOSPHERIC_PRESSURE: f64 = 1.013e5;
+
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EngineParameters {
     /// Cylinder bore (m); also the ring's outer diameter.
@@ -29,6 +34,18 @@ pub struct EngineParameters {
     pub land2_volume: f64,
     /// Third-land (between rings 2 and 3) gas volume (m3).
     pub land3_volume: f64,
+}
+
+impl EngineParameters {
+    /// Piston area (m2).
+    pub fn piston_area(&self) -> f64 {
+        0.25 * std::f64::consts::PI * self.bore * self.bore
+    }
+
+    /// Swept volume of the cylinder (m3).
+    pub fn displacement(&self) -> f64 {
+        self.piston_area() * self.stroke
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

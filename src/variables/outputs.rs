@@ -187,21 +187,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         Some("L/min"),
         "Volumetric blow-by at crankcase conditions (the current p_crankcase and engine.T_crankcase), averaged over the last completed cycle (0 until one is complete, and at a crankcase pressure too low for a finite volume)",
         &[CrankcasePressure, CrankcaseGasTemperature],
-        |c| {
-            let simulation = c.simulation;
-            let density = simulation.state.inputs.crankcase_pressure
-                / (simulation.parameters.gas.gas_constant * simulation.state.inputs.crankcase_gas_temperature);
-            simulation.state.last_cycle.map_or(0.0, |cycle| {
-                let volume_flow = cycle.blowby / cycle.duration / density;
-                // A crankcase pressure of 0, or a subnormal one the input range admits
-                // (1e-310 Pa), has no finite volume flow: reported as 0, like p = 0 always was.
-                if cycle.duration > 0.0 && density > 0.0 && volume_flow.is_finite() {
-                    volume_flow
-                } else {
-                    0.0
-                }
-            })
-        },
+        |c| c.simulation.volumetric_blowby(),
     );
     t.output(
         "blowby.fraction",
@@ -209,17 +195,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         Some("%"),
         "Last cycle's blow-by over the mass trapped at inlet valve closing (0 until both are known)",
         &[],
-        |c| {
-            let simulation = c.simulation;
-            match simulation.state.last_cycle {
-                // A subnormal trapped mass (from a cylinder pressure near 1e-310 Pa) traps
-                // nothing: dividing by it overflowed to inf (issue 12, fuzzer finding 8).
-                Some(cycle) if simulation.state.trapped_mass.is_normal() => {
-                    cycle.blowby / simulation.state.trapped_mass
-                }
-                _ => 0.0,
-            }
-        },
+        |c| c.simulation.blowby_fraction(),
     );
     t.output(
         "blowback.mdot",
@@ -291,11 +267,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         BAR,
         "Ring-pack friction mean effective pressure over the last completed cycle (0 until one is complete)",
         &[],
-        |c| {
-            let engine = &c.simulation.parameters.engine;
-            let displacement = 0.25 * std::f64::consts::PI * engine.bore * engine.bore * engine.stroke;
-            c.simulation.state.last_cycle.map_or(0.0, |cycle| cycle.friction_work / displacement)
-        },
+        |c| c.simulation.friction_mean_effective_pressure(),
     );
     t.output(
         "oil.eta",
@@ -303,12 +275,6 @@ pub(super) fn declare(t: &mut TableBuilder) {
         Some("mPa.s"),
         "Oil viscosity at the liner temperature (Roelands, zero gauge pressure)",
         &[LinerTemperature],
-        |c| {
-            crate::model::oil::roelands_viscosity(
-                &c.simulation.parameters.oil,
-                c.simulation.state.inputs.liner_temperature,
-                0.0,
-            )
-        },
+        |c| c.simulation.oil_viscosity(),
     );
 }

@@ -164,7 +164,7 @@ impl PackConstants {
                     * (std::f64::consts::PI * contact.roughness_density).powi(2),
             }
         });
-        let reference_pressure = 1.013e5;
+        let reference_pressure = crate::model::parameters::ATMOSPHERIC_PRESSURE;
         let mut core_scale = CoreState::zeros();
         for (k, &state) in GAS_MASSES.iter().enumerate() {
             core_scale[state] = reference_pressure * volumes[k] / rt;

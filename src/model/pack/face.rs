@@ -12,7 +12,7 @@ use crate::model::parameters::RING_COUNT;
 /// piston takes about 10 us (0.2 deg at 3600 rpm) to cross it.
 pub const FRICTION_SMOOTHING_SPEED: f64 = 0.05;
 /// Ambient pressure (Pa) that the film viscosity's gauge pressure is taken from.
-const AMBIENT_PRESSURE: f64 = 1.013e5;
+const AMBIENT_PRESSURE: f64 = crate::model::parameters::ATMOSPHERIC_PRESSURE;
 
 /// A ring's film rate (m/s) and axial friction (N) with their partial derivatives by
 /// `(gap, piston velocity, p_above, p_groove, p_below)`.

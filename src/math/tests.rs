@@ -212,6 +212,15 @@ impl Errors {
             self.max_from_libm = self.max_from_libm.max(apart);
         }
     }
+
+    /// Print the figures of `function` over the range `name`.
+    fn report(&self, function: &str, name: &str) {
+        println!(
+            "{function} over {name}: {} arguments, max error {:.4} ulp (at {:e}), libm's {:.4} ulp; \
+             {} results differ from libm's, by at most {:.0} ulp",
+            self.count, self.max_ulp, self.worst, self.libm_max_ulp, self.differ_from_libm, self.max_from_libm,
+        );
+    }
 }
 
 #[test]
@@ -255,16 +264,7 @@ fn exp_is_within_an_ulp_over_millions_of_arguments() {
             let (ours, theirs) = (exp(x), libm::exp(x));
             errors.add(x, (ours, exp_ulp_error(x, ours)), (theirs, exp_ulp_error(x, theirs)));
         }
-        println!(
-            "exp over {name}: {} arguments, max error {:.4} ulp (at {:e}), libm's {:.4} ulp; \
-             {} results differ from libm's, by at most {:.0} ulp",
-            errors.count,
-            errors.max_ulp,
-            errors.worst,
-            errors.libm_max_ulp,
-            errors.differ_from_libm,
-            errors.max_from_libm,
-        );
+        errors.report("exp", name);
         worst_overall = worst_overall.max(errors.max_ulp);
         assert!(errors.max_ulp <= 0.52, "{name}: {} ulp at {:e}", errors.max_ulp, errors.worst);
         assert!(errors.max_from_libm <= 1.0, "{name}");
@@ -404,16 +404,7 @@ fn ln_is_within_an_ulp_over_millions_of_arguments() {
             let (ours, theirs) = (ln(x), libm::log(x));
             errors.add(x, (ours, ln_ulp_error(x, ours)), (theirs, ln_ulp_error(x, theirs)));
         }
-        println!(
-            "ln over {name}: {} arguments, max error {:.4} ulp (at {:e}), libm's {:.4} ulp; \
-             {} results differ from libm's, by at most {:.0} ulp",
-            errors.count,
-            errors.max_ulp,
-            errors.worst,
-            errors.libm_max_ulp,
-            errors.differ_from_libm,
-            errors.max_from_libm,
-        );
+        errors.report("ln", name);
         worst_overall = worst_overall.max(errors.max_ulp);
         assert!(errors.max_ulp <= 0.6, "{name}: {} ulp at {:e}", errors.max_ulp, errors.worst);
         assert!(errors.max_from_libm <= 1.0, "{name}");

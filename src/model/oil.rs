@@ -5,7 +5,7 @@
 //! and nothing else in its model (flank squeeze films, friction, asperity contact) uses it.
 //! A density function that nothing called made `oil.rho0` and `oil.thermal_expansion`
 //! parameters that changed no output, so both went (their value references are retired,
-//! `src/variables.rs`). A compressible Reynolds equation (`d(rho h^3 dp/dx)/dx = ...`)
+//! `src/variables/parameters.rs`). A compressible Reynolds equation (`d(rho h^3 dp/dx)/dx = ...`)
 //! would be where it returns, with its parameters as new variables.
 
 use super::parameters::OilParameters;

@@ -2,7 +2,7 @@
 //! allocate nothing (the elimination plan, built once, does).
 //!
 //! The matrix is `d I - J` with each kinematic pair's position eliminated (see
-//! [`super::solve_reduced`]). Its pattern follows the system's declared Jacobian pattern,
+//! [`super::iteration_matrix::solve_reduced`]). Its pattern follows the system's declared Jacobian pattern,
 //! and for the ring pack more than half of the reduced 11 x 11 matrix is structurally
 //! zero. [`SparseLu`] eliminates in a fill-reducing order worked out once
 //! ([`EliminationPlan`]) and touches only the entries that can be non-zero; it pivots on

@@ -10,19 +10,14 @@ use ringpack::model_description::guid;
 use ringpack::reference::PressureTrace;
 use ringpack::variables::value_reference;
 
+#[path = "support/harness.rs"]
+mod harness;
+
+use harness::callbacks;
+
 const OK: fmi2Status = fmi2Status::fmi2OK;
 const ERROR: fmi2Status = fmi2Status::fmi2Error;
 const OMEGA: f64 = 3600.0 * std::f64::consts::PI / 30.0;
-
-fn callbacks() -> fmi2CallbackFunctions {
-    fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: null_mut(),
-    }
-}
 
 fn vr(name: &str) -> fmi2ValueReference {
     value_reference(name).unwrap_or_else(|| panic!("{name}"))
@@ -262,9 +257,6 @@ fn functions_that_do_not_apply_say_so() {
 // --------------------------------------------------------------------------------------
 // Regression tests of issue 12 (validated FMU states, refusals at the boundary); the
 // seeded random test of the C API is tests/c_api_fuzz.rs.
-
-#[path = "support/harness.rs"]
-mod harness;
 
 use harness::{repair_checksum, same_bits, Fmu};
 use ringpack::fmi2::instance::{Instance, Mode};

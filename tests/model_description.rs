@@ -3,7 +3,7 @@
 //! C functions; value references never change.
 
 use std::ffi::CString;
-use std::ptr::{null, null_mut};
+use std::ptr::null;
 
 use quick_xml::events::Event;
 use ringpack::fmi2::types::*;
@@ -11,6 +11,11 @@ use ringpack::fmi2::*;
 use ringpack::model_description::{guid, model_description};
 use ringpack::reference::PressureTrace;
 use ringpack::variables::{retired, value_reference, variable, variables, Causality};
+
+#[path = "support/harness.rs"]
+mod harness;
+
+use harness::callbacks;
 
 const OK: fmi2Status = fmi2Status::fmi2OK;
 const ERROR: fmi2Status = fmi2Status::fmi2Error;
@@ -291,16 +296,6 @@ fn every_change_of_the_interface_moves_the_guid() {
 
 // ---------------------------------------------------------------------------------------
 // The dispatch, through the C functions, for every variable.
-
-fn callbacks() -> fmi2CallbackFunctions {
-    fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: null_mut(),
-    }
-}
 
 fn instantiate() -> fmi2Component {
     let name = CString::new("dispatch").unwrap();

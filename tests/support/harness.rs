@@ -1,6 +1,6 @@
 //! A C master in Rust for the boundary tests: an instance with a logger that records every
 //! message, and the few calls the tests repeat. Included with `#[path]` by
-//! `tests/fmi_boundary.rs` and `tests/c_api_fuzz.rs`.
+//! `tests/fmi_boundary.rs`, `tests/c_api_fuzz.rs` and `tests/model_description.rs`.
 
 #![allow(dead_code)]
 
@@ -58,6 +58,17 @@ pub fn logger() -> fmi2CallbackLogger {
     // SAFETY: see `record`; the two function types differ only in the variadic tail.
     #[allow(clippy::missing_transmute_annotations)]
     Some(unsafe { std::mem::transmute::<Plain, _>(record as Plain) })
+}
+
+/// Callbacks without a logger or an allocator, for an instance whose messages no test reads.
+pub fn callbacks() -> fmi2CallbackFunctions {
+    fmi2CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: null_mut(),
+    }
 }
 
 pub fn vr(name: &str) -> fmi2ValueReference {

@@ -165,13 +165,14 @@ pub fn settled_cycle(cycles: usize) -> Result<SettledCycle, String> {
         land3: Vec::new(),
         lifts: Default::default(),
     };
+    // The FMU's own outputs (`land2.p`, `land3.p`, `ring{i}.lift`), from where the table reads them.
     let record = |simulation: &Simulation, samples: &mut SettledCycle, degrees: f64| {
-        let evaluation = simulation.evaluate();
+        let outputs = simulation.outputs();
         samples.angle.push(degrees);
-        samples.land2.push(evaluation.pressures[1] * 1e-5);
-        samples.land3.push(evaluation.pressures[3] * 1e-5);
+        samples.land2.push(outputs.land2_pressure * 1e-5);
+        samples.land3.push(outputs.land3_pressure * 1e-5);
         for (ring, lift) in samples.lifts.iter_mut().enumerate() {
-            lift.push(simulation.ring_lift(ring) / simulation.parameters.rings[ring].groove_clearance);
+            lift.push(outputs.rings[ring].lift);
         }
     };
     let last_start = (cycles.max(1) - 1) * 720;

@@ -8,7 +8,7 @@ use std::sync::Mutex;
 
 use ringpack::cosim::{Inputs, Parameters, Simulation};
 use ringpack::reference::PressureTrace;
-use ringpack::variables::{check_parameters, variables, Access, OutputContext, Variable};
+use ringpack::variables::{check_parameters, variables, Access, Variable};
 
 use std::f64::consts::PI;
 
@@ -101,12 +101,11 @@ fn run(parameters: Parameters, step_degrees: usize, crank_speed: f64) -> Vec<f64
         trace.set_ramp(&mut simulation, angle, step).unwrap();
         simulation.do_step(simulation.time(), step).expect("the step succeeds");
     }
-    let evaluation = simulation.evaluate();
-    let context = OutputContext { simulation: &simulation, evaluation: &evaluation };
+    let outputs = simulation.outputs();
     variables()
         .iter()
         .filter_map(|variable| match &variable.access {
-            Access::Output(value, _) => Some(value(&context)),
+            Access::Output(field, _) => Some(*field(&outputs)),
             _ => None,
         })
         .collect()

@@ -1,11 +1,13 @@
 //! The co-simulation driver, between the FMI shell and the physics: the inputs and their
-//! ramps over a communication step, events, rollback, per-cycle totals and step means, and
-//! the ownership of the solver and its settings. It drives [`crate::model`] (the physics,
+//! ramps over a communication step, events, rollback, per-cycle totals and step means, the
+//! outputs it reports ([`Outputs`]), and the ownership of the solver and its settings. It drives [`crate::model`] (the physics,
 //! which knows neither the solver nor this room) with [`crate::solver`] through the
 //! [`crate::ode`] interface.
 
+pub mod outputs;
 pub mod simulation;
 
+pub use outputs::{Outputs, RingOutputs};
 pub use simulation::{Input, Inputs, Simulation};
 
 use crate::model::parameters::{ModelParameters, ParameterError};

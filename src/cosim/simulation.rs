@@ -2,6 +2,7 @@
 //! bookkeeping, advanced one communication step at a time. Pure Rust; the FMI shell wraps
 //! it one-to-one.
 
+use super::outputs::Outputs;
 use super::Parameters;
 use crate::math;
 use crate::model::oil::{roelands_pressure_coefficient, roelands_viscosity};
@@ -633,6 +634,16 @@ impl Simulation {
         // Outputs do not move the twist start: reading them leaves the run unchanged.
         let system = PackSystem::new(&self.constants, self.ramp(), self.state.twist_start);
         system.evaluate(self.state.integrator.time, &self.state.integrator.core)
+    }
+
+    /// Every output at the current time with the current inputs, from one [`Self::evaluate`].
+    /// The oil viscosity is the one the evaluation's ramp took from the cache (the same
+    /// bits as [`Self::oil_viscosity`]): computed afresh, it was 95 of the 115 ns by which
+    /// building every output outweighs one (a `fmi2GetReal` of `theta` alone, 290 ns before).
+    pub fn outputs(&self) -> Outputs {
+        let evaluation = self.evaluate();
+        let (oil_viscosity, _) = self.oil_properties(self.state.inputs.liner_temperature);
+        Outputs::new(self, &evaluation, oil_viscosity)
     }
 
     /// Total gas mass stored in the five volumes (kg).

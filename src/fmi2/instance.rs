@@ -9,7 +9,7 @@ use super::types::*;
 use crate::cosim::simulation::{Input, Inputs, Simulation, StepError, COMMUNICATION_STEP_LIMIT_DEG};
 use crate::cosim::Parameters;
 use crate::model_description::{guid, LOG_CATEGORIES};
-use crate::variables::{self, check_parameters, input_value, variables, Access, OutputContext};
+use crate::variables::{self, check_parameters, input_value, variables, Access};
 
 /// The FMI 2.0 Co-Simulation states (standard, section 4.2.4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -274,18 +274,19 @@ impl Instance {
                 .map_err(|refusal| refuse(format!("outputs cannot be evaluated yet: {}", refusal.message)))?;
         }
         let simulation = if self.needs_rebuild { None } else { self.simulation.as_ref() };
-        let evaluation = if wants_output { simulation.map(Simulation::evaluate) } else { None };
+        // One evaluation of the model for all the outputs asked for.
+        let outputs = if wants_output { simulation.map(Simulation::outputs) } else { None };
         for (&reference, value) in references.iter().zip(values.iter_mut()) {
             let variable = self.variable(reference)?;
             *value = match &variable.access {
                 Access::Parameter(field) => *field(&mut { self.parameters }),
                 // The simulation's inputs once it runs (ramps move them), the instance's before.
                 Access::Input(input) => input_value(simulation.map_or(&self.inputs, |s| &s.state.inputs), *input),
-                Access::Output(output, _) => {
-                    let (Some(simulation), Some(evaluation)) = (simulation, evaluation.as_ref()) else {
+                Access::Output(field, _) => {
+                    let Some(outputs) = outputs.as_ref() else {
                         return Err(refuse("outputs cannot be evaluated: no simulation is built"));
                     };
-                    output(&OutputContext { simulation, evaluation })
+                    *field(outputs)
                 }
             };
             if !value.is_finite() {
@@ -447,6 +448,11 @@ impl Instance {
     #[cfg(test)]
     pub fn parameters_mut(&mut self) -> &mut Parameters {
         &mut self.parameters
+    }
+
+    #[cfg(test)]
+    pub fn simulation(&self) -> Option<&Simulation> {
+        self.simulation.as_ref()
     }
 
     pub fn last_successful_time(&self) -> f64 {

@@ -736,6 +736,116 @@ mod tests {
         fmi2FreeInstance(c);
     }
 
+    /// Each output by name with the field of `Outputs` it must read, written out here
+    /// independently of the table, so that an output wired to the wrong field shows.
+    fn outputs_by_name(outputs: &crate::cosim::Outputs) -> Vec<(String, f64)> {
+        let o = outputs;
+        let mut named: Vec<(String, f64)> = [
+            ("theta", o.theta),
+            ("piston.y", o.piston_position),
+            ("piston.v", o.piston_velocity),
+            ("piston.a", o.piston_acceleration),
+            ("land2.p", o.land2_pressure),
+            ("land3.p", o.land3_pressure),
+            ("blowby.mdot", o.blowby_flow),
+            ("blowby.mass", o.blowby_mass),
+            ("blowby.per_cycle", o.blowby_per_cycle),
+            ("blowby.Vdot", o.blowby_volume_flow),
+            ("blowby.fraction", o.blowby_fraction),
+            ("blowback.mdot", o.blowback_flow),
+            ("blowback.per_cycle", o.blowback_per_cycle),
+            ("crevice.mdot_return", o.crevice_return_flow),
+            ("crevice.per_cycle", o.crevice_return_per_cycle),
+            ("cylinder.outflow_mass", o.cylinder_outflow_mass),
+            ("pack.stored_mass", o.stored_mass),
+            ("engine.trapped_mass", o.trapped_mass),
+            ("friction.F", o.friction_force),
+            ("friction.power", o.friction_power),
+            ("friction.fmep", o.friction_mean_effective_pressure),
+            ("oil.eta", o.oil_viscosity),
+            ("cylinder.mdot_out_mean", o.cylinder_outflow_mean),
+            ("cylinder.H_out_mean", o.cylinder_enthalpy_outflow_mean),
+            ("cylinder.outflow_enthalpy", o.cylinder_outflow_enthalpy),
+            ("blowby.mdot_mean", o.blowby_flow_mean),
+            ("blowback.mdot_mean", o.blowback_flow_mean),
+            ("crevice.mdot_return_mean", o.crevice_return_flow_mean),
+        ]
+        .into_iter()
+        .map(|(name, value)| (name.to_string(), value))
+        .collect();
+        for (i, ring) in o.rings.iter().enumerate() {
+            let n = i + 1;
+            named.push((format!("groove{n}.p"), ring.groove_pressure));
+            for (field, value) in [
+                ("lift", ring.lift),
+                ("z", ring.axial_lift),
+                ("lift_ID", ring.inner_edge_lift),
+                ("lift_OD", ring.outer_edge_lift),
+                ("twist", ring.twist),
+                ("F_friction", ring.friction_force),
+                ("h_film", ring.film_thickness),
+                ("W_asperity", ring.asperity_load),
+                ("mdot_gap", ring.end_gap_flow),
+                ("mdot_flank", ring.lower_flank_flow),
+                ("mdot_upper_flank", ring.upper_flank_flow),
+                ("mdot_gap_mean", ring.end_gap_flow_mean),
+                ("mdot_flank_mean", ring.lower_flank_flow_mean),
+                ("mdot_upper_flank_mean", ring.upper_flank_flow_mean),
+            ] {
+                named.push((format!("ring{n}.{field}"), value));
+            }
+        }
+        named
+    }
+
+    #[test]
+    fn every_output_read_through_fmi2_get_real_is_its_field_of_outputs() {
+        use crate::variables::{value_reference, variables, Causality};
+        let c = component();
+        let omega = crate::cosim::simulation::REFERENCE_CRANK_SPEED;
+        let set = |name: &str, value: f64| {
+            let reference = value_reference(name).unwrap();
+            assert_eq!(fmi2SetReal(c, &reference, 1, &value), fmi2Status::fmi2OK, "{name}");
+        };
+        assert_eq!(fmi2EnterInitializationMode(c), fmi2Status::fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(c), fmi2Status::fmi2OK);
+        // One and a half cycles: past a cycle boundary and an inlet valve closing, so that the
+        // per-cycle outputs and the trapped mass are no longer 0, with the liner warmer than
+        // at its start, and at an angle where no two outputs have the same value.
+        let trace = crate::reference::PressureTrace::reference().unwrap();
+        let step = 1f64.to_radians() / omega;
+        for k in 0..1080 {
+            let time = k as f64 * step;
+            set("p_cyl", trace.pressure(omega * time));
+            if k == 900 {
+                set("T_liner", 440.0);
+            }
+            assert_eq!(fmi2DoStep(c, time, step, FMI2_TRUE), fmi2Status::fmi2OK, "step {k}");
+        }
+        let table: Vec<_> = variables().iter().filter(|v| v.causality() == Causality::Output).collect();
+        let references: Vec<u32> = table.iter().map(|v| v.value_reference).collect();
+        let mut values = vec![f64::NAN; references.len()];
+        assert_eq!(fmi2GetReal(c, references.as_ptr(), references.len(), values.as_mut_ptr()), fmi2Status::fmi2OK);
+        // SAFETY: `c` came from Box::into_raw in `component`.
+        let instance = unsafe { &*(c as *const Instance) };
+        let expected = outputs_by_name(&instance.simulation().expect("stepping").outputs());
+        assert_eq!(expected.len(), table.len(), "every output is listed once here");
+        for (variable, value) in table.iter().zip(&values) {
+            let (_, field) = expected.iter().find(|(name, _)| *name == variable.name).expect(&variable.name);
+            assert_eq!(value.to_bits(), field.to_bits(), "{}: {value:e} read, {field:e} in Outputs", variable.name);
+        }
+        // A swap of two outputs would go unseen where their values coincide (at 1440 steps
+        // ring 2's asperity load and the reverse flows are all 0): here none do.
+        let coinciding: Vec<&str> = table
+            .iter()
+            .zip(&values)
+            .filter(|(_, value)| values.iter().filter(|other| other.to_bits() == value.to_bits()).count() > 1)
+            .map(|(variable, _)| variable.name.as_str())
+            .collect();
+        assert_eq!(coinciding, Vec::<&str>::new());
+        fmi2FreeInstance(c);
+    }
+
     /// The child half of the test below: a panic inside an FMI call, then one outside.
     #[test]
     fn panic_child() {

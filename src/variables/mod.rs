@@ -12,7 +12,8 @@
 //! Every look-up by number goes through [`variable`].
 //!
 //! Start values are read from the default parameter set and default inputs through the same
-//! accessors the FMU uses.
+//! accessors the FMU uses. An output's accessor reads one field of
+//! [`Outputs`](crate::cosim::Outputs), which the driver fills: the table holds no physics.
 //!
 //! The declarations, in the order that numbers them, by group: [`inputs`], then the
 //! outputs ([`outputs`]), the parameters ([`parameters`], with two inputs that were
@@ -28,9 +29,8 @@ mod units;
 use std::sync::OnceLock;
 
 pub use self::units::{DisplayUnit, Unit};
-use crate::cosim::simulation::{Input, Inputs, Simulation};
-use crate::cosim::Parameters;
-use crate::model::pack::PackEvaluation;
+use crate::cosim::simulation::{Input, Inputs};
+use crate::cosim::{Outputs, Parameters};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Causality {
@@ -43,15 +43,10 @@ pub enum Causality {
 pub enum Access {
     Parameter(Box<dyn Fn(&mut Parameters) -> &mut f64 + Send + Sync>),
     Input(Input),
-    /// An output, with the inputs it depends on directly (feedthrough).
-    Output(Box<dyn Fn(&OutputContext) -> f64 + Send + Sync>, &'static [Input]),
-}
-
-/// What an output is computed from: the simulation and its evaluation at the current
-/// time with the current inputs.
-pub struct OutputContext<'a> {
-    pub simulation: &'a Simulation,
-    pub evaluation: &'a PackEvaluation,
+    /// An output: the field of [`Outputs`] it reads, with the inputs it depends on directly
+    /// (feedthrough). A reference to a field, not a value, so that an accessor cannot
+    /// compute: whatever an output needs is done where `Outputs` is filled.
+    Output(Box<dyn Fn(&Outputs) -> &f64 + Send + Sync>, &'static [Input]),
 }
 
 pub struct Variable {
@@ -269,10 +264,10 @@ impl TableBuilder {
         display_unit: Option<&'static str>,
         description: impl Into<String>,
         depends_on: &'static [Input],
-        value: impl Fn(&OutputContext) -> f64 + Send + Sync + 'static,
+        field: impl Fn(&Outputs) -> &f64 + Send + Sync + 'static,
     ) {
         let range = (f64::NEG_INFINITY, f64::INFINITY);
-        let access = Access::Output(Box::new(value), depends_on);
+        let access = Access::Output(Box::new(field), depends_on);
         self.declare(name.into(), description.into(), unit, display_unit, range, access);
     }
 }

@@ -3,24 +3,19 @@
 
 use super::units::*;
 use super::TableBuilder;
-use crate::cosim::simulation::{Input, FOUR_PI};
-use crate::model::pack::FILM_GAP;
+use crate::cosim::simulation::Input;
 use crate::model::parameters::RING_COUNT;
 
 pub(super) fn declare(t: &mut TableBuilder) {
     use Input::*;
     use Unit::*;
     // Outputs: kinematics.
-    t.output("theta", Radian, DEG, "Crank angle in [0, 4 pi), 0 = firing TDC", &[], |c| {
-        c.evaluation.theta.rem_euclid(FOUR_PI)
+    t.output("theta", Radian, DEG, "Crank angle in [0, 4 pi), 0 = firing TDC", &[], |o| &o.theta);
+    t.output("piston.y", Metre, MM, "Piston pin height above the crank centre", &[], |o| &o.piston_position);
+    t.output("piston.v", MetrePerSecond, None, "Piston velocity, positive towards the head", &[CrankSpeed], |o| {
+        &o.piston_velocity
     });
-    t.output("piston.y", Metre, MM, "Piston pin height above the crank centre", &[], |c| c.evaluation.piston_position);
-    t.output("piston.v", MetrePerSecond, None, "Piston velocity, positive towards the head", &[CrankSpeed], |c| {
-        c.evaluation.piston_velocity
-    });
-    t.output("piston.a", MetrePerSecondSquared, None, "Piston acceleration", &[CrankSpeed], |c| {
-        c.evaluation.piston_acceleration
-    });
+    t.output("piston.a", MetrePerSecondSquared, None, "Piston acceleration", &[CrankSpeed], |o| &o.piston_acceleration);
     // Pressures.
     t.output(
         "land2.p",
@@ -28,7 +23,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         BAR,
         "Second-land pressure (between rings 1 and 2; the paper's location 1)",
         &[LandTemperature],
-        |c| c.evaluation.pressures[1],
+        |o| &o.land2_pressure,
     );
     t.output(
         "land3.p",
@@ -36,7 +31,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         BAR,
         "Third-land pressure (between rings 2 and 3; the paper's location 2)",
         &[LandTemperature],
-        |c| c.evaluation.pressures[3],
+        |o| &o.land3_pressure,
     );
     for i in 0..RING_COUNT {
         t.output(
@@ -45,7 +40,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             BAR,
             format!("Gas pressure in the groove behind ring {}", i + 1),
             &[LandTemperature],
-            move |c| c.evaluation.pressures[2 * i],
+            move |o| &o.rings[i].groove_pressure,
         );
     }
     // Rings.
@@ -64,7 +59,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             None,
             format!("Ring {n} normalised lift z/c: 0 on the lower groove flank, 1 on the upper"),
             &[],
-            move |c| c.simulation.ring_lift(i) / c.simulation.parameters.rings[i].groove_clearance,
+            move |o| &o.rings[i].lift,
         );
         t.output(
             format!("ring{n}.z"),
@@ -72,7 +67,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             UM,
             format!("Ring {n} axial lift in its groove, clamped to [0, c]"),
             &[],
-            move |c| c.simulation.ring_lift(i),
+            move |o| &o.rings[i].axial_lift,
         );
         t.output(
             format!("ring{n}.lift_ID"),
@@ -80,9 +75,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             None,
             format!("Ring {n} inner-edge lift over c, z + (a/2) psi"),
             twist_inputs,
-            move |c| {
-                c.simulation.ring_edge_lifts(i, c.evaluation).0 / c.simulation.parameters.rings[i].groove_clearance
-            },
+            move |o| &o.rings[i].inner_edge_lift,
         );
         t.output(
             format!("ring{n}.lift_OD"),
@@ -90,9 +83,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             None,
             format!("Ring {n} outer-edge lift over c, z - (a/2) psi"),
             twist_inputs,
-            move |c| {
-                c.simulation.ring_edge_lifts(i, c.evaluation).1 / c.simulation.parameters.rings[i].groove_clearance
-            },
+            move |o| &o.rings[i].outer_edge_lift,
         );
         t.output(
             format!("ring{n}.twist"),
@@ -100,7 +91,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             DEG,
             format!("Ring {n} twist, positive = inner diameter up (quasi-static moment balance)"),
             twist_inputs,
-            move |c| c.evaluation.rings[i].twist,
+            move |o| &o.rings[i].twist,
         );
         t.output(
             format!("ring{n}.F_friction"),
@@ -113,7 +104,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
                 2 => &[CrankSpeed, CrankcasePressure, LinerTemperature, LandTemperature],
                 _ => &[CrankSpeed, LinerTemperature, LandTemperature],
             },
-            move |c| c.evaluation.rings[i].friction_force,
+            move |o| &o.rings[i].friction_force,
         );
         t.output(
             format!("ring{n}.h_film"),
@@ -121,7 +112,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             UM,
             format!("Minimum oil film thickness between ring {n}'s face and the liner"),
             &[],
-            move |c| c.simulation.state.integrator.core[FILM_GAP[i]],
+            move |o| &o.rings[i].film_thickness,
         );
         t.output(
             format!("ring{n}.W_asperity"),
@@ -129,7 +120,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             None,
             format!("Asperity contact load between ring {n}'s face and the liner (Greenwood-Tripp)"),
             &[],
-            move |c| c.evaluation.rings[i].film.asperity_load * c.simulation.constants.circumference,
+            move |o| &o.rings[i].asperity_load,
         );
         let both: &'static [Input] = match i {
             0 => &[CylinderPressure, LandTemperature],
@@ -142,7 +133,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             Some("g/s"),
             format!("Mass flow through ring {n}'s end gap, positive downward (a sample at the communication point: for mass balances use ring{n}.mdot_gap_mean)"),
             both,
-            move |c| c.evaluation.rings[i].end_gap_flow,
+            move |o| &o.rings[i].end_gap_flow,
         );
         t.output(
             format!("ring{n}.mdot_flank"),
@@ -150,7 +141,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             Some("g/s"),
             format!("Mass flow from groove {n} over ring {n}'s lower flank, positive downward (a sample at the communication point: for mass balances use ring{n}.mdot_flank_mean)"),
             twist_inputs,
-            move |c| c.evaluation.rings[i].lower_flank_flow,
+            move |o| &o.rings[i].lower_flank_flow,
         );
         t.output(
             format!("ring{n}.mdot_upper_flank"),
@@ -158,7 +149,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             Some("g/s"),
             format!("Mass flow over ring {n}'s upper flank into groove {n}, positive downward (a sample at the communication point: for mass balances use ring{n}.mdot_upper_flank_mean)"),
             twist_inputs,
-            move |c| c.evaluation.rings[i].upper_flank_flow,
+            move |o| &o.rings[i].upper_flank_flow,
         );
     }
     // Blow-by and its relatives.
@@ -168,18 +159,16 @@ pub(super) fn declare(t: &mut TableBuilder) {
         Some("g/s"),
         "Blow-by mass flow into the crankcase (ring 3 end gap and lower flank) (a sample at the communication point: for mass balances use blowby.mdot_mean)",
         &[CrankSpeed, CrankcasePressure, LinerTemperature, LandTemperature],
-        |c| c.evaluation.blowby_flow(),
+        |o| &o.blowby_flow,
     );
-    t.output("blowby.mass", Kilogram, Some("mg"), "Blow-by mass since the start", &[], |c| {
-        c.simulation.state.integrator.quadrature[crate::model::pack::BLOWBY_MASS]
-    });
+    t.output("blowby.mass", Kilogram, Some("mg"), "Blow-by mass since the start", &[], |o| &o.blowby_mass);
     t.output(
         "blowby.per_cycle",
         KilogramPerCycle,
         Some("mg/cycle"),
         "Blow-by over the last completed 720-degree cycle (0 until one is complete)",
         &[],
-        |c| c.simulation.state.last_cycle.map_or(0.0, |cycle| cycle.blowby),
+        |o| &o.blowby_per_cycle,
     );
     t.output(
         "blowby.Vdot",
@@ -187,7 +176,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         Some("L/min"),
         "Volumetric blow-by at crankcase conditions (the current p_crankcase and engine.T_crankcase), averaged over the last completed cycle (0 until one is complete, and at a crankcase pressure too low for a finite volume)",
         &[CrankcasePressure, CrankcaseGasTemperature],
-        |c| c.simulation.volumetric_blowby(),
+        |o| &o.blowby_volume_flow,
     );
     t.output(
         "blowby.fraction",
@@ -195,7 +184,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         Some("%"),
         "Last cycle's blow-by over the mass trapped at inlet valve closing (0 until both are known)",
         &[],
-        |c| c.simulation.blowby_fraction(),
+        |o| &o.blowby_fraction,
     );
     t.output(
         "blowback.mdot",
@@ -203,7 +192,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         Some("g/s"),
         "Reverse blow-by: gas leaving land 2 upward through ring 1's end gap and lower flank (a sample at the communication point: for mass balances use blowback.mdot_mean)",
         &[CylinderPressure, CrankSpeed, LinerTemperature, LandTemperature],
-        |c| c.evaluation.blowback_flow(),
+        |o| &o.blowback_flow,
     );
     t.output(
         "blowback.per_cycle",
@@ -211,7 +200,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         Some("mg/cycle"),
         "Reverse blow-by over the last completed cycle",
         &[],
-        |c| c.simulation.state.last_cycle.map_or(0.0, |cycle| cycle.blowback),
+        |o| &o.blowback_per_cycle,
     );
     t.output(
         "crevice.mdot_return",
@@ -219,7 +208,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         Some("g/s"),
         "Groove-1 gas returning to the cylinder over ring 1's upper flank (a sample at the communication point: for mass balances use crevice.mdot_return_mean)",
         &[CylinderPressure, CrankSpeed, LinerTemperature, LandTemperature],
-        |c| c.evaluation.crevice_return_flow(),
+        |o| &o.crevice_return_flow,
     );
     t.output(
         "crevice.per_cycle",
@@ -227,7 +216,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         Some("mg/cycle"),
         "Crevice return over the last completed cycle",
         &[],
-        |c| c.simulation.state.last_cycle.map_or(0.0, |cycle| cycle.crevice_return),
+        |o| &o.crevice_return_per_cycle,
     );
     t.output(
         "cylinder.outflow_mass",
@@ -235,10 +224,10 @@ pub(super) fn declare(t: &mut TableBuilder) {
         Some("mg"),
         "Net gas mass that left the cylinder into the ring pack since the start",
         &[],
-        |c| c.simulation.state.integrator.quadrature[crate::model::pack::CYLINDER_OUTFLOW],
+        |o| &o.cylinder_outflow_mass,
     );
-    t.output("pack.stored_mass", Kilogram, Some("mg"), "Gas mass stored in the grooves and lands", &[], |c| {
-        c.simulation.stored_mass()
+    t.output("pack.stored_mass", Kilogram, Some("mg"), "Gas mass stored in the grooves and lands", &[], |o| {
+        &o.stored_mass
     });
     t.output(
         "engine.trapped_mass",
@@ -246,12 +235,12 @@ pub(super) fn declare(t: &mut TableBuilder) {
         Some("g"),
         "Cylinder mass at the last inlet valve closing, from p_cyl there (0 before the first)",
         &[],
-        |c| c.simulation.state.trapped_mass,
+        |o| &o.trapped_mass,
     );
     let every_input: &'static [Input] =
         &[CylinderPressure, CrankSpeed, CrankcasePressure, LinerTemperature, LandTemperature];
-    t.output("friction.F", Newton, None, "Ring-pack friction force on the rings, up positive", every_input, |c| {
-        c.evaluation.friction_force()
+    t.output("friction.F", Newton, None, "Ring-pack friction force on the rings, up positive", every_input, |o| {
+        &o.friction_force
     });
     t.output(
         "friction.power",
@@ -259,7 +248,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         None,
         "Power the piston spends against ring-pack friction, -F v",
         every_input,
-        |c| c.evaluation.friction_power(),
+        |o| &o.friction_power,
     );
     t.output(
         "friction.fmep",
@@ -267,7 +256,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         BAR,
         "Ring-pack friction mean effective pressure over the last completed cycle (0 until one is complete)",
         &[],
-        |c| c.simulation.friction_mean_effective_pressure(),
+        |o| &o.friction_mean_effective_pressure,
     );
     t.output(
         "oil.eta",
@@ -275,6 +264,6 @@ pub(super) fn declare(t: &mut TableBuilder) {
         Some("mPa.s"),
         "Oil viscosity at the liner temperature (Roelands, zero gauge pressure)",
         &[LinerTemperature],
-        |c| c.simulation.oil_viscosity(),
+        |o| &o.oil_viscosity,
     );
 }

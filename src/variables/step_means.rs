@@ -10,10 +10,6 @@ use crate::model::parameters::RING_COUNT;
 /// master summing `mean x step` closes its balance exactly, where sampled flows at 1-degree
 /// points miss the sub-step peaks (+46 % on ring 1's loss in a measured cycle).
 pub(super) fn declare(t: &mut TableBuilder) {
-    use crate::model::pack::{
-        BLOWBACK_MASS, BLOWBY_MASS, CREVICE_RETURN_MASS, CYLINDER_ENTHALPY_OUTFLOW, CYLINDER_OUTFLOW, RING_GAP_MASS,
-        RING_LOWER_FLANK_MASS, RING_UPPER_FLANK_MASS,
-    };
     use Unit::*;
     const MEAN: &str = "mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)";
     t.output(
@@ -22,7 +18,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         Some("g/s"),
         format!("Net mass flow out of the cylinder into the ring pack (ring 1's end gap and upper flank), {MEAN}: its sum times the steps is the change of cylinder.outflow_mass"),
         &[],
-        |c| c.simulation.step_mean(CYLINDER_OUTFLOW),
+        |o| &o.cylinder_outflow_mean,
     );
     t.output(
         "cylinder.H_out_mean",
@@ -30,7 +26,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         None,
         format!("Enthalpy flow leaving the cylinder with that gas, c_p T times the net mass flow, {MEAN}; the model takes the leakage gas at the piston land temperature piston.T_land (c_p = gas.gamma gas.R / (gas.gamma - 1)), not at the cylinder gas temperature"),
         &[],
-        |c| c.simulation.step_mean(CYLINDER_ENTHALPY_OUTFLOW),
+        |o| &o.cylinder_enthalpy_outflow_mean,
     );
     t.output(
         "cylinder.outflow_enthalpy",
@@ -38,7 +34,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         None,
         "Enthalpy carried out of the cylinder by the net outflow since the start, c_p piston.T_land per kg",
         &[],
-        |c| c.simulation.state.integrator.quadrature[CYLINDER_ENTHALPY_OUTFLOW],
+        |o| &o.cylinder_outflow_enthalpy,
     );
     t.output(
         "blowby.mdot_mean",
@@ -46,7 +42,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         Some("g/s"),
         format!("Blow-by mass flow into the crankcase, {MEAN}"),
         &[],
-        |c| c.simulation.step_mean(BLOWBY_MASS),
+        |o| &o.blowby_flow_mean,
     );
     t.output(
         "blowback.mdot_mean",
@@ -54,7 +50,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         Some("g/s"),
         format!("Reverse blow-by out of land 2 upward, {MEAN}"),
         &[],
-        |c| c.simulation.step_mean(BLOWBACK_MASS),
+        |o| &o.blowback_flow_mean,
     );
     t.output(
         "crevice.mdot_return_mean",
@@ -62,7 +58,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         Some("g/s"),
         format!("Groove-1 gas returning to the cylinder over ring 1's upper flank, {MEAN}"),
         &[],
-        |c| c.simulation.step_mean(CREVICE_RETURN_MASS),
+        |o| &o.crevice_return_flow_mean,
     );
     for i in 0..RING_COUNT {
         let n = i + 1;
@@ -72,7 +68,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             Some("g/s"),
             format!("Mass flow through ring {n}'s end gap, positive downward, {MEAN}"),
             &[],
-            move |c| c.simulation.step_mean(RING_GAP_MASS[i]),
+            move |o| &o.rings[i].end_gap_flow_mean,
         );
         t.output(
             format!("ring{n}.mdot_flank_mean"),
@@ -80,7 +76,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             Some("g/s"),
             format!("Mass flow from groove {n} over ring {n}'s lower flank, positive downward, {MEAN}"),
             &[],
-            move |c| c.simulation.step_mean(RING_LOWER_FLANK_MASS[i]),
+            move |o| &o.rings[i].lower_flank_flow_mean,
         );
         t.output(
             format!("ring{n}.mdot_upper_flank_mean"),
@@ -88,7 +84,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             Some("g/s"),
             format!("Mass flow over ring {n}'s upper flank into groove {n}, positive downward, {MEAN}"),
             &[],
-            move |c| c.simulation.step_mean(RING_UPPER_FLANK_MASS[i]),
+            move |o| &o.rings[i].upper_flank_flow_mean,
         );
     }
 }

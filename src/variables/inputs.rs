@@ -9,6 +9,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
     use Input::*;
     use Unit::*;
     t.input(
+        0,
         CylinderPressure,
         Pascal,
         BAR,
@@ -16,14 +17,16 @@ pub(super) fn declare(t: &mut TableBuilder) {
         "Cylinder pressure above ring 1 (absolute); the top-land crevice is at this pressure",
     );
     t.input(
+        1,
         CrankSpeed,
         RadianPerSecond,
         Some("rpm"),
         CrankSpeed.range(),
         "Crank speed; the crank angle theta is integrated from it",
     );
-    t.input(CrankcasePressure, Pascal, BAR, CrankcasePressure.range(), "Crankcase pressure below ring 3 (absolute)");
+    t.input(2, CrankcasePressure, Pascal, BAR, CrankcasePressure.range(), "Crankcase pressure below ring 3 (absolute)");
     t.input(
+        3,
         LinerTemperature,
         Kelvin,
         None,

@@ -10,14 +10,17 @@ pub(super) fn declare(t: &mut TableBuilder) {
     use Input::*;
     use Unit::*;
     // Outputs: kinematics.
-    t.output("theta", Radian, DEG, "Crank angle in [0, 4 pi), 0 = firing TDC", &[], |o| &o.theta);
-    t.output("piston.y", Metre, MM, "Piston pin height above the crank centre", &[], |o| &o.piston_position);
-    t.output("piston.v", MetrePerSecond, None, "Piston velocity, positive towards the head", &[CrankSpeed], |o| {
+    t.output(4, "theta", Radian, DEG, "Crank angle in [0, 4 pi), 0 = firing TDC", &[], |o| &o.theta);
+    t.output(5, "piston.y", Metre, MM, "Piston pin height above the crank centre", &[], |o| &o.piston_position);
+    t.output(6, "piston.v", MetrePerSecond, None, "Piston velocity, positive towards the head", &[CrankSpeed], |o| {
         &o.piston_velocity
     });
-    t.output("piston.a", MetrePerSecondSquared, None, "Piston acceleration", &[CrankSpeed], |o| &o.piston_acceleration);
+    t.output(7, "piston.a", MetrePerSecondSquared, None, "Piston acceleration", &[CrankSpeed], |o| {
+        &o.piston_acceleration
+    });
     // Pressures.
     t.output(
+        8,
         "land2.p",
         Pascal,
         BAR,
@@ -26,6 +29,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         |o| &o.land2_pressure,
     );
     t.output(
+        9,
         "land3.p",
         Pascal,
         BAR,
@@ -35,6 +39,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
     );
     for i in 0..RING_COUNT {
         t.output(
+            [10, 11, 12][i],
             format!("groove{}.p", i + 1),
             Pascal,
             BAR,
@@ -54,6 +59,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             _ => &[CrankSpeed, LinerTemperature, LandTemperature],
         };
         t.output(
+            [13, 24, 35][i],
             format!("ring{n}.lift"),
             Dimensionless,
             None,
@@ -62,6 +68,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             move |o| &o.rings[i].lift,
         );
         t.output(
+            [14, 25, 36][i],
             format!("ring{n}.z"),
             Metre,
             UM,
@@ -70,6 +77,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             move |o| &o.rings[i].axial_lift,
         );
         t.output(
+            [15, 26, 37][i],
             format!("ring{n}.lift_ID"),
             Dimensionless,
             None,
@@ -78,6 +86,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             move |o| &o.rings[i].inner_edge_lift,
         );
         t.output(
+            [16, 27, 38][i],
             format!("ring{n}.lift_OD"),
             Dimensionless,
             None,
@@ -86,6 +95,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             move |o| &o.rings[i].outer_edge_lift,
         );
         t.output(
+            [17, 28, 39][i],
             format!("ring{n}.twist"),
             Radian,
             DEG,
@@ -94,6 +104,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             move |o| &o.rings[i].twist,
         );
         t.output(
+            [18, 29, 40][i],
             format!("ring{n}.F_friction"),
             Newton,
             None,
@@ -107,6 +118,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             move |o| &o.rings[i].friction_force,
         );
         t.output(
+            [19, 30, 41][i],
             format!("ring{n}.h_film"),
             Metre,
             UM,
@@ -115,6 +127,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             move |o| &o.rings[i].film_thickness,
         );
         t.output(
+            [20, 31, 42][i],
             format!("ring{n}.W_asperity"),
             Newton,
             None,
@@ -128,6 +141,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             _ => &[LandTemperature],
         };
         t.output(
+            [21, 32, 43][i],
             format!("ring{n}.mdot_gap"),
             KilogramPerSecond,
             Some("g/s"),
@@ -136,6 +150,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             move |o| &o.rings[i].end_gap_flow,
         );
         t.output(
+            [22, 33, 44][i],
             format!("ring{n}.mdot_flank"),
             KilogramPerSecond,
             Some("g/s"),
@@ -144,6 +159,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             move |o| &o.rings[i].lower_flank_flow,
         );
         t.output(
+            [23, 34, 45][i],
             format!("ring{n}.mdot_upper_flank"),
             KilogramPerSecond,
             Some("g/s"),
@@ -154,6 +170,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
     }
     // Blow-by and its relatives.
     t.output(
+        46,
         "blowby.mdot",
         KilogramPerSecond,
         Some("g/s"),
@@ -161,8 +178,9 @@ pub(super) fn declare(t: &mut TableBuilder) {
         &[CrankSpeed, CrankcasePressure, LinerTemperature, LandTemperature],
         |o| &o.blowby_flow,
     );
-    t.output("blowby.mass", Kilogram, Some("mg"), "Blow-by mass since the start", &[], |o| &o.blowby_mass);
+    t.output(47, "blowby.mass", Kilogram, Some("mg"), "Blow-by mass since the start", &[], |o| &o.blowby_mass);
     t.output(
+        48,
         "blowby.per_cycle",
         KilogramPerCycle,
         Some("mg/cycle"),
@@ -171,6 +189,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         |o| &o.blowby_per_cycle,
     );
     t.output(
+        49,
         "blowby.Vdot",
         CubicMetrePerSecond,
         Some("L/min"),
@@ -179,6 +198,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         |o| &o.blowby_volume_flow,
     );
     t.output(
+        50,
         "blowby.fraction",
         Dimensionless,
         Some("%"),
@@ -187,6 +207,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         |o| &o.blowby_fraction,
     );
     t.output(
+        51,
         "blowback.mdot",
         KilogramPerSecond,
         Some("g/s"),
@@ -195,6 +216,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         |o| &o.blowback_flow,
     );
     t.output(
+        52,
         "blowback.per_cycle",
         KilogramPerCycle,
         Some("mg/cycle"),
@@ -203,6 +225,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         |o| &o.blowback_per_cycle,
     );
     t.output(
+        53,
         "crevice.mdot_return",
         KilogramPerSecond,
         Some("g/s"),
@@ -211,6 +234,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         |o| &o.crevice_return_flow,
     );
     t.output(
+        54,
         "crevice.per_cycle",
         KilogramPerCycle,
         Some("mg/cycle"),
@@ -219,6 +243,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         |o| &o.crevice_return_per_cycle,
     );
     t.output(
+        55,
         "cylinder.outflow_mass",
         Kilogram,
         Some("mg"),
@@ -226,10 +251,11 @@ pub(super) fn declare(t: &mut TableBuilder) {
         &[],
         |o| &o.cylinder_outflow_mass,
     );
-    t.output("pack.stored_mass", Kilogram, Some("mg"), "Gas mass stored in the grooves and lands", &[], |o| {
+    t.output(56, "pack.stored_mass", Kilogram, Some("mg"), "Gas mass stored in the grooves and lands", &[], |o| {
         &o.stored_mass
     });
     t.output(
+        57,
         "engine.trapped_mass",
         Kilogram,
         Some("g"),
@@ -239,10 +265,11 @@ pub(super) fn declare(t: &mut TableBuilder) {
     );
     let every_input: &'static [Input] =
         &[CylinderPressure, CrankSpeed, CrankcasePressure, LinerTemperature, LandTemperature];
-    t.output("friction.F", Newton, None, "Ring-pack friction force on the rings, up positive", every_input, |o| {
+    t.output(58, "friction.F", Newton, None, "Ring-pack friction force on the rings, up positive", every_input, |o| {
         &o.friction_force
     });
     t.output(
+        59,
         "friction.power",
         Watt,
         None,
@@ -251,6 +278,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         |o| &o.friction_power,
     );
     t.output(
+        60,
         "friction.fmep",
         Pascal,
         BAR,
@@ -259,6 +287,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         |o| &o.friction_mean_effective_pressure,
     );
     t.output(
+        61,
         "oil.eta",
         PascalSecond,
         Some("mPa.s"),

@@ -14,20 +14,21 @@ pub(super) fn declare(t: &mut TableBuilder) {
     use Input::*;
     use Unit::*;
     // Parameters.
-    t.parameter("theta_start", Radian, DEG, (0.0, FOUR_PI), "Crank angle at the start time, 0 = firing TDC", |p| {
+    t.parameter(62, "theta_start", Radian, DEG, (0.0, FOUR_PI), "Crank angle at the start time, 0 = firing TDC", |p| {
         &mut p.theta_start
     });
-    t.parameter("engine.bore", Metre, MM, (0.02, 0.5), "Cylinder bore, also the rings' outer diameter", |p| {
+    t.parameter(63, "engine.bore", Metre, MM, (0.02, 0.5), "Cylinder bore, also the rings' outer diameter", |p| {
         &mut p.engine.bore
     });
-    t.parameter("engine.stroke", Metre, MM, (0.02, 0.6), "Piston stroke (crank radius is half)", |p| {
+    t.parameter(64, "engine.stroke", Metre, MM, (0.02, 0.6), "Piston stroke (crank radius is half)", |p| {
         &mut p.engine.stroke
     });
-    t.parameter("engine.rod_length", Metre, MM, (0.03, 1.5), "Connecting rod length", |p| &mut p.engine.rod_length);
-    t.parameter("engine.pin_offset", Metre, MM, (-0.01, 0.01), "Piston pin offset from the cylinder axis", |p| {
+    t.parameter(65, "engine.rod_length", Metre, MM, (0.03, 1.5), "Connecting rod length", |p| &mut p.engine.rod_length);
+    t.parameter(66, "engine.pin_offset", Metre, MM, (-0.01, 0.01), "Piston pin offset from the cylinder axis", |p| {
         &mut p.engine.pin_offset
     });
     t.parameter(
+        67,
         "engine.compression_ratio",
         Dimensionless,
         None,
@@ -36,6 +37,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         |p| &mut p.engine.compression_ratio,
     );
     t.parameter(
+        68,
         "engine.ivc_angle",
         Radian,
         DEG,
@@ -43,11 +45,12 @@ pub(super) fn declare(t: &mut TableBuilder) {
         "Crank angle of inlet valve closing, where the trapped mass is taken",
         |p| &mut p.engine.inlet_valve_closing,
     );
-    t.parameter("engine.T_ivc", Kelvin, None, (200.0, 600.0), "Charge temperature at inlet valve closing", |p| {
+    t.parameter(69, "engine.T_ivc", Kelvin, None, (200.0, 600.0), "Charge temperature at inlet valve closing", |p| {
         &mut p.engine.charge_temperature_at_ivc
     });
     // Were parameters before they became inputs: their value references stay where they were.
     t.input(
+        70,
         CrankcaseGasTemperature,
         Kelvin,
         None,
@@ -55,19 +58,23 @@ pub(super) fn declare(t: &mut TableBuilder) {
         "Crankcase gas temperature, for the volumetric blow-by",
     );
     t.input(
+        71,
         LandTemperature,
         Kelvin,
         None,
         LandTemperature.range(),
         "Piston land temperature: land and groove gas is isothermal at it (held over a step; follows the engine's warm-up)",
     );
-    t.parameter("land2.volume", CubicMetre, CM3, (1e-9, 1e-4), "Second-land gas volume", |p| {
+    t.parameter(72, "land2.volume", CubicMetre, CM3, (1e-9, 1e-4), "Second-land gas volume", |p| {
         &mut p.engine.land2_volume
     });
-    t.parameter("land3.volume", CubicMetre, CM3, (1e-9, 1e-4), "Third-land gas volume", |p| &mut p.engine.land3_volume);
+    t.parameter(73, "land3.volume", CubicMetre, CM3, (1e-9, 1e-4), "Third-land gas volume", |p| {
+        &mut p.engine.land3_volume
+    });
     for i in 0..RING_COUNT {
         let n = i + 1;
         t.parameter(
+            [74, 86, 98][i],
             format!("groove{n}.volume"),
             CubicMetre,
             CM3,
@@ -76,6 +83,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             move |p| &mut p.rings[i].groove_volume,
         );
         t.parameter(
+            [75, 87, 99][i],
             format!("ring{n}.axial_height"),
             Metre,
             MM,
@@ -84,6 +92,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             move |p| &mut p.rings[i].axial_height,
         );
         t.parameter(
+            [76, 88, 100][i],
             format!("ring{n}.radial_width"),
             Metre,
             MM,
@@ -92,6 +101,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             move |p| &mut p.rings[i].radial_width,
         );
         t.parameter(
+            [77, 89, 101][i],
             format!("ring{n}.end_gap"),
             Metre,
             MM,
@@ -100,6 +110,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             move |p| &mut p.rings[i].end_gap,
         );
         t.parameter(
+            [78, 90, 102][i],
             format!("ring{n}.gap_depth"),
             Metre,
             MM,
@@ -108,6 +119,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             move |p| &mut p.rings[i].gap_depth,
         );
         t.parameter(
+            [79, 91, 103][i],
             format!("ring{n}.groove_clearance"),
             Metre,
             UM,
@@ -116,6 +128,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             move |p| &mut p.rings[i].groove_clearance,
         );
         t.parameter(
+            [80, 92, 104][i],
             format!("ring{n}.static_twist"),
             Radian,
             DEG,
@@ -124,6 +137,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             move |p| &mut p.rings[i].static_twist,
         );
         t.parameter(
+            [81, 93, 105][i],
             format!("ring{n}.mass"),
             Kilogram,
             Some("g"),
@@ -132,6 +146,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             move |p| &mut p.rings[i].mass,
         );
         t.parameter(
+            [82, 94, 106][i],
             format!("ring{n}.tangential_force"),
             Newton,
             None,
@@ -140,6 +155,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             move |p| &mut p.rings[i].tangential_force,
         );
         t.parameter(
+            [83, 95, 107][i],
             format!("ring{n}.free_gap"),
             Metre,
             MM,
@@ -149,6 +165,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         );
         match i {
             0 => t.parameter(
+                84,
                 "ring1.crown_height".to_string(),
                 Metre,
                 UM,
@@ -157,6 +174,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
                 |p| &mut p.rings[0].crown_height,
             ),
             1 => t.parameter(
+                96,
                 "ring2.taper_angle".to_string(),
                 Radian,
                 DEG,
@@ -165,6 +183,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
                 |p| &mut p.rings[1].taper_angle,
             ),
             _ => t.parameter(
+                108,
                 "ring3.rail_width".to_string(),
                 Metre,
                 MM,
@@ -174,6 +193,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             ),
         }
         t.parameter(
+            [85, 97, 109][i],
             format!("ring{n}.flank_oil_layer"),
             Metre,
             UM,
@@ -183,6 +203,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         );
     }
     t.parameter(
+        110,
         "gas.R",
         JoulePerKilogramKelvin,
         None,
@@ -190,17 +211,18 @@ pub(super) fn declare(t: &mut TableBuilder) {
         "Specific gas constant of the blow-by gas",
         |p| &mut p.gas.gas_constant,
     );
-    t.parameter("gas.gamma", Dimensionless, None, (1.01, 1.7), "Ratio of specific heats", |p| {
+    t.parameter(111, "gas.gamma", Dimensionless, None, (1.01, 1.7), "Ratio of specific heats", |p| {
         &mut p.gas.heat_capacity_ratio
     });
-    t.parameter("gas.mu0", PascalSecond, None, (1e-6, 1e-4), "Sutherland reference viscosity", |p| {
+    t.parameter(112, "gas.mu0", PascalSecond, None, (1e-6, 1e-4), "Sutherland reference viscosity", |p| {
         &mut p.gas.sutherland_viscosity
     });
-    t.parameter("gas.T0", Kelvin, None, (100.0, 500.0), "Sutherland reference temperature", |p| {
+    t.parameter(113, "gas.T0", Kelvin, None, (100.0, 500.0), "Sutherland reference temperature", |p| {
         &mut p.gas.sutherland_temperature
     });
-    t.parameter("gas.S", Kelvin, None, (1.0, 1000.0), "Sutherland constant", |p| &mut p.gas.sutherland_constant);
+    t.parameter(114, "gas.S", Kelvin, None, (1.0, 1000.0), "Sutherland constant", |p| &mut p.gas.sutherland_constant);
     t.parameter(
+        115,
         "gas.flank_leak_gap",
         Metre,
         UM,
@@ -208,16 +230,16 @@ pub(super) fn declare(t: &mut TableBuilder) {
         "Smallest flank gap for leakage (composite flank roughness)",
         |p| &mut p.gas.flank_leak_gap,
     );
-    t.parameter("oil.eta0", PascalSecond, Some("mPa.s"), (1e-4, 10.0), "Oil viscosity at oil.T0", |p| {
+    t.parameter(116, "oil.eta0", PascalSecond, Some("mPa.s"), (1e-4, 10.0), "Oil viscosity at oil.T0", |p| {
         &mut p.oil.reference_viscosity
     });
-    t.parameter("oil.T0", Kelvin, None, (250.0, 450.0), "Reference temperature of the oil properties", |p| {
+    t.parameter(117, "oil.T0", Kelvin, None, (250.0, 450.0), "Reference temperature of the oil properties", |p| {
         &mut p.oil.reference_temperature
     });
-    t.parameter("oil.beta0", PerKelvin, None, (1e-4, 1.0), "Roelands temperature-viscosity coefficient", |p| {
+    t.parameter(118, "oil.beta0", PerKelvin, None, (1e-4, 1.0), "Roelands temperature-viscosity coefficient", |p| {
         &mut p.oil.temperature_viscosity_coefficient
     });
-    t.parameter("oil.alpha0", PerPascal, None, (0.0, 1e-7), "Pressure-viscosity coefficient", |p| {
+    t.parameter(119, "oil.alpha0", PerPascal, None, (0.0, 1e-7), "Pressure-viscosity coefficient", |p| {
         &mut p.oil.pressure_viscosity_coefficient
     });
     // The oil density (Dowson-Higginson, paper Eq. 1) entered nothing: the paper's Reynolds
@@ -226,6 +248,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
     t.retire(120, "oil.rho0", DENSITY_RETIRED);
     t.retire(121, "oil.thermal_expansion", DENSITY_RETIRED);
     t.parameter(
+        122,
         "contact.sigma",
         Metre,
         UM,
@@ -233,10 +256,17 @@ pub(super) fn declare(t: &mut TableBuilder) {
         "Composite RMS roughness of the Greenwood-Tripp contact",
         |p| &mut p.contact.roughness,
     );
-    t.parameter("contact.sigma_beta_xi", Dimensionless, None, (1e-4, 1.0), "Roughness parameter sigma beta xi", |p| {
-        &mut p.contact.roughness_density
-    });
     t.parameter(
+        123,
+        "contact.sigma_beta_xi",
+        Dimensionless,
+        None,
+        (1e-4, 1.0),
+        "Roughness parameter sigma beta xi",
+        |p| &mut p.contact.roughness_density,
+    );
+    t.parameter(
+        124,
         "contact.sigma_over_beta",
         Dimensionless,
         None,
@@ -244,22 +274,29 @@ pub(super) fn declare(t: &mut TableBuilder) {
         "Asperity slope parameter sigma/beta",
         |p| &mut p.contact.asperity_slope,
     );
-    t.parameter("contact.E_ring", Pascal, None, (1e9, 1e12), "Young's modulus of the rings", |p| {
+    t.parameter(125, "contact.E_ring", Pascal, None, (1e9, 1e12), "Young's modulus of the rings", |p| {
         &mut p.contact.ring_modulus
     });
-    t.parameter("contact.E_liner", Pascal, None, (1e9, 1e12), "Young's modulus of the liner", |p| {
+    t.parameter(126, "contact.E_liner", Pascal, None, (1e9, 1e12), "Young's modulus of the liner", |p| {
         &mut p.contact.liner_modulus
     });
-    t.parameter("contact.nu_ring", Dimensionless, None, (0.0, 0.5), "Poisson ratio of the rings", |p| {
+    t.parameter(127, "contact.nu_ring", Dimensionless, None, (0.0, 0.5), "Poisson ratio of the rings", |p| {
         &mut p.contact.ring_poisson
     });
-    t.parameter("contact.nu_liner", Dimensionless, None, (0.0, 0.5), "Poisson ratio of the liner", |p| {
+    t.parameter(128, "contact.nu_liner", Dimensionless, None, (0.0, 0.5), "Poisson ratio of the liner", |p| {
         &mut p.contact.liner_poisson
     });
-    t.parameter("contact.rho_ring", KilogramPerCubicMetre, None, (1000.0, 25000.0), "Ring material density", |p| {
-        &mut p.contact.ring_density
-    });
     t.parameter(
+        129,
+        "contact.rho_ring",
+        KilogramPerCubicMetre,
+        None,
+        (1000.0, 25000.0),
+        "Ring material density",
+        |p| &mut p.contact.ring_density,
+    );
+    t.parameter(
+        130,
         "contact.penalty_factor",
         Dimensionless,
         None,
@@ -268,6 +305,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         |p| &mut p.contact.penalty_factor,
     );
     t.parameter(
+        131,
         "contact.tau0",
         Pascal,
         Some("MPa"),
@@ -275,10 +313,11 @@ pub(super) fn declare(t: &mut TableBuilder) {
         "Limiting shear stress of the boundary film (Eq. 20)",
         |p| &mut p.contact.limiting_shear_stress,
     );
-    t.parameter("contact.zeta", Dimensionless, None, (0.0, 1.0), "Asperity friction coefficient (Eq. 20)", |p| {
+    t.parameter(132, "contact.zeta", Dimensionless, None, (0.0, 1.0), "Asperity friction coefficient (Eq. 20)", |p| {
         &mut p.contact.asperity_friction_coefficient
     });
     t.parameter(
+        133,
         "solver.order",
         Dimensionless,
         None,
@@ -287,6 +326,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         |p| &mut p.solver.order,
     );
     t.parameter(
+        134,
         "solver.relative_tolerance",
         Dimensionless,
         None,
@@ -295,6 +335,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         |p| &mut p.solver.relative_tolerance,
     );
     t.parameter(
+        135,
         "solver.absolute_tolerance_factor",
         Dimensionless,
         None,
@@ -302,8 +343,9 @@ pub(super) fn declare(t: &mut TableBuilder) {
         "Absolute tolerance as a fraction of each state's typical size",
         |p| &mut p.solver.absolute_tolerance_factor,
     );
-    t.parameter("solver.max_step", Second, None, (1e-9, 1.0), "Largest internal step", |p| &mut p.solver.max_step);
+    t.parameter(136, "solver.max_step", Second, None, (1e-9, 1.0), "Largest internal step", |p| &mut p.solver.max_step);
     t.parameter(
+        137,
         "solver.jacobian_reuse_error",
         Dimensionless,
         None,

@@ -13,6 +13,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
     use Unit::*;
     const MEAN: &str = "mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)";
     t.output(
+        138,
         "cylinder.mdot_out_mean",
         KilogramPerSecond,
         Some("g/s"),
@@ -21,6 +22,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         |o| &o.cylinder_outflow_mean,
     );
     t.output(
+        139,
         "cylinder.H_out_mean",
         Watt,
         None,
@@ -29,6 +31,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         |o| &o.cylinder_enthalpy_outflow_mean,
     );
     t.output(
+        140,
         "cylinder.outflow_enthalpy",
         Joule,
         None,
@@ -37,6 +40,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         |o| &o.cylinder_outflow_enthalpy,
     );
     t.output(
+        141,
         "blowby.mdot_mean",
         KilogramPerSecond,
         Some("g/s"),
@@ -45,6 +49,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         |o| &o.blowby_flow_mean,
     );
     t.output(
+        142,
         "blowback.mdot_mean",
         KilogramPerSecond,
         Some("g/s"),
@@ -53,6 +58,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         |o| &o.blowback_flow_mean,
     );
     t.output(
+        143,
         "crevice.mdot_return_mean",
         KilogramPerSecond,
         Some("g/s"),
@@ -63,6 +69,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
     for i in 0..RING_COUNT {
         let n = i + 1;
         t.output(
+            [144, 147, 150][i],
             format!("ring{n}.mdot_gap_mean"),
             KilogramPerSecond,
             Some("g/s"),
@@ -71,6 +78,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             move |o| &o.rings[i].end_gap_flow_mean,
         );
         t.output(
+            [145, 148, 151][i],
             format!("ring{n}.mdot_flank_mean"),
             KilogramPerSecond,
             Some("g/s"),
@@ -79,6 +87,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
             move |o| &o.rings[i].lower_flank_flow_mean,
         );
         t.output(
+            [146, 149, 152][i],
             format!("ring{n}.mdot_upper_flank_mean"),
             KilogramPerSecond,
             Some("g/s"),

@@ -3,7 +3,7 @@
 //! Run: `cargo run --release --example rhs_cost`.
 
 use ringpack::cosim::{Input, Inputs, Parameters, Simulation};
-use ringpack::model::pack::{InputRamp, PackSystem, FILM_GAP};
+use ringpack::model::pack::{InputRamp, PackSystem, RingVariables, FILM_GAP};
 use ringpack::reference::PressureTrace;
 use ringpack::solver::OdeSystem;
 use std::hint::black_box;
@@ -45,16 +45,16 @@ fn main() {
         let rhs = median_ns(|| system.rhs(black_box(time), black_box(&core)).0[0], 20_000);
         let linearisation =
             median_ns(|| system.linearisation(black_box(time), black_box(&core)).core_by_core[(0, 0)], 5_000);
+        let variables = FILM_GAP.map(|state| RingVariables {
+            above: 3e5,
+            groove: 3e5,
+            below: 2e5,
+            lift: 0.0,
+            lift_rate: 0.0,
+            film: core[state],
+        });
         let films = median_ns(
-            || {
-                simulation.constants.ring_films(
-                    black_box(FILM_GAP.map(|state| core[state])),
-                    -10.0,
-                    [(3e5, 3e5, 2e5); 3],
-                    (0.0045, 1e-8),
-                )[0]
-                .1
-            },
+            || simulation.constants.ring_films(black_box(&variables), -10.0, (0.0045, 1e-8))[0].friction,
             50_000,
         );
         println!("{degree:4} deg: rhs {rhs:6.0} ns, linearisation {linearisation:6.0} ns, the three rings' films {films:5.0} ns");

@@ -134,7 +134,9 @@ fn analytic_linearisation_matches_finite_differences_along_a_run() {
         let scale = s.constants.core_scale;
         {
             // The one-pass rates and Jacobian the solver takes on a fresh-Jacobian step
-            // agree with the separate right-hand side and linearisation.
+            // agree with the separate right-hand side and linearisation: the rates bit for
+            // bit, as both come from the same code (`evaluate_into`, in plain and in dual
+            // numbers).
             use ringpack::solver::OdeSystem;
             let fresh = || PackSystem::new(&s.constants, ramp, s.state.twist_start);
             // Written over a Jacobian that holds something else: every entry is replaced.
@@ -148,7 +150,7 @@ fn analytic_linearisation_matches_finite_differences_along_a_run() {
             for (a, b) in
                 rates.iter().zip(separate.iter()).chain(quadrature_rates.iter().zip(separate_quadrature.iter()))
             {
-                assert!((a - b).abs() <= 1e-12 * b.abs() + 1e-300, "one-pass rate {a:e} vs {b:e}");
+                assert_eq!(a.to_bits(), b.to_bits(), "one-pass rate {a:e} vs {b:e}");
             }
             assert_eq!(combined, fresh().linearisation(evaluation_time, &core));
         }

@@ -1,6 +1,8 @@
 //! Greenwood-Tripp asperity contact (paper Eqs. 22-24, 26-27, canonical form of MODEL.md
 //! 2.7) and the flank hard stop and oil squeeze film of MODEL.md 2.5.
 
+use super::dual::Scalar;
+
 /// `16 sqrt(2) pi / 15`.
 pub const GREENWOOD_TRIPP_CONSTANT: f64 = 16.0 * std::f64::consts::SQRT_2 * std::f64::consts::PI / 15.0;
 /// Film ratio above which `F_5/2` vanishes (Eq. 23).
@@ -229,36 +231,21 @@ pub const SQUEEZE_MIN_GAP: f64 = 0.1e-6;
 /// 2.5: `eta pi D L^3 (1/h^3 - 1/h_oil^3) |h_rate|` while the gap closes and is below the
 /// oil layer `h_oil`; a separating film cavitates and does not pull. Returns the force
 /// pushing the two surfaces apart (>= 0). `geometric_coefficient` is `pi D L^3`.
-pub fn squeeze_force(gap: f64, gap_rate: f64, viscosity: f64, geometric_coefficient: f64, oil_layer: f64) -> f64 {
-    if gap_rate >= 0.0 || gap >= oil_layer {
-        return 0.0;
+#[inline]
+pub fn squeeze_force<S: Scalar>(gap: S, gap_rate: S, viscosity: f64, geometric_coefficient: f64, oil_layer: f64) -> S {
+    if gap_rate.value() >= 0.0 || gap.value() >= oil_layer {
+        return S::constant(0.0);
     }
-    let h = gap.max(SQUEEZE_MIN_GAP);
-    viscosity * geometric_coefficient * (1.0 / (h * h * h) - 1.0 / (oil_layer * oil_layer * oil_layer)) * (-gap_rate)
-}
-
-/// Partial derivatives of [`squeeze_force`]: `(d/dgap, d/dgap_rate)`.
-pub fn squeeze_force_derivatives(
-    gap: f64,
-    gap_rate: f64,
-    viscosity: f64,
-    geometric_coefficient: f64,
-    oil_layer: f64,
-) -> (f64, f64) {
-    if gap_rate >= 0.0 || gap >= oil_layer {
-        return (0.0, 0.0);
-    }
-    let clamped = gap < SQUEEZE_MIN_GAP;
-    let h = gap.max(SQUEEZE_MIN_GAP);
-    let coefficient = viscosity * geometric_coefficient;
-    let by_gap = if clamped { 0.0 } else { -3.0 * coefficient / (h * h * h * h) * (-gap_rate) };
-    let by_rate = -coefficient * (1.0 / (h * h * h) - 1.0 / (oil_layer * oil_layer * oil_layer));
-    (by_gap, by_rate)
+    let h = gap.at_least(SQUEEZE_MIN_GAP);
+    (S::constant(1.0) / (h * h * h) - 1.0 / (oil_layer * oil_layer * oil_layer))
+        * (viscosity * geometric_coefficient)
+        * (-gap_rate)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::dual::Dual;
 
     #[test]
     fn f_five_halves_matches_polynomial_by_hand() {
@@ -386,8 +373,10 @@ mod tests {
         }
         let coefficient = std::f64::consts::PI * 0.078 * 3.2e-3f64.powi(3);
         let (gap, rate) = (2e-6, -0.01);
-        let (by_gap, by_rate) = squeeze_force_derivatives(gap, rate, 0.004, coefficient, 5e-6);
+        let dual = squeeze_force(Dual::<2>::variable(gap, 0), Dual::variable(rate, 1), 0.004, coefficient, 5e-6);
+        let [by_gap, by_rate] = dual.gradient;
         let f = |h: f64, v: f64| squeeze_force(h, v, 0.004, coefficient, 5e-6);
+        assert_eq!(dual.value.to_bits(), f(gap, rate).to_bits(), "the values agree bit for bit");
         let numeric_gap = (f(gap + 1e-12, rate) - f(gap - 1e-12, rate)) / 2e-12;
         let numeric_rate = (f(gap, rate + 1e-8) - f(gap, rate - 1e-8)) / 2e-8;
         assert!((by_gap - numeric_gap).abs() < 1e-5 * numeric_gap.abs());

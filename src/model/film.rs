@@ -150,16 +150,32 @@ pub struct FilmValues<S> {
 /// The film's response in plain numbers.
 pub type FaceResponse = FilmValues<f64>;
 
-impl FilmValues<Dual> {
+impl<S: Scalar> FilmValues<S> {
     /// The plain values, without their derivatives.
     pub fn values(&self) -> FaceResponse {
         FilmValues {
-            gap_rate: self.gap_rate.value,
+            gap_rate: self.gap_rate.value(),
             gas_load: self.gas_load,
             hydrodynamic_load: self.hydrodynamic_load,
-            asperity_load: self.asperity_load.value,
-            viscous_friction: self.viscous_friction.value,
-            contact_area: self.contact_area.value,
+            asperity_load: self.asperity_load.value(),
+            viscous_friction: self.viscous_friction.value(),
+            contact_area: self.contact_area.value(),
+            gas_weight: self.gas_weight,
+            gas_shear_coefficient: self.gas_shear_coefficient,
+        }
+    }
+}
+
+impl FaceResponse {
+    /// The values as constants of type `S` (no derivatives).
+    pub fn constants<S: Scalar>(&self) -> FilmValues<S> {
+        FilmValues {
+            gap_rate: S::constant(self.gap_rate),
+            gas_load: self.gas_load,
+            hydrodynamic_load: self.hydrodynamic_load,
+            asperity_load: S::constant(self.asperity_load),
+            viscous_friction: S::constant(self.viscous_friction),
+            contact_area: S::constant(self.contact_area),
             gas_weight: self.gas_weight,
             gas_shear_coefficient: self.gas_shear_coefficient,
         }

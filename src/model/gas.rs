@@ -3,6 +3,7 @@
 //! second's. All pressures absolute (Pa).
 
 use crate::math;
+use crate::model::dual::Scalar;
 
 /// Sutherland's law (paper Eq. 34): dynamic viscosity (Pa s) at temperature `t` (K).
 pub fn sutherland_viscosity(t: f64, mu0: f64, t0: f64, sutherland_constant: f64) -> f64 {
@@ -158,8 +159,22 @@ impl OrificeLaw {
     }
 
     /// Isentropic orifice flow (kg/s) through `area` (m2) with the discharge coefficient
-    /// `Cd = 0.85 - 0.25 r^2` (Eq. 37); reverse flow swaps up and down.
-    pub fn mass_flow(&self, p_first: f64, p_second: f64, area: f64) -> f64 {
+    /// `Cd = 0.85 - 0.25 r^2` (Eq. 37); reverse flow swaps up and down. On [`Dual`]s, the
+    /// partial derivatives are those of [`Self::mass_flow_with_derivatives`].
+    ///
+    /// [`Dual`]: crate::model::dual::Dual
+    #[inline]
+    pub fn mass_flow<S: Scalar>(&self, p_first: S, p_second: S, area: f64) -> S {
+        if S::DERIVATIVES {
+            let [flow, by_first, by_second, _] =
+                self.mass_flow_with_derivatives(p_first.value(), p_second.value(), area);
+            S::chain(flow, [p_first, p_second], [by_first, by_second])
+        } else {
+            S::constant(self.mass_flow_value(p_first.value(), p_second.value(), area))
+        }
+    }
+
+    fn mass_flow_value(&self, p_first: f64, p_second: f64, area: f64) -> f64 {
         let (upstream, downstream, sign) =
             if p_first >= p_second { (p_first, p_second, 1.0) } else { (p_second, p_first, -1.0) };
         if upstream <= 0.0 {
@@ -170,39 +185,41 @@ impl OrificeLaw {
         sign * discharge * area * upstream * self.inverse_sqrt_rt * self.flow_factor(ratio)
     }
 
-    /// `g(r) = Cd(r) psi(r)` and `dg/dr`.
-    fn discharge_factor_with_slope(&self, ratio: f64) -> (f64, f64) {
-        let discharge = 0.85 - 0.25 * ratio * ratio;
-        let discharge_slope = -0.5 * ratio;
-        let (psi, psi_slope) = if ratio <= self.critical_ratio {
+    /// `psi(r)` and `d psi / dr`.
+    fn flow_factor_with_slope(&self, ratio: f64) -> (f64, f64) {
+        if ratio <= self.critical_ratio {
             (self.choked_factor, 0.0)
         } else if 1.0 - ratio < self.linear_band {
             (self.linear_band_factor * (1.0 - ratio), -self.linear_band_factor)
         } else {
             self.subsonic_factor_and_slope(ratio)
-        };
-        (discharge * psi, discharge_slope * psi + discharge * psi_slope)
+        }
     }
 
     /// [`Self::mass_flow`] and its partial derivatives
-    /// `(mdot, d/dp_first, d/dp_second, d/darea)`.
+    /// `(mdot, d/dp_first, d/dp_second, d/darea)`; the flow is computed as `mass_flow`
+    /// computes it, bit for bit.
     pub fn mass_flow_with_derivatives(&self, p_first: f64, p_second: f64, area: f64) -> [f64; 4] {
         let forward = p_first >= p_second;
-        let (upstream, downstream) = if forward { (p_first, p_second) } else { (p_second, p_first) };
+        let (upstream, downstream, sign) = if forward { (p_first, p_second, 1.0) } else { (p_second, p_first, -1.0) };
         if upstream <= 0.0 {
             return [0.0; 4];
         }
         let ratio = downstream / upstream;
-        let (g, slope) = self.discharge_factor_with_slope(ratio);
+        let discharge = 0.85 - 0.25 * ratio * ratio;
+        let (psi, psi_slope) = self.flow_factor_with_slope(ratio);
+        let flow = sign * discharge * area * upstream * self.inverse_sqrt_rt * psi;
+        // g(r) = Cd(r) psi(r) and dg/dr.
+        let g = discharge * psi;
+        let slope = -0.5 * ratio * psi + discharge * psi_slope;
         let scale = area * self.inverse_sqrt_rt;
-        let flow = scale * upstream * g;
         let d_upstream = scale * (g - ratio * slope);
         let d_downstream = scale * slope;
         let d_area = upstream * g * self.inverse_sqrt_rt;
         if forward {
             [flow, d_upstream, d_downstream, d_area]
         } else {
-            [-flow, -d_downstream, -d_upstream, -d_area]
+            [flow, -d_downstream, -d_upstream, -d_area]
         }
     }
 
@@ -232,56 +249,55 @@ pub fn laminar_flank_flow(p_first: f64, p_second: f64, gap: f64, laminar_coeffic
 }
 
 /// Flank flow: laminar, capped by the orifice flow of the same area `pi D h` where the
-/// laminar law would exceed it (large gaps, where laminar flow stops holding).
-pub fn flank_flow(
-    p_first: f64,
-    p_second: f64,
-    gap: f64,
+/// laminar law would exceed it (large gaps, where laminar flow stops holding). On
+/// [`Dual`]s, the partial derivatives are those of [`flank_flow_with_derivatives`].
+///
+/// [`Dual`]: crate::model::dual::Dual
+#[inline]
+pub fn flank_flow<S: Scalar>(
+    p_first: S,
+    p_second: S,
+    gap: S,
     circumference: f64,
     laminar_coefficient: f64,
     orifice: &OrificeLaw,
-) -> f64 {
-    let laminar = laminar_flank_flow(p_first, p_second, gap, laminar_coefficient);
-    if orifice.laminar_certainly_below_cap(p_first.max(p_second), gap, circumference, laminar_coefficient) {
-        return laminar;
+) -> S {
+    let (first, second, h) = (p_first.value(), p_second.value(), gap.value());
+    if S::DERIVATIVES {
+        let [flow, by_first, by_second, by_gap] =
+            flank_flow_with_derivatives(first, second, h, circumference, laminar_coefficient, orifice);
+        return S::chain(flow, [p_first, p_second, gap], [by_first, by_second, by_gap]);
     }
-    let inertial = orifice.mass_flow(p_first, p_second, circumference * gap);
-    if laminar.abs() <= inertial.abs() {
-        laminar
-    } else {
-        inertial
+    let laminar = laminar_flank_flow(first, second, h, laminar_coefficient);
+    if orifice.laminar_certainly_below_cap(first.max(second), h, circumference, laminar_coefficient) {
+        return S::constant(laminar);
     }
+    let inertial = orifice.mass_flow_value(first, second, circumference * h);
+    S::constant(if laminar.abs() <= inertial.abs() { laminar } else { inertial })
 }
 
-/// [`flank_flow`] at gap `max(gap, leak_gap)` and its partial derivatives
-/// `(mdot, d/dp_first, d/dp_second, d/dgap)`; the gap derivative is zero while floored.
+/// [`flank_flow`] and its partial derivatives `(mdot, d/dp_first, d/dp_second, d/dgap)`;
+/// the flow is computed as `flank_flow` computes it, bit for bit.
 pub fn flank_flow_with_derivatives(
     p_first: f64,
     p_second: f64,
     gap: f64,
-    leak_gap: f64,
     circumference: f64,
     laminar_coefficient: f64,
     orifice: &OrificeLaw,
 ) -> [f64; 4] {
-    let floored = gap < leak_gap;
-    let h = if floored { leak_gap } else { gap };
-    let cube = laminar_coefficient * h * h * h;
+    let cube = laminar_coefficient * gap * gap * gap;
     let laminar = cube * (p_first * p_first - p_second * p_second);
-    if orifice.laminar_certainly_below_cap(p_first.max(p_second), h, circumference, laminar_coefficient) {
-        let d_gap = if floored { 0.0 } else { 3.0 * laminar / h };
-        return [laminar, 2.0 * cube * p_first, -2.0 * cube * p_second, d_gap];
+    let laminar_partials = [laminar, 2.0 * cube * p_first, -2.0 * cube * p_second, 3.0 * laminar / gap];
+    if orifice.laminar_certainly_below_cap(p_first.max(p_second), gap, circumference, laminar_coefficient) {
+        return laminar_partials;
     }
-    let inertial = orifice.mass_flow_with_derivatives(p_first, p_second, circumference * h);
-    let mut result = if laminar.abs() <= inertial[0].abs() {
-        [laminar, 2.0 * cube * p_first, -2.0 * cube * p_second, 3.0 * laminar / h]
+    let inertial = orifice.mass_flow_with_derivatives(p_first, p_second, circumference * gap);
+    if laminar.abs() <= inertial[0].abs() {
+        laminar_partials
     } else {
         [inertial[0], inertial[1], inertial[2], inertial[3] * circumference]
-    };
-    if floored {
-        result[3] = 0.0;
     }
-    result
 }
 
 #[cfg(test)]
@@ -365,7 +381,7 @@ mod tests {
         for (p1, p2) in [(1e6, 1e5), (2e5, 1.5e5), (1.0e5 + 50.0, 1.0e5), (1.2e5, 3e5)] {
             let area = 7.5e-8;
             let [flow, d1, d2, da] = law.mass_flow_with_derivatives(p1, p2, area);
-            assert!((flow - law.mass_flow(p1, p2, area)).abs() <= 1e-14 * flow.abs());
+            assert_eq!(flow.to_bits(), law.mass_flow(p1, p2, area).to_bits(), "the values agree bit for bit");
             let fd1 = central_difference(|p| law.mass_flow(p, p2, area), p1);
             let fd2 = central_difference(|p| law.mass_flow(p1, p, area), p2);
             let fda = central_difference(|a| law.mass_flow(p1, p2, a), area);
@@ -383,10 +399,10 @@ mod tests {
         let law = OrificeLaw::new(287.0, 470.0, 1.33);
         let circumference = std::f64::consts::PI * 0.078;
         let coefficient = circumference / (24.0 * 2.55e-5 * 287.0 * 470.0 * 3.2e-3);
-        let flow = |p1: f64, p2: f64, h: f64| flank_flow(p1, p2, h.max(1e-6), circumference, coefficient, &law);
+        let flow = |p1: f64, p2: f64, h: f64| flank_flow(p1, p2, h, circumference, coefficient, &law);
         for (p1, p2, h) in [(3e5, 1e5, 5e-6), (3e5, 1e5, 60e-6), (1e5, 4e5, 20e-6), (2e5, 1e5, 0.5e-6)] {
-            let [value, d1, d2, dh] = flank_flow_with_derivatives(p1, p2, h, 1e-6, circumference, coefficient, &law);
-            assert!((value - flow(p1, p2, h)).abs() <= 1e-14 * value.abs());
+            let [value, d1, d2, dh] = flank_flow_with_derivatives(p1, p2, h, circumference, coefficient, &law);
+            assert_eq!(value.to_bits(), flow(p1, p2, h).to_bits(), "the values agree bit for bit");
             let fd1 = central_difference(|p| flow(p, p2, h), p1);
             let fd2 = central_difference(|p| flow(p1, p, h), p2);
             let fdh = central_difference(|x| flow(p1, p2, x), h);

@@ -6,6 +6,7 @@
 //! prints tan(phi) for tan(alpha) and drops the `omega_dot` term).
 
 use crate::math;
+use crate::model::dual::{Dual, Scalar};
 
 /// Crank geometry: crank radius `r`, rod length `l`, pin offset `delta` (m).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -17,13 +18,13 @@ pub struct CrankGeometry {
 
 /// Pin height and its first two derivatives with respect to crank angle.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PinPosition {
+pub struct PinPosition<S = f64> {
     /// `y` (m).
-    pub height: f64,
+    pub height: S,
     /// `dy/dtheta` (m/rad).
-    pub first_derivative: f64,
+    pub first_derivative: S,
     /// `d2y/dtheta2` (m/rad2).
-    pub second_derivative: f64,
+    pub second_derivative: S,
 }
 
 /// Piston motion at one instant.
@@ -44,18 +45,21 @@ impl CrankGeometry {
         self.pin_from_sin_cos(sin, cos)
     }
 
-    fn pin_from_sin_cos(&self, sin: f64, cos: f64) -> PinPosition {
+    /// [`Self::pin_position`] from the sine and cosine of the crank angle, over [`Scalar`]:
+    /// in dual numbers of the angle it also gives the derivatives by it (the jerk's third).
+    fn pin_from_sin_cos<S: Scalar>(&self, sin: S, cos: S) -> PinPosition<S> {
         let r = self.crank_radius;
-        let offset_arm = r * sin - self.pin_offset;
-        let offset_arm_rate = r * cos;
-        let root = (self.rod_length * self.rod_length - offset_arm * offset_arm).sqrt();
+        let offset_arm = sin * r - self.pin_offset;
+        let offset_arm_rate = cos * r;
+        let root = (S::constant(self.rod_length * self.rod_length) - offset_arm * offset_arm).sqrt();
         // One division: the right-hand side evaluates this at every stage.
-        let inverse_root = 1.0 / root;
-        let first_derivative = -r * sin - offset_arm * offset_arm_rate * inverse_root;
-        let second_derivative = -r * cos
+        let inverse_root = S::constant(1.0) / root;
+        let first_derivative = sin * (-r) - offset_arm * offset_arm_rate * inverse_root;
+        let product = offset_arm * offset_arm_rate;
+        let second_derivative = cos * (-r)
             - (offset_arm_rate * offset_arm_rate - offset_arm * r * sin) * inverse_root
-            - (offset_arm * offset_arm_rate).powi(2) * inverse_root * inverse_root * inverse_root;
-        PinPosition { height: r * cos + root, first_derivative, second_derivative }
+            - product * product * inverse_root * inverse_root * inverse_root;
+        PinPosition { height: cos * r + root, first_derivative, second_derivative }
     }
 
     /// Piston motion at crank angle `theta` (rad), speed `omega` (rad/s) and crank
@@ -76,9 +80,8 @@ impl CrankGeometry {
     }
 
     /// Time derivative of the piston acceleration (m/s3) at `theta`, for constant `omega`
-    /// and `omega_dot` over the derivative: `y''' omega^3 + 3 y'' omega omega_dot`
-    /// (`y'''` by a central difference in angle, with the rotated sine and cosine taken
-    /// from the angle-addition identities so no further trigonometric call is needed).
+    /// and `omega_dot` over the derivative: `y''' omega^3 + 3 y'' omega omega_dot`, with
+    /// `y'''` exact, from `y''` in dual numbers of the angle (`d sin = cos`, `d cos = -sin`).
     pub fn jerk(&self, theta: f64, omega: f64, omega_dot: f64) -> f64 {
         let (sin, cos) = math::sin_cos(theta);
         self.jerk_from_sin_cos(sin, cos, omega, omega_dot)
@@ -86,15 +89,9 @@ impl CrankGeometry {
 
     /// [`Self::jerk`] from the sine and cosine of the crank angle.
     pub fn jerk_from_sin_cos(&self, sin: f64, cos: f64, omega: f64, omega_dot: f64) -> f64 {
-        const DELTA: f64 = 1e-4;
-        // sin and cos of DELTA by their series (exact to round-off at this size).
-        let (sin_delta, cos_delta) =
-            (DELTA * (1.0 - DELTA * DELTA / 6.0), 1.0 - DELTA * DELTA / 2.0 * (1.0 - DELTA * DELTA / 12.0));
-        let ahead = self.pin_from_sin_cos(sin * cos_delta + cos * sin_delta, cos * cos_delta - sin * sin_delta);
-        let behind = self.pin_from_sin_cos(sin * cos_delta - cos * sin_delta, cos * cos_delta + sin * sin_delta);
-        let here = self.pin_from_sin_cos(sin, cos);
-        let third_derivative = (ahead.second_derivative - behind.second_derivative) / (2.0 * DELTA);
-        third_derivative * omega * omega * omega + 3.0 * here.second_derivative * omega * omega_dot
+        let pin = self.pin_from_sin_cos(Dual::<1>::seeded(sin, 0, cos), Dual::seeded(cos, 0, -sin));
+        let [third_derivative] = pin.second_derivative.gradient;
+        third_derivative * omega * omega * omega + 3.0 * pin.second_derivative.value * omega * omega_dot
     }
 
     /// Highest pin position (m), at the top dead centre of the offset crank:

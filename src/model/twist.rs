@@ -8,6 +8,7 @@
 //! `psi (z, -r)`, so a force `(f_r, f_z)` acting there has the moment `f_r z - f_z r`.
 
 use super::contact::FlankIntegrals;
+use super::dual::Scalar;
 use super::pack::PackConstants;
 use crate::math;
 
@@ -69,9 +70,30 @@ impl PackConstants {
     }
 
     /// External twisting moment on ring `i` (N m/m): gas and friction.
-    pub fn twist_moment(&self, i: usize, above: f64, below: f64, friction_force: f64) -> f64 {
+    #[inline]
+    pub fn twist_moment<S: Scalar>(&self, i: usize, above: S, below: S, friction_force: S) -> S {
         let ring = &self.rings[i];
-        (above - below) * ring.gas_moment_factor - ring.friction_moment_arm * friction_force
+        (above - below) * ring.gas_moment_factor - friction_force * ring.friction_moment_arm
+    }
+
+    /// The moment balance's residual of ring `i` with the twist held at `solved` (its root,
+    /// with the flank contact there), as a function of the lift, the edge pressures and the
+    /// friction: what [`Scalar::implicit`] takes to give the twist's derivatives by them.
+    pub fn twist_residual_at<S: Scalar>(
+        &self,
+        i: usize,
+        lift: S,
+        (above, below): (S, S),
+        friction_force: S,
+        solved: &RingTwist,
+    ) -> S {
+        let ring = &self.rings[i];
+        let elastic = ring.twist_stiffness * (solved.twist - ring.static_twist);
+        // The contact moment of both flanks: the lower flank's gap is the lift, the upper's
+        // the clearance less the lift.
+        let (lower, upper) = (&solved.lower, &solved.upper);
+        let contact = S::chain(upper.moment - lower.moment, [lift], [-upper.moment_by_gap - lower.moment_by_gap]);
+        S::constant(elastic) - self.twist_moment(i, above, below, friction_force) - contact
     }
 
     /// Quasi-static twist of ring `i` at `lift` (MODEL.md 2.6, Eqs. 31-32), by Newton from

@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use super::state::*;
 use crate::model::contact::{equivalent_modulus, AsperityContact};
+use crate::model::dual::Scalar;
 use crate::model::film::{FaceInputs, FaceKey, FaceTable};
 use crate::model::gas::{sutherland_viscosity, OrificeLaw};
 use crate::model::kinematics::CrankGeometry;
@@ -231,19 +232,38 @@ impl PackConstants {
     }
 
     /// Gas pressure (Pa) of each gas-mass state: grooves lose `A_back h` of volume to the
-    /// film, and `d p / d m`, `d p / d h` of the grooves.
+    /// film.
     pub fn pressures(&self, core: &CoreState) -> [f64; 5] {
-        std::array::from_fn(|k| core[GAS_MASSES[k]].max(0.0) * self.pressure_per_mass_now(k, core))
+        std::array::from_fn(|k| self.gas_pressure(k, core[GAS_MASSES[k]], core[FILM_GAP[k / 2]]))
+    }
+
+    /// Gas pressure (Pa) of gas-mass state `k` holding `mass` (kg), `m R T / V`: a groove's
+    /// volume less the `A_back h` that the film `film` (m) of its ring takes (a land's does
+    /// not depend on it). A negative mass (a trial state) holds no pressure.
+    #[inline]
+    pub fn gas_pressure<S: Scalar>(&self, k: usize, mass: S, film: S) -> S {
+        let mass = mass.positive_part();
+        if k.is_multiple_of(2) {
+            mass * self.pressure_per_mass_at(k, film)
+        } else {
+            mass * self.pressure_per_mass[k]
+        }
+    }
+
+    /// `R T / V` of gas-mass state `k` with its ring's film at `film` (Pa/kg).
+    #[inline]
+    fn pressure_per_mass_at<S: Scalar>(&self, k: usize, film: S) -> S {
+        if k.is_multiple_of(2) {
+            let ring = &self.rings[k / 2];
+            S::constant(self.gas_constant_temperature) / (S::constant(self.reference_volume[k]) - film * ring.back_area)
+        } else {
+            S::constant(self.pressure_per_mass[k])
+        }
     }
 
     /// `R T / V` of gas-mass state `k` at the current film thickness (Pa/kg).
     pub fn pressure_per_mass_now(&self, k: usize, core: &CoreState) -> f64 {
-        if k.is_multiple_of(2) {
-            let ring = &self.rings[k / 2];
-            self.gas_constant_temperature / (self.reference_volume[k] - ring.back_area * core[FILM_GAP[k / 2]])
-        } else {
-            self.pressure_per_mass[k]
-        }
+        self.pressure_per_mass_at(k, core[FILM_GAP[k / 2]])
     }
 
     /// Initial core state: every volume at crankcase pressure, each ring at rest on its

@@ -1,19 +1,44 @@
 //! The flows and forces of the pack at one `(t, state)`: the pressures, each ring's film,
 //! twist, flank flows and axial balance, and the rates of the core states and quadratures
 //! they give.
+//!
+//! Written once, over [`Scalar`]: in plain numbers it is the right-hand side; in dual
+//! numbers over one ring's own state columns and time (the [`lane`]s) it gives that ring's
+//! rows of the Jacobian as well ([`super::linearise`]), from the same code. Laws with their
+//! own closed-form derivatives (orifice and flank flows, flank contact) enter through
+//! [`Scalar::chain`], the twist's Newton root through [`Scalar::implicit`].
 
 use super::constants::RingConstants;
-use super::ramp::CrankAt;
+use super::face::RingFilm;
 use super::state::*;
 use super::PackSystem;
 use crate::model::contact::squeeze_force;
+use crate::model::dual::Scalar;
 use crate::model::film::FaceResponse;
 use crate::model::gas::flank_flow;
 use crate::model::parameters::RING_COUNT;
-use crate::model::twist::RingTwist;
 
 /// Twist below which the sealing edge is taken as smoothly in the middle (rad).
 pub const TWIST_SMOOTHING: f64 = 1e-5;
+
+/// The directions of the dual numbers a ring is evaluated in: the state columns its flows
+/// and forces depend on, and time (through the inputs' ramps and the crank).
+pub mod lane {
+    /// The gas mass above the ring (none for ring 1: the cylinder is an input).
+    pub const ABOVE: usize = 0;
+    /// The gas mass of its groove.
+    pub const GROOVE: usize = 1;
+    /// The gas mass below it (none for the oil ring: the crankcase is an input).
+    pub const BELOW: usize = 2;
+    pub const LIFT: usize = 3;
+    pub const LIFT_RATE: usize = 4;
+    /// Its running-face film, which also takes gas volume from its groove.
+    pub const FILM: usize = 5;
+    /// Time: the inputs' rates and the piston's acceleration and jerk.
+    pub const TIME: usize = 6;
+    /// Number of lanes.
+    pub const COUNT: usize = 7;
+}
 
 /// Flows and forces of one ring.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -89,159 +114,309 @@ impl PackEvaluation {
     pub fn friction_force(&self) -> f64 {
         self.rings.iter().map(|ring| ring.friction_force).sum()
     }
-    /// Power the piston spends against ring friction (W).
+    /// Power the piston spends against ring friction (W), ring by ring as the friction
+    /// work's rate sums it.
     pub fn friction_power(&self) -> f64 {
-        -self.friction_force() * self.piston_velocity
+        self.rings.iter().fold(0.0, |power, ring| power + -(ring.friction_force * self.piston_velocity))
     }
 }
 
 /// Axial gaps at the middle of each flank of a ring at lift `z`, whatever its twist:
 /// `(z, c - z)`, unfloored (where the flank squeeze films are taken).
-pub fn mid_flank_gaps(lift: f64, ring: &RingConstants) -> (f64, f64) {
-    (lift, ring.groove_clearance - lift)
+#[inline]
+pub fn mid_flank_gaps<S: Scalar>(lift: S, ring: &RingConstants) -> (S, S) {
+    (lift, S::constant(ring.groove_clearance) - lift)
 }
 
 /// Axial flank gaps at the sealing edges of a ring at lift `z` and twist `psi`: the
 /// smallest gap along each flank (MODEL.md 2.4), `z_bot = min(z_ID, z_OD)` and
 /// `c - max(z_ID, z_OD)`, `|psi|` smoothed over [`TWIST_SMOOTHING`]. Returns
 /// `(lower gap, upper gap)`, unfloored.
-pub fn twisted_flank_gaps(lift: f64, twist: f64, ring: &RingConstants) -> (f64, f64) {
+#[inline]
+pub fn twisted_flank_gaps<S: Scalar>(lift: S, twist: S, ring: &RingConstants) -> (S, S) {
     let smooth = (twist * twist + TWIST_SMOOTHING * TWIST_SMOOTHING).sqrt() - TWIST_SMOOTHING;
-    let edge = 0.5 * ring.radial_width * smooth;
-    (lift - edge, ring.groove_clearance - (lift + edge))
+    let edge = smooth * (0.5 * ring.radial_width);
+    (lift - edge, S::constant(ring.groove_clearance) - (lift + edge))
+}
+
+/// A ring's variables, of type `S`: the pressures above it, in its groove and below it
+/// (Pa), its lift (m) and lift rate (m/s), and its film thickness (m).
+#[derive(Clone, Copy, Debug)]
+pub struct RingVariables<S> {
+    pub above: S,
+    pub groove: S,
+    pub below: S,
+    pub lift: S,
+    pub lift_rate: S,
+    pub film: S,
+}
+
+/// The piston's velocity (m/s) and acceleration (m/s2), of type `S`.
+#[derive(Clone, Copy, Debug)]
+pub struct PistonKinematics<S> {
+    pub velocity: S,
+    pub acceleration: S,
+}
+
+/// What a ring's balance gives, of type `S`: its three flows (kg/s, positive downward), its
+/// axial acceleration (m/s2), its film's rate (m/s) and the friction on it (N, up positive).
+#[derive(Clone, Copy, Debug)]
+pub struct RingRates<S> {
+    pub upper_flank_flow: S,
+    pub lower_flank_flow: S,
+    pub end_gap_flow: S,
+    pub acceleration: S,
+    pub film_rate: S,
+    pub friction_force: S,
+}
+
+/// Where an evaluation's rates go, term by term: `sign` (+1 or -1) times `term`, ring
+/// `ring`'s part of core rate `row` or of quadrature rate `row` (a flow that leaves a volume
+/// is subtracted, not negated first). Plain numbers add up in [`Rates`]; dual numbers also
+/// give the ring's entries of the Jacobian ([`super::linearise`]).
+pub trait RateSink<S> {
+    fn core(&mut self, ring: usize, row: usize, sign: f64, term: &S);
+    fn quadrature(&mut self, ring: usize, row: usize, sign: f64, term: &S);
+}
+
+/// The rates of the core and of the quadratures, summed term by term.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rates {
+    pub core: CoreState,
+    pub quadrature: QuadratureState,
+}
+
+impl Rates {
+    pub fn zeros() -> Self {
+        Self { core: CoreState::zeros(), quadrature: QuadratureState::zeros() }
+    }
+}
+
+impl<S: Scalar> RateSink<S> for Rates {
+    #[inline(always)]
+    fn core(&mut self, _ring: usize, row: usize, sign: f64, term: &S) {
+        self.core[row] += sign * term.value();
+    }
+    #[inline(always)]
+    fn quadrature(&mut self, _ring: usize, row: usize, sign: f64, term: &S) {
+        self.quadrature[row] += sign * term.value();
+    }
 }
 
 impl PackSystem<'_> {
-    /// The crank and the boundary pressures at `time`, and the evaluation they start:
-    /// the gas pressures given, no ring evaluated yet.
-    pub(super) fn evaluation_at(&self, time: f64, pressures: [f64; 5]) -> (PackEvaluation, CrankAt) {
+    /// The evaluation at `(time, core)`, its rates sent to `sink` (MODEL.md 2.4-2.7).
+    pub fn evaluate_into<S: Scalar>(&self, time: f64, core: &CoreState, sink: &mut impl RateSink<S>) -> PackEvaluation {
+        let constants = self.constants;
         let inputs = &self.inputs;
-        let tau = time - inputs.start_time;
         let (crank, motion) = self.crank_at(time);
-        let evaluation = PackEvaluation {
+        // Time as a variable: the ramps of the inputs and the crank's motion carry its
+        // derivative (the jerk only where derivatives are taken).
+        let jerk = if S::DERIVATIVES {
+            constants.crank.jerk_from_sin_cos(crank.sin, crank.cos, crank.omega, inputs.omega_rate)
+        } else {
+            0.0
+        };
+        let piston = PistonKinematics {
+            velocity: S::seeded(motion.velocity, lane::TIME, motion.acceleration),
+            acceleration: S::seeded(motion.acceleration, lane::TIME, jerk),
+        };
+        let elapsed = S::seeded(time - inputs.start_time, lane::TIME, 1.0);
+        let cylinder = (elapsed * inputs.cylinder_pressure_rate + inputs.cylinder_pressure).positive_part();
+        let crankcase = (elapsed * inputs.crankcase_pressure_rate + inputs.crankcase_pressure).positive_part();
+        let mut evaluation = PackEvaluation {
             theta: inputs.theta_at(time),
             piston_position: motion.position,
             piston_velocity: motion.velocity,
             piston_acceleration: motion.acceleration,
-            cylinder_pressure: (inputs.cylinder_pressure + inputs.cylinder_pressure_rate * tau).max(0.0),
-            crankcase_pressure: (inputs.crankcase_pressure + inputs.crankcase_pressure_rate * tau).max(0.0),
-            pressures,
+            cylinder_pressure: cylinder.value(),
+            crankcase_pressure: crankcase.value(),
+            pressures: [0.0; 5],
             rings: [RingEvaluation::default(); RING_COUNT],
         };
-        (evaluation, crank)
-    }
-
-    /// Ring `i`'s axial balance (MODEL.md 2.4-2.5) from its flows, film, friction and twist:
-    /// gas, inertia, flank contact and flank squeeze forces, and the acceleration.
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn ring_evaluation(
-        &self,
-        i: usize,
-        core: &CoreState,
-        (above, below): (f64, f64),
-        piston_acceleration: f64,
-        [upper_flank_flow, lower_flank_flow, end_gap_flow]: [f64; 3],
-        (film, friction_force): (FaceResponse, f64),
-        twist: &RingTwist,
-    ) -> RingEvaluation {
-        let ring = &self.constants.rings[i];
-        let (lift, lift_rate) = (core[RING_LIFT[i]], core[RING_LIFT_RATE[i]]);
-        let viscosity = self.inputs.oil_viscosity;
-        // Mean pressure on each flank (groove pressure at the inner edge, land pressure
-        // at the outer): for a flat ring the groove pressure cancels, and is left out
-        // so that round-off does not make it appear.
-        let gas_force = 0.5 * ring.flank_area * (below - above);
-        let inertia_force = -ring.mass * piston_acceleration;
-        let contact_force = self.constants.circumference * (twist.lower.force - twist.upper.force);
-        // The flank squeeze films at the middle of each (tilted) flank: taken at the
-        // sealing edge they would make a twisted ring's whole flank as thin as its edge.
-        let (lower_mid, upper_mid) = mid_flank_gaps(lift, ring);
-        let squeeze = squeeze_force(lower_mid, lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer)
-            - squeeze_force(upper_mid, -lift_rate, viscosity, ring.squeeze_coefficient, ring.flank_oil_layer);
-        let total = gas_force + inertia_force + contact_force + squeeze + friction_force;
-        RingEvaluation {
-            upper_flank_flow,
-            lower_flank_flow,
-            end_gap_flow,
-            gas_force,
-            inertia_force,
-            contact_force,
-            squeeze_force: squeeze,
-            friction_force,
-            film,
-            twist: twist.twist,
-            twist_iterations: twist.iterations,
-            acceleration: total / ring.mass,
-        }
-    }
-
-    pub fn evaluate(&self, time: f64, core: &CoreState) -> PackEvaluation {
-        let constants = self.constants;
-        let inputs = &self.inputs;
-        let (mut evaluation, _) = self.evaluation_at(time, constants.pressures(core));
-        let ring_pressures = std::array::from_fn(|i| {
-            (evaluation.pressure_above(i), evaluation.groove_pressure(i), evaluation.pressure_below(i))
-        });
-        let films = constants.ring_films(
-            FILM_GAP.map(|state| core[state]),
-            evaluation.piston_velocity,
-            ring_pressures,
-            (inputs.oil_viscosity, inputs.oil_pressure_coefficient),
-        );
-        for i in 0..RING_COUNT {
-            let ring = &constants.rings[i];
-            let (above, groove, below) = ring_pressures[i];
-            let lift = core[RING_LIFT[i]];
-            let (film, friction_force) = films[i];
-            let twist = self.solve_twist(i, lift, (above, below), friction_force);
-            let (lower_gap, upper_gap) = twisted_flank_gaps(lift, twist.twist, ring);
-            let leak = constants.flank_leak_gap;
-            let circumference = constants.circumference;
-            let orifice = &constants.orifice;
-            let flows = [
-                flank_flow(above, groove, upper_gap.max(leak), circumference, ring.laminar_coefficient, orifice),
-                flank_flow(groove, below, lower_gap.max(leak), circumference, ring.laminar_coefficient, orifice),
-                orifice.mass_flow(above, below, ring.end_gap_area),
-            ];
-            evaluation.rings[i] = self.ring_evaluation(
-                i,
-                core,
-                (above, below),
-                evaluation.piston_acceleration,
-                flows,
-                (film, friction_force),
-                &twist,
-            );
-        }
+        let oil = (inputs.oil_viscosity, inputs.oil_pressure_coefficient);
+        let variables: [RingVariables<S>; RING_COUNT] =
+            std::array::from_fn(|i| self.ring_variables(i, core, cylinder, crankcase));
+        let films = constants.ring_films(&variables, piston.velocity, oil);
+        // Ring by ring with the ring's number a constant, so that which volumes are inputs
+        // and which lanes are state columns is settled at compile time (a sixth of the
+        // linearisation's time went to looking them up).
+        const _: () = assert!(RING_COUNT == 3);
+        self.ring_into::<S, 0>(&variables[0], &piston, &films[0], &mut evaluation, sink);
+        self.ring_into::<S, 1>(&variables[1], &piston, &films[1], &mut evaluation, sink);
+        self.ring_into::<S, 2>(&variables[2], &piston, &films[2], &mut evaluation, sink);
         evaluation
     }
 
-    /// The rates of the core and the quadratures from an evaluation at `core`.
-    pub(super) fn rates(&self, evaluation: &PackEvaluation, core: &CoreState) -> (CoreState, QuadratureState) {
-        let [ring1, ring2, ring3] = evaluation.rings;
-        let mut rate = CoreState::zeros();
-        rate[GROOVE1_MASS] = ring1.upper_flank_flow - ring1.lower_flank_flow;
-        rate[LAND2_MASS] = ring1.lower_flank_flow + ring1.end_gap_flow - ring2.upper_flank_flow - ring2.end_gap_flow;
-        rate[GROOVE2_MASS] = ring2.upper_flank_flow - ring2.lower_flank_flow;
-        rate[LAND3_MASS] = ring2.lower_flank_flow + ring2.end_gap_flow - ring3.upper_flank_flow - ring3.end_gap_flow;
-        rate[GROOVE3_MASS] = ring3.upper_flank_flow - ring3.lower_flank_flow;
-        for i in 0..RING_COUNT {
-            rate[RING_LIFT[i]] = core[RING_LIFT_RATE[i]];
-            rate[RING_LIFT_RATE[i]] = evaluation.rings[i].acceleration;
-            rate[FILM_GAP[i]] = evaluation.rings[i].film.gap_rate;
+    /// Ring `I`'s balance, its rates into `sink`, its pressures and results into
+    /// `evaluation`.
+    #[inline(always)]
+    fn ring_into<S: Scalar, const I: usize>(
+        &self,
+        variables: &RingVariables<S>,
+        piston: &PistonKinematics<S>,
+        film: &RingFilm<S>,
+        evaluation: &mut PackEvaluation,
+        sink: &mut impl RateSink<S>,
+    ) {
+        evaluation.pressures[2 * I] = variables.groove.value();
+        if I + 1 < RING_COUNT {
+            evaluation.pressures[2 * I + 1] = variables.below.value();
         }
-        let mut quadrature = QuadratureState::zeros();
-        quadrature[CYLINDER_OUTFLOW] = evaluation.cylinder_outflow();
-        quadrature[BLOWBY_MASS] = evaluation.blowby_flow();
-        quadrature[BLOWBACK_MASS] = evaluation.blowback_flow();
-        quadrature[CREVICE_RETURN_MASS] = evaluation.crevice_return_flow();
-        quadrature[FRICTION_WORK] = evaluation.friction_power();
-        for (i, ring) in evaluation.rings.iter().enumerate() {
-            quadrature[RING_GAP_MASS[i]] = ring.end_gap_flow;
-            quadrature[RING_LOWER_FLANK_MASS[i]] = ring.lower_flank_flow;
-            quadrature[RING_UPPER_FLANK_MASS[i]] = ring.upper_flank_flow;
+        let (rates, ring) = self.ring_balance(I, variables, piston, film);
+        evaluation.rings[I] = ring;
+        self.rates_into(I, &rates, variables, piston.velocity, sink);
+    }
+
+    /// The evaluation at `(time, core)` in plain numbers.
+    pub fn evaluate(&self, time: f64, core: &CoreState) -> PackEvaluation {
+        self.evaluate_into::<f64>(time, core, &mut Rates::zeros())
+    }
+
+    /// Ring `i`'s variables from the state: each gas mass's pressure (a groove's with the
+    /// volume its ring's film takes), the boundaries' pressures given, each state a lane.
+    fn ring_variables<S: Scalar>(&self, i: usize, core: &CoreState, cylinder: S, crankcase: S) -> RingVariables<S> {
+        let constants = self.constants;
+        let film = S::seeded(core[FILM_GAP[i]], lane::FILM, 1.0);
+        let gas = |state: usize, lane: usize| constants.gas_pressure(state, S::seeded(core[state], lane, 1.0), film);
+        RingVariables {
+            above: REGION_ABOVE[i].map_or(cylinder, |state| gas(state, lane::ABOVE)),
+            groove: gas(GROOVE[i], lane::GROOVE),
+            below: REGION_BELOW[i].map_or(crankcase, |state| gas(state, lane::BELOW)),
+            lift: S::seeded(core[RING_LIFT[i]], lane::LIFT, 1.0),
+            lift_rate: S::seeded(core[RING_LIFT_RATE[i]], lane::LIFT_RATE, 1.0),
+            film,
         }
-        quadrature[CYLINDER_ENTHALPY_OUTFLOW] = self.constants.enthalpy_per_mass * evaluation.cylinder_outflow();
-        (rate, quadrature)
+    }
+
+    /// Ring `i`'s balance (MODEL.md 2.4-2.6) from its variables and its film: the twist,
+    /// the flows through the sealing-edge gaps and the end gap, and the axial gas, inertia,
+    /// flank contact, flank squeeze and friction forces.
+    #[inline(always)]
+    fn ring_balance<S: Scalar>(
+        &self,
+        i: usize,
+        v: &RingVariables<S>,
+        piston: &PistonKinematics<S>,
+        film: &RingFilm<S>,
+    ) -> (RingRates<S>, RingEvaluation) {
+        let constants = self.constants;
+        let ring = &constants.rings[i];
+        // The twist: Newton on the moment balance in plain numbers, its derivatives by the
+        // implicit function theorem.
+        let solved = self.solve_twist(i, v.lift.value(), (v.above.value(), v.below.value()), film.friction.value());
+        let residual = if S::DERIVATIVES {
+            constants.twist_residual_at(i, v.lift, (v.above, v.below), film.friction, &solved)
+        } else {
+            S::constant(0.0)
+        };
+        let twist = S::implicit(solved.twist, residual, solved.balance_slope);
+        let (lower_gap, upper_gap) = twisted_flank_gaps(v.lift, twist, ring);
+        let leak = constants.flank_leak_gap;
+        let (circumference, orifice) = (constants.circumference, &constants.orifice);
+        let upper_flank_flow =
+            flank_flow(v.above, v.groove, upper_gap.at_least(leak), circumference, ring.laminar_coefficient, orifice);
+        let lower_flank_flow =
+            flank_flow(v.groove, v.below, lower_gap.at_least(leak), circumference, ring.laminar_coefficient, orifice);
+        let end_gap_flow = orifice.mass_flow(v.above, v.below, ring.end_gap_area);
+        // Mean pressure on each flank (groove pressure at the inner edge, land pressure
+        // at the outer): for a flat ring the groove pressure cancels, and is left out
+        // so that round-off does not make it appear.
+        let gas_force = (v.below - v.above) * (0.5 * ring.flank_area);
+        let inertia_force = piston.acceleration * (-ring.mass);
+        // Contact over the tilted flanks: the lower at gap z and slope -psi, the upper at
+        // gap c - z and slope psi.
+        let (lower, upper) = (&solved.lower, &solved.upper);
+        let contact_force = S::chain(
+            circumference * (lower.force - upper.force),
+            [v.lift, twist],
+            [
+                circumference * (lower.force_by_gap + upper.force_by_gap),
+                circumference * (-lower.force_by_slope - upper.force_by_slope),
+            ],
+        );
+        // The flank squeeze films at the middle of each (tilted) flank: taken at the
+        // sealing edge they would make a twisted ring's whole flank as thin as its edge.
+        let (lower_mid, upper_mid) = mid_flank_gaps(v.lift, ring);
+        let viscosity = self.inputs.oil_viscosity;
+        let (coefficient, layer) = (ring.squeeze_coefficient, ring.flank_oil_layer);
+        let squeeze = squeeze_force(lower_mid, v.lift_rate, viscosity, coefficient, layer)
+            - squeeze_force(upper_mid, -v.lift_rate, viscosity, coefficient, layer);
+        let total = gas_force + inertia_force + contact_force + squeeze + film.friction;
+        let rates = RingRates {
+            upper_flank_flow,
+            lower_flank_flow,
+            end_gap_flow,
+            acceleration: total / ring.mass,
+            film_rate: film.rate,
+            friction_force: film.friction,
+        };
+        let evaluation = RingEvaluation {
+            upper_flank_flow: upper_flank_flow.value(),
+            lower_flank_flow: lower_flank_flow.value(),
+            end_gap_flow: end_gap_flow.value(),
+            gas_force: gas_force.value(),
+            inertia_force: inertia_force.value(),
+            contact_force: contact_force.value(),
+            squeeze_force: squeeze.value(),
+            friction_force: film.friction.value(),
+            film: film.response,
+            twist: solved.twist,
+            twist_iterations: solved.iterations,
+            acceleration: rates.acceleration.value(),
+        };
+        (rates, evaluation)
+    }
+
+    /// Ring `i`'s terms of the rates: its flows into and out of the volumes around it, its
+    /// kinematics, its film, and the quadratures it feeds. Each row's terms arrive in ring
+    /// order (a land's from the ring above, then the ring below).
+    #[inline(always)]
+    fn rates_into<S: Scalar>(
+        &self,
+        i: usize,
+        rates: &RingRates<S>,
+        v: &RingVariables<S>,
+        piston_velocity: S,
+        sink: &mut impl RateSink<S>,
+    ) {
+        let RingRates { upper_flank_flow: upper, lower_flank_flow: lower, end_gap_flow: gap, .. } = rates;
+        if let Some(row) = REGION_ABOVE[i] {
+            sink.core(i, row, -1.0, upper);
+            sink.core(i, row, -1.0, gap);
+        }
+        sink.core(i, GROOVE[i], 1.0, upper);
+        sink.core(i, GROOVE[i], -1.0, lower);
+        if let Some(row) = REGION_BELOW[i] {
+            sink.core(i, row, 1.0, lower);
+            sink.core(i, row, 1.0, gap);
+        }
+        sink.core(i, RING_LIFT[i], 1.0, &v.lift_rate);
+        sink.core(i, RING_LIFT_RATE[i], 1.0, &rates.acceleration);
+        sink.core(i, FILM_GAP[i], 1.0, &rates.film_rate);
+        if i == 0 {
+            // What leaves the cylinder: ring 1's end gap and upper flank. Reverse blow-by
+            // leaves land 2 upward, the crevice return groove 1: each counts while reversed.
+            let outflow = *gap + *upper;
+            sink.quadrature(i, CYLINDER_OUTFLOW, 1.0, &outflow);
+            if gap.value() < 0.0 {
+                sink.quadrature(i, BLOWBACK_MASS, -1.0, gap);
+            }
+            if lower.value() < 0.0 {
+                sink.quadrature(i, BLOWBACK_MASS, -1.0, lower);
+            }
+            if upper.value() < 0.0 {
+                sink.quadrature(i, CREVICE_RETURN_MASS, -1.0, upper);
+            }
+            sink.quadrature(i, CYLINDER_ENTHALPY_OUTFLOW, 1.0, &(outflow * self.constants.enthalpy_per_mass));
+        }
+        if i + 1 == RING_COUNT {
+            sink.quadrature(i, BLOWBY_MASS, 1.0, gap);
+            sink.quadrature(i, BLOWBY_MASS, 1.0, lower);
+        }
+        // Power the piston spends against this ring's friction, -F v.
+        sink.quadrature(i, FRICTION_WORK, -1.0, &(rates.friction_force * piston_velocity));
+        sink.quadrature(i, RING_GAP_MASS[i], 1.0, gap);
+        sink.quadrature(i, RING_LOWER_FLANK_MASS[i], 1.0, lower);
+        sink.quadrature(i, RING_UPPER_FLANK_MASS[i], 1.0, upper);
     }
 }

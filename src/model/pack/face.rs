@@ -1,11 +1,14 @@
 //! The running-face film as a ring's balance sees it: the face tables' inputs from the
 //! pressures and the oil, the film's rate and the axial friction on the ring (viscous shear
-//! and boundary friction), in plain numbers and with their partial derivatives.
+//! and boundary friction), over [`Scalar`] (plain numbers, or with their partial
+//! derivatives).
+
+use std::array::from_fn;
 
 use super::constants::PackConstants;
-use crate::math;
-use crate::model::dual::Dual;
-use crate::model::film::{FaceInputs, FaceResponse, FaceTable};
+use super::evaluate::RingVariables;
+use crate::model::dual::{Dual, Scalar};
+use crate::model::film::{FaceInputs, FaceResponse, FaceTable, FilmValues};
 use crate::model::parameters::RING_COUNT;
 
 /// Sliding speed (m/s) over which boundary friction turns round at a dead centre: the
@@ -14,129 +17,160 @@ pub const FRICTION_SMOOTHING_SPEED: f64 = 0.05;
 /// Ambient pressure (Pa) that the film viscosity's gauge pressure is taken from.
 const AMBIENT_PRESSURE: f64 = crate::model::parameters::ATMOSPHERIC_PRESSURE;
 
-/// A ring's film rate (m/s) and axial friction (N) with their partial derivatives by
-/// `(gap, piston velocity, p_above, p_groove, p_below)`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FilmPartials {
-    /// The film's response in plain numbers (as [`PackConstants::ring_films`] gives it).
-    pub values: FaceResponse,
-    pub rate: f64,
-    pub friction: f64,
-    pub rate_by: [f64; 5],
-    pub friction_by: [f64; 5],
+/// A ring's running-face film in its balance: the table's response in plain numbers (for
+/// the outputs), and the film's rate (m/s) and the axial friction on the ring (N, up
+/// positive) of type `S`.
+#[derive(Clone, Copy, Debug)]
+pub struct RingFilm<S> {
+    pub response: FaceResponse,
+    pub rate: S,
+    pub friction: S,
 }
 
+/// What a face table is evaluated at, of type `S`: its gap, the sliding speed, the applied
+/// load (elastic plus groove back pressure, N/m), the Roelands viscosity at the face's mean
+/// pressure and the gas pressures at the face's upper and lower edges.
+#[derive(Clone, Copy, Debug)]
+struct FilmArguments<S> {
+    gap: S,
+    sliding_velocity: S,
+    applied_load: S,
+    viscosity: S,
+    pressure_upper: S,
+    pressure_lower: S,
+}
+
+impl<S: Scalar> FilmArguments<S> {
+    fn values(&self) -> FaceInputs {
+        FaceInputs {
+            gap: self.gap.value(),
+            sliding_velocity: self.sliding_velocity.value(),
+            viscosity: self.viscosity.value(),
+            pressure_upper: self.pressure_upper.value(),
+            pressure_lower: self.pressure_lower.value(),
+            applied_load: self.applied_load.value(),
+        }
+    }
+
+    /// The table's response with its partial derivatives by its own four variables (gap,
+    /// sliding velocity, applied load, viscosity: [`FaceTable::respond_with_derivatives`]),
+    /// and by a fifth, the edge pressures' difference `p_U - p_B`, which the table takes as
+    /// given: it acts through the gas-driven shear, `(p_U - p_B)` times the table's
+    /// coefficient (the pressures' other effect, through the gas load, is below in
+    /// [`Self::lift`]).
+    fn respond_with_derivatives(face: &FaceTable, inputs: &FaceInputs) -> FilmValues<FilmDual> {
+        let film = face.respond_with_derivatives(inputs);
+        let widen = |dual: Dual, by_difference: f64| {
+            let [a, b, c, d] = dual.gradient;
+            FilmDual { value: dual.value, gradient: [a, b, c, d, by_difference] }
+        };
+        FilmValues {
+            gap_rate: widen(film.gap_rate, 0.0),
+            gas_load: film.gas_load,
+            hydrodynamic_load: film.hydrodynamic_load,
+            asperity_load: widen(film.asperity_load, 0.0),
+            viscous_friction: widen(film.viscous_friction, film.gas_shear_coefficient),
+            contact_area: widen(film.contact_area, 0.0),
+            gas_weight: film.gas_weight,
+            gas_shear_coefficient: film.gas_shear_coefficient,
+        }
+    }
+
+    /// A ring film computed in the film's own variables ([`FilmDual`]) carried into `S` by
+    /// the chain rule. The gas load `b (w (p_U - p_B) + p_B)` that the table subtracts from
+    /// the applied load (`b` the face width, `w` the table's weight at this gap) makes the
+    /// edge pressures act through its load variable as well.
+    fn lift(&self, film: &RingFilm<FilmDual>, gas_weight: f64, width: f64) -> RingFilm<S> {
+        let difference = self.pressure_upper - self.pressure_lower;
+        let load = self.applied_load - (difference * gas_weight + self.pressure_lower) * width;
+        let arguments = [self.gap, self.sliding_velocity, load, self.viscosity, difference];
+        let lift = |dual: FilmDual| S::chain(dual.value, arguments, dual.gradient);
+        RingFilm { response: film.response, rate: lift(film.rate), friction: lift(film.friction) }
+    }
+}
+
+/// The film's variables with derivatives: gap, sliding velocity, applied load, viscosity
+/// and the edge pressures' difference.
+type FilmDual = Dual<5>;
+
 impl PackConstants {
-    /// The face film's inputs for ring `i`: its applied load (elastic plus groove-back
-    /// pressure) and the Roelands viscosity at the face's mean pressure, with
-    /// `d viscosity / d p_groove`.
-    fn face_inputs(
+    /// The face film's arguments for ring `i`: its applied load (elastic plus groove-back
+    /// pressure) and the Roelands viscosity at the face's mean pressure.
+    fn film_arguments<S: Scalar>(
         &self,
         i: usize,
-        gap: f64,
-        piston_velocity: f64,
-        (above, groove, below): (f64, f64, f64),
+        gap: S,
+        piston_velocity: S,
+        (above, groove, below): (S, S, S),
         (viscosity_at_zero_pressure, pressure_coefficient): (f64, f64),
-    ) -> (FaceInputs, f64) {
+    ) -> FilmArguments<S> {
         let ring = &self.rings[i];
-        let applied_load = ring.elastic_load + ring.axial_height * groove;
-        let mean_gauge = ring.elastic_pressure + groove - AMBIENT_PRESSURE;
-        let viscosity = viscosity_at_zero_pressure * math::exp(pressure_coefficient * mean_gauge.max(0.0));
-        let viscosity_by_groove = if mean_gauge > 0.0 { viscosity * pressure_coefficient } else { 0.0 };
+        let applied_load = groove * ring.axial_height + ring.elastic_load;
+        let mean_gauge = groove + ring.elastic_pressure - AMBIENT_PRESSURE;
+        let viscosity = S::exp(mean_gauge.positive_part() * pressure_coefficient) * viscosity_at_zero_pressure;
         // The liner moves past the ring at -v: along +x (downward) when the piston rises.
-        let inputs = FaceInputs {
+        FilmArguments {
             gap,
             sliding_velocity: piston_velocity,
+            applied_load,
             viscosity,
             pressure_upper: above,
             pressure_lower: below,
-            applied_load,
-        };
-        (inputs, viscosity_by_groove)
+        }
     }
 
-    /// Boundary friction `tau0 A_e + zeta W_a` of ring `i` (N/m) from the face's contact
-    /// integral and asperity load.
-    fn boundary_friction(&self, i: usize, contact_area: f64, asperity_load: f64) -> f64 {
-        self.rings[i].boundary_shear * contact_area + self.asperity_friction_coefficient * asperity_load
-    }
-
-    /// Film response and the axial friction force on each ring (N, up positive): viscous
-    /// shear plus boundary friction `tau0 A_e + zeta W_a` against the sliding direction.
-    /// The rings' films are solved side by side ([`FaceTable::respond_each`]).
-    pub fn ring_films(
+    /// Each ring's film: its rate and the axial friction on the ring (N, up positive),
+    /// viscous shear plus boundary friction `tau0 A_e + zeta W_a` against the sliding
+    /// direction. In plain numbers the rings' films are solved side by side
+    /// ([`FaceTable::respond_each`]); with derivatives ring by ring (side by side, the dual
+    /// numbers of three faces spill out of the registers: 2 % slower over the benchmark).
+    pub fn ring_films<S: Scalar>(
         &self,
-        gaps: [f64; RING_COUNT],
-        piston_velocity: f64,
-        pressures: [(f64, f64, f64); RING_COUNT],
+        variables: &[RingVariables<S>; RING_COUNT],
+        piston_velocity: S,
         oil: (f64, f64),
-    ) -> [(FaceResponse, f64); RING_COUNT] {
-        let inputs = std::array::from_fn(|i| self.face_inputs(i, gaps[i], piston_velocity, pressures[i], oil).0);
-        let responses = FaceTable::respond_each(self.rings.each_ref().map(|ring| &*ring.face), inputs);
-        let (direction, _) = friction_direction(piston_velocity);
-        std::array::from_fn(|i| {
-            let response = responses[i];
-            let boundary = self.boundary_friction(i, response.contact_area, response.asperity_load);
-            let axial = -self.circumference * (response.viscous_friction + boundary * direction);
-            (response, axial)
-        })
+    ) -> [RingFilm<S>; RING_COUNT] {
+        let arguments = |i: usize| {
+            let v = &variables[i];
+            self.film_arguments(i, v.film, piston_velocity, (v.above, v.groove, v.below), oil)
+        };
+        if S::DERIVATIVES {
+            // Friction in the film's own five variables ([`FilmDual`]), then carried into
+            // `S`: two values lifted instead of the four the friction is made of.
+            let direction = friction_direction(FilmDual::variable(piston_velocity.value(), 1));
+            from_fn(|i| {
+                let face = &self.rings[i].face;
+                let arguments = arguments(i);
+                let response = FilmArguments::<S>::respond_with_derivatives(face, &arguments.values());
+                let film = self.ring_film(i, &response, direction);
+                arguments.lift(&film, response.gas_weight, face.key.width)
+            })
+        } else {
+            let direction = friction_direction(piston_velocity);
+            let tables = self.rings.each_ref().map(|ring| &*ring.face);
+            let responses = FaceTable::respond_each(tables, from_fn(|i| arguments(i).values()));
+            from_fn(|i| self.ring_film(i, &responses[i].constants(), direction))
+        }
     }
 
-    /// [`Self::ring_films`]' rate and axial friction of ring `i` with their partial
-    /// derivatives by `(gap, piston velocity, p_above, p_groove, p_below)`, from the film's
-    /// dual numbers (ring by ring: see [`FaceTable::respond_with_derivatives`]).
-    pub fn ring_film_partials(
-        &self,
-        i: usize,
-        gap: f64,
-        piston_velocity: f64,
-        pressures: (f64, f64, f64),
-        oil: (f64, f64),
-    ) -> FilmPartials {
-        let height = self.rings[i].axial_height;
-        let (inputs, viscosity_by_groove) = self.face_inputs(i, gap, piston_velocity, pressures, oil);
-        let values = self.rings[i].face.respond_with_derivatives(&inputs);
-        // Each value's partials: gap, velocity, p_above, p_groove, p_below. The gas load
-        // b (w p_U + (1 - w) p_B), b the face width (the axial height), enters the balance
-        // as a negative applied load.
-        let by = |dual: Dual, shear: f64| {
-            let [gap, velocity, load, eta] = dual.gradient;
-            [
-                gap,
-                velocity,
-                -load * height * values.gas_weight + shear,
-                load * height + eta * viscosity_by_groove,
-                -load * height * (1.0 - values.gas_weight) - shear,
-            ]
-        };
-        let viscous = by(values.viscous_friction, values.gas_shear_coefficient);
-        let rate_by = by(values.gap_rate, 0.0);
-        let (direction, direction_by_velocity) = friction_direction(piston_velocity);
-        let boundary = self.boundary_friction(i, values.contact_area.value, values.asperity_load.value);
-        let boundary_by_gap =
-            self.boundary_friction(i, values.contact_area.gradient[0], values.asperity_load.gradient[0]);
-        let c = -self.circumference;
-        FilmPartials {
-            values: values.values(),
-            rate: values.gap_rate.value,
-            friction: c * (values.viscous_friction.value + boundary * direction),
-            rate_by,
-            friction_by: [
-                c * (viscous[0] + boundary_by_gap * direction),
-                c * (viscous[1] + boundary * direction_by_velocity),
-                c * viscous[2],
-                c * viscous[3],
-                c * viscous[4],
-            ],
+    /// Ring `i`'s film rate and axial friction from its face's response.
+    #[inline]
+    fn ring_film<T: Scalar>(&self, i: usize, film: &FilmValues<T>, direction: T) -> RingFilm<T> {
+        let boundary =
+            film.contact_area * self.rings[i].boundary_shear + film.asperity_load * self.asperity_friction_coefficient;
+        RingFilm {
+            response: film.values(),
+            rate: film.gap_rate,
+            friction: (film.viscous_friction + boundary * direction) * (-self.circumference),
         }
     }
 }
 
 /// Direction of boundary friction: `sign(v)` smoothed over
-/// [`FRICTION_SMOOTHING_SPEED`], `v / sqrt(v^2 + v0^2)`, and its derivative by `v`.
+/// [`FRICTION_SMOOTHING_SPEED`], `v / sqrt(v^2 + v0^2)`.
 #[inline]
-fn friction_direction(piston_velocity: f64) -> (f64, f64) {
+fn friction_direction<S: Scalar>(piston_velocity: S) -> S {
     let smoothing = FRICTION_SMOOTHING_SPEED * FRICTION_SMOOTHING_SPEED;
-    let inverse_speed = 1.0 / (piston_velocity * piston_velocity + smoothing).sqrt();
-    (piston_velocity * inverse_speed, smoothing * inverse_speed * inverse_speed * inverse_speed)
+    let inverse_speed = S::constant(1.0) / (piston_velocity * piston_velocity + smoothing).sqrt();
+    piston_velocity * inverse_speed
 }

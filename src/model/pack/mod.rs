@@ -31,9 +31,10 @@
 //! Jacobian's pattern); [`constants`] what is derived once from the parameters; [`face`] the
 //! running-face film and its friction as the ring's balance sees them; [`ramp`] the inputs
 //! over a step and the crank they drive; [`evaluate`] the flows and forces at one state and
-//! the rates they give; [`linearise`] their analytic Jacobian; [`system`] the `OdeSystem`
-//! the solver integrates, with the step limits at the squeeze films' kinks. The twist's
-//! Newton is in [`super::twist`].
+//! the rates they give, written once over [`Scalar`](super::dual::Scalar); [`linearise`]
+//! the same evaluation in dual numbers, whose derivatives are the Jacobian; [`system`] the
+//! `OdeSystem` the solver integrates, with the step limits at the squeeze films' kinks. The
+//! twist's Newton is in [`super::twist`].
 
 use std::cell::Cell;
 

@@ -2,7 +2,7 @@
 //! scales, the discrete regime, the admissible states and the steps that end at the flank
 //! squeeze films' kinks.
 
-use super::evaluate::mid_flank_gaps;
+use super::evaluate::{mid_flank_gaps, Rates};
 use super::state::*;
 use super::PackSystem;
 use crate::model::parameters::RING_COUNT;
@@ -95,12 +95,14 @@ impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
         core: &CoreState,
         out: &mut Linearisation<CORE_STATES, QUADRATURES>,
     ) -> Option<(CoreState, QuadratureState)> {
-        let evaluation = self.evaluate_with_linearisation_into(time, core, out);
-        Some(self.rates(&evaluation, core))
+        let (_, rates) = self.evaluate_with_linearisation_into(time, core, out);
+        Some((rates.core, rates.quadrature))
     }
 
     fn rhs(&self, time: f64, core: &CoreState) -> (CoreState, QuadratureState) {
-        self.rates(&self.evaluate(time, core), core)
+        let mut rates = Rates::zeros();
+        self.evaluate_into::<f64>(time, core, &mut rates);
+        (rates.core, rates.quadrature)
     }
 
     fn core_scale(&self) -> CoreState {

@@ -2,8 +2,9 @@
 //! state of the reference case (medians of 7 batches). A benchmark, not a test.
 //! Run: `cargo run --release --example rhs_cost`.
 
+use ringpack::cosim::InputRamp;
 use ringpack::cosim::{Input, Inputs, Parameters, Simulation};
-use ringpack::model::pack::{InputRamp, PackSystem, RingVariables, FILM_GAP};
+use ringpack::model::pack::{PackSystem, RingVariables, FILM_GAP};
 use ringpack::reference::PressureTrace;
 use ringpack::solver::OdeSystem;
 use std::hint::black_box;

@@ -8,9 +8,9 @@
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
 use crate::cosim::simulation::Inputs;
-use crate::cosim::Parameters;
+use crate::cosim::{InputRamp, Parameters};
 use crate::model::oil::{roelands_pressure_coefficient, roelands_viscosity};
-use crate::model::pack::{CoreState, InputRamp, PackConstants, PackSystem, CORE_STATES, QUADRATURES};
+use crate::model::pack::{CoreState, PackConstants, PackSystem, CORE_STATES, QUADRATURES};
 use crate::solver::OdeSystem;
 
 /// Number of core states and quadratures (for the caller's buffers).

@@ -1,7 +1,7 @@
 //! Whole-model tests of the ring pack: conservation, equilibrium, bounds, Jacobian, and the
 //! reference case's numbers.
 
-use ringpack::cosim::{Input, Inputs, Parameters, Simulation};
+use ringpack::cosim::{Input, InputRamp, Inputs, Parameters, Simulation};
 use ringpack::model::pack::*;
 use ringpack::model::parameters::RING_COUNT;
 use ringpack::reference::PressureTrace;

@@ -5,9 +5,11 @@
 //! [`crate::ode`] interface.
 
 pub mod outputs;
+pub mod ramp;
 pub mod simulation;
 
 pub use outputs::{Outputs, RingOutputs};
+pub use ramp::InputRamp;
 pub use simulation::{Input, Inputs, Simulation};
 
 use crate::model::parameters::{ModelParameters, ParameterError};

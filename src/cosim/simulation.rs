@@ -3,6 +3,7 @@
 //! it one-to-one.
 
 use super::outputs::Outputs;
+use super::ramp::InputRamp;
 use super::Parameters;
 use crate::math;
 use crate::model::oil::{roelands_pressure_coefficient, roelands_viscosity};

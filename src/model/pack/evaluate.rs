@@ -11,7 +11,7 @@
 use super::constants::RingConstants;
 use super::face::RingFilm;
 use super::state::*;
-use super::PackSystem;
+use super::{Boundary, PackSystem};
 use crate::model::contact::squeeze_force;
 use crate::model::dual::Scalar;
 use crate::model::film::FaceResponse;
@@ -203,16 +203,16 @@ impl<S: Scalar> RateSink<S> for Rates {
     }
 }
 
-impl PackSystem<'_> {
+impl<B: Boundary> PackSystem<'_, B> {
     /// The evaluation at `(time, core)`, its rates sent to `sink` (MODEL.md 2.4-2.7).
     pub fn evaluate_into<S: Scalar>(&self, time: f64, core: &CoreState, sink: &mut impl RateSink<S>) -> PackEvaluation {
         let constants = self.constants;
-        let inputs = &self.inputs;
-        let (crank, motion) = self.crank_at(time);
+        let (surroundings, motion) = self.surroundings_at(time);
         // Time as a variable: the ramps of the inputs and the crank's motion carry its
         // derivative (the jerk only where derivatives are taken).
         let jerk = if S::DERIVATIVES {
-            constants.crank.jerk_from_sin_cos(crank.sin, crank.cos, crank.omega, inputs.omega_rate)
+            let (sin, cos) = surroundings.sin_cos;
+            constants.crank.jerk_from_sin_cos(sin, cos, surroundings.omega, surroundings.omega_rate)
         } else {
             0.0
         };
@@ -220,11 +220,11 @@ impl PackSystem<'_> {
             velocity: S::seeded(motion.velocity, lane::TIME, motion.acceleration),
             acceleration: S::seeded(motion.acceleration, lane::TIME, jerk),
         };
-        let elapsed = S::seeded(time - inputs.start_time, lane::TIME, 1.0);
-        let cylinder = (elapsed * inputs.cylinder_pressure_rate + inputs.cylinder_pressure).positive_part();
-        let crankcase = (elapsed * inputs.crankcase_pressure_rate + inputs.crankcase_pressure).positive_part();
+        let boundary = |pressure: f64, rate: f64| S::seeded(pressure, lane::TIME, rate).positive_part();
+        let cylinder = boundary(surroundings.cylinder_pressure, surroundings.cylinder_pressure_rate);
+        let crankcase = boundary(surroundings.crankcase_pressure, surroundings.crankcase_pressure_rate);
         let mut evaluation = PackEvaluation {
-            theta: inputs.theta_at(time),
+            theta: surroundings.theta,
             piston_position: motion.position,
             piston_velocity: motion.velocity,
             piston_acceleration: motion.acceleration,
@@ -233,7 +233,7 @@ impl PackSystem<'_> {
             pressures: [0.0; 5],
             rings: [RingEvaluation::default(); RING_COUNT],
         };
-        let oil = (inputs.oil_viscosity, inputs.oil_pressure_coefficient);
+        let oil = (surroundings.oil_viscosity, surroundings.oil_pressure_coefficient);
         let variables: [RingVariables<S>; RING_COUNT] =
             std::array::from_fn(|i| self.ring_variables(i, core, cylinder, crankcase));
         let films = constants.ring_films(&variables, piston.velocity, oil);
@@ -241,9 +241,10 @@ impl PackSystem<'_> {
         // and which lanes are state columns is settled at compile time (a sixth of the
         // linearisation's time went to looking them up).
         const _: () = assert!(RING_COUNT == 3);
-        self.ring_into::<S, 0>(&variables[0], &piston, &films[0], &mut evaluation, sink);
-        self.ring_into::<S, 1>(&variables[1], &piston, &films[1], &mut evaluation, sink);
-        self.ring_into::<S, 2>(&variables[2], &piston, &films[2], &mut evaluation, sink);
+        let viscosity = surroundings.oil_viscosity;
+        self.ring_into::<S, 0>(&variables[0], &piston, &films[0], viscosity, &mut evaluation, sink);
+        self.ring_into::<S, 1>(&variables[1], &piston, &films[1], viscosity, &mut evaluation, sink);
+        self.ring_into::<S, 2>(&variables[2], &piston, &films[2], viscosity, &mut evaluation, sink);
         evaluation
     }
 
@@ -255,6 +256,7 @@ impl PackSystem<'_> {
         variables: &RingVariables<S>,
         piston: &PistonKinematics<S>,
         film: &RingFilm<S>,
+        oil_viscosity: f64,
         evaluation: &mut PackEvaluation,
         sink: &mut impl RateSink<S>,
     ) {
@@ -262,7 +264,7 @@ impl PackSystem<'_> {
         if I + 1 < RING_COUNT {
             evaluation.pressures[2 * I + 1] = variables.below.value();
         }
-        let (rates, ring) = self.ring_balance(I, variables, piston, film);
+        let (rates, ring) = self.ring_balance(I, variables, piston, film, oil_viscosity);
         evaluation.rings[I] = ring;
         self.rates_into(I, &rates, variables, piston.velocity, sink);
     }
@@ -298,6 +300,7 @@ impl PackSystem<'_> {
         v: &RingVariables<S>,
         piston: &PistonKinematics<S>,
         film: &RingFilm<S>,
+        viscosity: f64,
     ) -> (RingRates<S>, RingEvaluation) {
         let constants = self.constants;
         let ring = &constants.rings[i];
@@ -337,7 +340,6 @@ impl PackSystem<'_> {
         // The flank squeeze films at the middle of each (tilted) flank: taken at the
         // sealing edge they would make a twisted ring's whole flank as thin as its edge.
         let (lower_mid, upper_mid) = mid_flank_gaps(v.lift, ring);
-        let viscosity = self.inputs.oil_viscosity;
         let (coefficient, layer) = (ring.squeeze_coefficient, ring.flank_oil_layer);
         let squeeze = squeeze_force(lower_mid, v.lift_rate, viscosity, coefficient, layer)
             - squeeze_force(upper_mid, -v.lift_rate, viscosity, coefficient, layer);

@@ -5,7 +5,7 @@
 
 use super::evaluate::{lane, PackEvaluation, RateSink, Rates};
 use super::state::*;
-use super::PackSystem;
+use super::{Boundary, PackSystem};
 use crate::model::dual::Dual;
 use crate::model::parameters::RING_COUNT;
 use crate::ode::Linearisation;
@@ -67,7 +67,7 @@ impl RateSink<RingDual> for JacobianSink<'_> {
     }
 }
 
-impl PackSystem<'_> {
+impl<B: Boundary> PackSystem<'_, B> {
     /// The linearisation: the Jacobian by the state and the explicit time derivative (the
     /// input ramps and the piston's jerk), exact derivatives of the right-hand side's own
     /// code (checked against finite differences in the tests). Each ring couples only to

@@ -29,8 +29,8 @@
 //!
 //! The files, one seam each: [`state`] the layout of the state vector (named indices, the
 //! Jacobian's pattern); [`constants`] what is derived once from the parameters; [`face`] the
-//! running-face film and its friction as the ring's balance sees them; [`ramp`] the inputs
-//! over a step and the crank they drive; [`evaluate`] the flows and forces at one state and
+//! running-face film and its friction as the ring's balance sees them; [`boundary`] the
+//! surroundings at one instant, which the co-simulation driver gives; [`evaluate`] the flows and forces at one state and
 //! the rates they give, written once over [`Scalar`](super::dual::Scalar); [`linearise`]
 //! the same evaluation in dual numbers, whose derivatives are the Jacobian; [`system`] the
 //! `OdeSystem` the solver integrates, with the step limits at the squeeze films' kinks. The
@@ -41,39 +41,37 @@ use std::cell::Cell;
 use super::kinematics::PistonMotion;
 use super::parameters::RING_COUNT;
 
+mod boundary;
 mod constants;
 mod evaluate;
 mod face;
 mod linearise;
-mod ramp;
 mod state;
 mod system;
 
+pub use self::boundary::*;
 pub use self::constants::*;
 pub use self::evaluate::*;
 pub use self::face::*;
-pub use self::ramp::*;
 pub use self::state::*;
 pub use self::system::*;
 // The twist's balance was solved here before it had its file; its types keep this path.
-use self::ramp::CrankAt;
 pub use super::twist::{RingTwist, COLD_START_ITERATIONS, WARM_START_ITERATIONS};
 
-/// The ODE system for one communication step.
-pub struct PackSystem<'a> {
+/// The ODE system for one communication step, in the surroundings `boundary` gives.
+pub struct PackSystem<'a, B> {
     pub constants: &'a PackConstants,
-    pub inputs: InputRamp,
+    pub boundary: B,
     /// Each ring's last twist solved in contact: the next Newton's start. It starts from
     /// the simulation state, so a restored run repeats its iterations bit for bit.
     pub twist_start: Cell<[f64; RING_COUNT]>,
-    /// The crank at the last time asked for: a step's last stage and the next step's first
-    /// (and its regime) fall on the same time.
-    crank: Cell<Option<(f64, CrankAt, PistonMotion)>>,
+    /// The surroundings and the piston's motion at the last time asked for.
+    instant: Cell<Option<(f64, Surroundings, PistonMotion)>>,
 }
 
-impl<'a> PackSystem<'a> {
-    pub fn new(constants: &'a PackConstants, inputs: InputRamp, twist_start: [f64; RING_COUNT]) -> Self {
-        Self { constants, inputs, twist_start: Cell::new(twist_start), crank: Cell::new(None) }
+impl<'a, B: Boundary> PackSystem<'a, B> {
+    pub fn new(constants: &'a PackConstants, boundary: B, twist_start: [f64; RING_COUNT]) -> Self {
+        Self { constants, boundary, twist_start: Cell::new(twist_start), instant: Cell::new(None) }
     }
 
     /// Twist of ring `i` from the last seated twist, which it then replaces.

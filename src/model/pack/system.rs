@@ -4,7 +4,7 @@
 
 use super::evaluate::{mid_flank_gaps, Rates};
 use super::state::*;
-use super::PackSystem;
+use super::{Boundary, PackSystem};
 use crate::model::parameters::RING_COUNT;
 use crate::ode::{Linearisation, OdeSystem};
 
@@ -80,7 +80,7 @@ pub fn oil_layer_step_limit(gap: f64, closing_speed: f64, closing_acceleration: 
     2.0 * distance / denominator
 }
 
-impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
+impl<B: Boundary> OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_, B> {
     const KINEMATIC_PAIRS: &'static [(usize, usize)] =
         &[(RING_LIFT[0], RING_LIFT_RATE[0]), (RING_LIFT[1], RING_LIFT_RATE[1]), (RING_LIFT[2], RING_LIFT_RATE[2])];
     const JACOBIAN_PATTERN: [[bool; CORE_STATES]; CORE_STATES] = JACOBIAN_PATTERN;
@@ -136,7 +136,7 @@ impl OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_> {
             flag(film < onset);
             flag(film < ring.face.smallest_gap());
         }
-        let (_, motion) = self.crank_at(time);
+        let (_, motion) = self.surroundings_at(time);
         flag(motion.velocity >= 0.0);
         bits
     }

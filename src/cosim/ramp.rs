@@ -1,9 +1,8 @@
 //! The inputs over one communication step, linear in time, and the crank they drive: the
-//! crank angle and the piston's motion at any time inside the step.
+//! pack's surroundings at any time inside the step (the physics' [`Boundary`]).
 
-use super::PackSystem;
 use crate::math;
-use crate::model::kinematics::PistonMotion;
+use crate::model::pack::{Boundary, Surroundings};
 
 /// Inputs over one communication step, linear in time from `start_time` (the master's
 /// first-order input derivatives, or zero-order hold when none were given).
@@ -81,29 +80,23 @@ impl InputRamp {
     }
 }
 
-/// The crank at one instant: its speed (rad/s) and the sine and cosine of its angle.
-#[derive(Clone, Copy)]
-pub(super) struct CrankAt {
-    pub(super) omega: f64,
-    pub(super) sin: f64,
-    pub(super) cos: f64,
-}
-
-impl PackSystem<'_> {
-    /// The crank and the piston's motion at `time`.
-    pub(super) fn crank_at(&self, time: f64) -> (CrankAt, PistonMotion) {
-        if let Some((cached, crank, motion)) = self.crank.get() {
-            if cached == time {
-                return (crank, motion);
-            }
+impl Boundary for InputRamp {
+    #[inline]
+    fn at(&self, time: f64) -> Surroundings {
+        let tau = time - self.start_time;
+        Surroundings {
+            theta: self.theta_at(time),
+            sin_cos: self.sin_cos_at(time),
+            omega: self.omega + self.omega_rate * tau,
+            omega_rate: self.omega_rate,
+            kinematic_omega_rate: self.kinematic_omega_rate,
+            cylinder_pressure: self.cylinder_pressure + self.cylinder_pressure_rate * tau,
+            cylinder_pressure_rate: self.cylinder_pressure_rate,
+            crankcase_pressure: self.crankcase_pressure + self.crankcase_pressure_rate * tau,
+            crankcase_pressure_rate: self.crankcase_pressure_rate,
+            oil_viscosity: self.oil_viscosity,
+            oil_pressure_coefficient: self.oil_pressure_coefficient,
         }
-        let inputs = &self.inputs;
-        let omega = inputs.omega + inputs.omega_rate * (time - inputs.start_time);
-        let (sin, cos) = inputs.sin_cos_at(time);
-        let motion = self.constants.crank.motion_from_sin_cos(sin, cos, omega, inputs.kinematic_omega_rate);
-        let crank = CrankAt { omega, sin, cos };
-        self.crank.set(Some((time, crank, motion)));
-        (crank, motion)
     }
 }
 

@@ -31,39 +31,57 @@ const LANE_COLUMNS: [[Option<usize>; lane::TIME]; RING_COUNT] = {
     columns
 };
 
-/// The rates and the Jacobian: each term's value into the rates, its derivatives by the
-/// ring's lanes into the ring's columns and the time derivative.
+/// The rates and the Jacobian: each term's value into the rates, the derivatives of a row's
+/// terms, summed, into the ring's columns and the time derivative.
 struct JacobianSink<'a> {
     rates: Rates,
     result: &'a mut Linearisation<CORE_STATES, QUADRATURES>,
 }
 
+/// `sum sign * gradient` of a row's terms.
+#[inline(always)]
+fn row_gradient<const K: usize>(terms: &[(f64, &RingDual); K]) -> [f64; lane::COUNT] {
+    let mut gradient = [0.0; lane::COUNT];
+    for (sign, term) in terms {
+        for (g, t) in gradient.iter_mut().zip(term.gradient) {
+            *g += sign * t;
+        }
+    }
+    gradient
+}
+
 impl RateSink<RingDual> for JacobianSink<'_> {
     #[inline(always)]
-    fn core(&mut self, ring: usize, row: usize, sign: f64, term: &RingDual) {
-        self.rates.core[row] += sign * term.value;
+    fn core<const K: usize>(&mut self, ring: usize, row: usize, terms: [(f64, &RingDual); K]) {
+        for (sign, term) in terms {
+            self.rates.core[row] += sign * term.value;
+        }
+        let gradient = row_gradient(&terms);
         for (lane, column) in LANE_COLUMNS[ring].iter().enumerate() {
             if let Some(column) = *column {
                 // A state the solver will reject (NaN or infinite somewhere) may spread
                 // non-finite derivatives anywhere; a finite one outside the pattern is a bug.
                 debug_assert!(
-                    term.gradient[lane] == 0.0 || !term.gradient[lane].is_finite() || JACOBIAN_PATTERN[row][column],
+                    gradient[lane] == 0.0 || !gradient[lane].is_finite() || JACOBIAN_PATTERN[row][column],
                     "d rate {row} / d state {column} is outside the Jacobian's pattern"
                 );
-                self.result.core_by_core[(row, column)] += sign * term.gradient[lane];
+                self.result.core_by_core[(row, column)] += gradient[lane];
             }
         }
-        self.result.core_by_time[row] += sign * term.gradient[lane::TIME];
+        self.result.core_by_time[row] += gradient[lane::TIME];
     }
     #[inline(always)]
-    fn quadrature(&mut self, ring: usize, row: usize, sign: f64, term: &RingDual) {
-        self.rates.quadrature[row] += sign * term.value;
+    fn quadrature<const K: usize>(&mut self, ring: usize, row: usize, terms: [(f64, &RingDual); K]) {
+        for (sign, term) in terms {
+            self.rates.quadrature[row] += sign * term.value;
+        }
+        let gradient = row_gradient(&terms);
         for (lane, column) in LANE_COLUMNS[ring].iter().enumerate() {
             if let Some(column) = *column {
-                self.result.quadrature_by_core[(row, column)] += sign * term.gradient[lane];
+                self.result.quadrature_by_core[(row, column)] += gradient[lane];
             }
         }
-        self.result.quadrature_by_time[row] += sign * term.gradient[lane::TIME];
+        self.result.quadrature_by_time[row] += gradient[lane::TIME];
     }
 }
 

@@ -144,3 +144,15 @@ def test_fast_study_runs_end_to_end_and_regenerates_identically(fmu, tmp_path):
         assert (out / name).read_text() == text, name
     # Three cycles are not periodic: the report says so for every case.
     assert "not periodic in 3" in written["table.md"]
+
+
+def test_ring_motion_counts_flutter_and_finds_where_the_ring_comes_to_rest():
+    # Seated all cycle: no crossing, at rest from firing TDC.
+    assert study.ring_motion([0.02] * 720) == {"mid_groove_crossings": 0, "seated_from_deg": 0}
+    # Flank to flank every 5 degrees for the first 60 (twelve 5-degree stays, ending on
+    # the upper flank: 11 crossings, and the 12th back down at 60), then on the lower flank:
+    # at rest from 60 degrees; the way up and back at gas-exchange TDC adds two.
+    flutter = [float((degree // 5) % 2) for degree in range(60)] + [0.0] * 300 + [1.0] * 60 + [0.0] * 300
+    assert study.ring_motion(flutter) == {"mid_groove_crossings": 14, "seated_from_deg": 60}
+    # Halfway up all the first half cycle, never within a tenth of a flank for 30 degrees.
+    assert study.ring_motion([0.5 + 0.3 * (degree % 2) for degree in range(720)])["seated_from_deg"] is None

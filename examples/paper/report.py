@@ -16,7 +16,7 @@ EXPLANATIONS = {
         "agrees (within 10 %)",
         "Calibrated (calibrate.py). It is the target the fit gets least close to: the second ring flutters "
         "between its flanks for about 60 degrees after firing TDC (inertia lifts it against the land-2 "
-        "pressure, friction and its groove's back pressure keep it moving; the ring-position table below), "
+        "pressure and boundary friction keeps it moving; the account after the ring-position table below), "
         "and while it is off its lower flank it vents land 2. Raising the land-2 peak further would take "
         "more flow past ring 1, and with it more blow-by."),
     ("reference", "peak_land3_bar"): (
@@ -126,6 +126,60 @@ VERDICT_MARK = {True: "yes", False: "no"}
 
 def agrees(verdict):
     return verdict.startswith("agrees") or verdict.startswith("direction agrees")
+
+
+def second_ring_account(results):
+    """What moves the second ring, from the reference, modification 4 and the study's two
+    diagnostic runs (study.DIAGNOSTICS): the piston's deceleration against its gas load,
+    what boundary friction and its mass do to its flutter."""
+    cases, diagnostics = results["cases"], results["diagnostics"]
+    reference = cases["reference"]
+    motion = reference["ring2_motion"]
+    blowby = study.settled_metrics(reference["cycles"][-1])["blowby_mg"]
+
+    def rest(motion):
+        degrees = motion["seated_from_deg"]
+        return "does not come to rest in the first half cycle" if degrees is None else \
+            f"comes to rest on a flank {degrees} degrees after firing TDC"
+
+    def crossings(motion):
+        return f"crosses the middle of its groove {motion['mid_groove_crossings']} times a cycle"
+
+    def diagnostic(key):
+        run = diagnostics[key]
+        if "error" in run:
+            return None, f"failed ({run['error']})"
+        change = 100.0 * (run["settled"]["blowby_mg"] / blowby - 1.0)
+        periodic = "" if run["periodic"] else f"; not periodic after {run['cycle_count']} cycles, last cycle shown"
+        return run["ring2_motion"], f"blow-by {run['settled']['blowby_mg']:.3f} mg/cycle ({change:+.0f} %{periodic})"
+
+    unbraked, unbraked_blowby = diagnostic("no_boundary_friction")
+    lighter, lighter_blowby = diagnostic("ring2_lighter")
+    heavier = cases["mod4"]["ring2_motion"]
+    text = (
+        "The second ring is lifted by its inertia at the end of compression, flutters after firing TDC "
+        "and lifts again around gas-exchange TDC: its gas load (the land-2 pressure on its upper flank, "
+        "a few bar) is small against the inertia of the piston's deceleration around TDC, "
+        f"{reference['peak_piston_deceleration']:.0f} m/s2 at its peak. In the reference it {crossings(motion)} "
+        f"and {rest(motion)}. The groove's back pressure does not keep it moving: on a flat ring it acts "
+        "on both flanks alike and cancels out of the axial gas force (MODEL.md 2.5). Boundary friction on "
+        "its running face does (the face scrapes on down-strokes, where its film is thinnest): without it "
+    )
+    if unbraked is not None:
+        text += f"the ring {crossings(unbraked)} and {rest(unbraked)}, {unbraked_blowby}. "
+    else:
+        text += f"the run {unbraked_blowby}. "
+    text += (
+        "A heavier ring does not sit still: with 50 % more mass (modification 4) it "
+        f"{crossings(heavier)} and {rest(heavier)}"
+    )
+    if lighter is not None:
+        text += f"; with 15 % less it {crossings(lighter)} and {rest(lighter)}, {lighter_blowby}."
+    else:
+        text += f"; with 15 % less the run {lighter_blowby}."
+    text += (" The paper's ring data are unknown, and so is whether its second ring fluttered (the runs "
+             "without boundary friction and with the lighter ring are study.py's DIAGNOSTICS).")
+    return text
 
 
 def render(results):
@@ -266,16 +320,9 @@ def render(results):
     ]
     lines += [""]
     lines += [f"- {text}: **{VERDICT_MARK[ok]}**." for text, ok in checks]
+    lines += ["", "The top ring rises when land 2 is above the cylinder, late in the exhaust stroke, and comes "
+              "down early in intake; in late expansion it stays seated. " + second_ring_account(results), ""]
     lines += [
-        "",
-        "The top ring rises when land 2 is above the cylinder, late in the exhaust stroke, and comes "
-        "down early in intake; in late expansion it stays seated. The second ring is lifted by its "
-        "inertia at the end of compression, flutters after firing TDC and lifts again around "
-        "gas-exchange TDC: its gas load (the land-2 pressure on its upper flank, a few bar) is small "
-        "against the inertia of the piston's 9000 m/s2 deceleration around TDC, and its friction and "
-        "groove back pressure keep it moving. The paper's ring data are unknown; a heavier or more "
-        "tightly loaded second ring would sit still.",
-        "",
         "## Summary",
         "",
         "| finding | quantity | reproduced |",

@@ -32,7 +32,8 @@ STEP = math.radians(STEP_DEGREES) / reference_run.CRANK_SPEED
 # Sampled every communication point for the figures and the per-cycle metrics.
 TRACE_OUTPUTS = (
     ["p_cyl", "land2.p", "land3.p", "groove1.p", "groove2.p", "groove3.p", "p_crankcase", "blowby.mdot",
-     "blowby.mass", "cylinder.outflow_mass", "blowback.per_cycle", "crevice.per_cycle", "engine.trapped_mass"]
+     "blowby.mass", "cylinder.outflow_mass", "blowback.per_cycle", "crevice.per_cycle", "engine.trapped_mass",
+     "piston.a"]
     + [f"ring{ring}.{name}" for ring in (1, 2, 3)
        for name in ("lift", "lift_ID", "lift_OD", "twist", "mdot_gap", "mdot_flank", "mdot_upper_flank")]
 )

@@ -55,6 +55,21 @@ CASES = {
              {"ring1.static_twist": -TWIST, "ring2.static_twist": -TWIST}),
 }
 
+# Runs that test the report's account of what moves the second ring, not the paper's cases:
+# the reference without boundary friction, and with a lighter second ring. Not in the
+# tables; REPORT.md cites them.
+DIAGNOSTICS = {
+    "no_boundary_friction": ("Reference without boundary friction (contact.tau0 = contact.zeta = 0)", {},
+                             {"contact.tau0": 0.0, "contact.zeta": 0.0}),
+    "ring2_lighter": ("Reference with ring 2's mass -15 %", {"ring2.mass": 0.85}, {}),
+}
+RUNS = {**CASES, **DIAGNOSTICS}
+
+# A ring is taken as resting on a flank while it stays within this share of its clearance
+# of it for SEATED_DEGREES in a row.
+SEATED_SHARE = 0.1
+SEATED_DEGREES = 30
+
 # The paper's numbers (Section 3 and Table 1), as relative changes against its reference
 # unless stated. quantity: one of the metric keys of `settled_metrics`.
 PAPER = [
@@ -104,7 +119,7 @@ QUANTITIES = {  # key: (column header, unit)
 def case_parameters(key, base, defaults):
     """Start values of case `key`: the calibrated set `base` over the FMU's defaults, with
     the case's factors and set values applied."""
-    _, factors, values = CASES[key]
+    _, factors, values = RUNS[key]
     parameters = dict(base)
     for name, factor in factors.items():
         value = base.get(name, defaults[name])
@@ -120,6 +135,24 @@ def geometric_mass(ring, values):
     it (src/model/pack/constants.rs): rho pi (D - a) a h."""
     width, height = values[f"{ring}.radial_width"], values[f"{ring}.axial_height"]
     return values["contact.rho_ring"] * math.pi * (values["engine.bore"] - width) * width * height
+
+
+def ring_motion(lift):
+    """How a ring moves over one cycle of 1-degree samples of its normalised lift (0 on the
+    lower flank, 1 on the upper), from firing TDC: how often it crosses the middle of its
+    groove (a ring that changes flank once each way crosses twice; more is flutter), and
+    the first degree after firing TDC from which it rests on a flank (within SEATED_SHARE
+    of its clearance for SEATED_DEGREES; None if it never does in the first half cycle)."""
+    import numpy as np
+    lift = np.asarray(lift)
+    crossings = int(np.count_nonzero(np.diff((lift > 0.5).astype(int))))
+    seated_from = None
+    for start in range(0, len(lift) // 2):
+        window = lift[start:start + SEATED_DEGREES]
+        if np.all(window < SEATED_SHARE) or np.all(window > 1.0 - SEATED_SHARE):
+            seated_from = start
+            break
+    return {"mid_groove_crossings": crossings, "seated_from_deg": seated_from}
 
 
 def settled_metrics(cycle):
@@ -156,8 +189,11 @@ def run_one(arguments):
         return job, None, str(error).splitlines()[0], None
     queue.put((job, None))
     windows = range(0, runner.SAMPLES_PER_CYCLE, POSITION_WINDOW)
+    last_cycle = slice(-runner.SAMPLES_PER_CYCLE, None)
     record = {
-        "label": CASES[key][0],
+        "label": RUNS[key][0],
+        "ring2_motion": ring_motion(run.trace["ring2.lift"][last_cycle]),
+        "peak_piston_deceleration": float(-run.trace["piston.a"][last_cycle].min()),
         "parameters": parameters,
         "periodic": run.periodic,
         "cycles": [cycle.__dict__ for cycle in run.cycles],
@@ -180,9 +216,10 @@ def progress_bar(done_cycles, finished, total_cases, budget, width=32):
 
 def run_study(base, fmu_path=runner.DEFAULT_FMU, max_cycles=30, min_cycles=8, workers=None, show_progress=True):
     """Every case, at the default tolerance and again at TIGHT_TOLERANCE (the numerical
-    check); returns (cases, traces): cases[key] a JSON-able record (or {"error": text})
-    with the tight run's settled cycle under "tight", traces[key] the last cycle's samples
-    at the default tolerance."""
+    check), and the DIAGNOSTICS runs; returns (cases, traces, diagnostics): cases[key] a
+    JSON-able record (or {"error": text}) with the tight run's settled cycle under "tight",
+    traces[key] the last cycle's samples at the default tolerance, diagnostics[key] each
+    diagnostic run's settled figures and second-ring motion."""
     defaults = runner.start_values(fmu_path)
     context = multiprocessing.get_context("spawn")
     manager = context.Manager()
@@ -190,10 +227,11 @@ def run_study(base, fmu_path=runner.DEFAULT_FMU, max_cycles=30, min_cycles=8, wo
     tight = {"solver.order": TIGHT_ORDER, "solver.relative_tolerance": TIGHT_TOLERANCE,
              "solver.absolute_tolerance_factor": TIGHT_TOLERANCE}
     jobs = []
-    for key in CASES:
+    for key in RUNS:
         parameters = case_parameters(key, base, defaults)
         jobs.append(((key, "default"), parameters, str(fmu_path), max_cycles, min_cycles, queue))
-        jobs.append(((key, "tight"), {**parameters, **tight}, str(fmu_path), max_cycles, min_cycles, queue))
+        if key in CASES:
+            jobs.append(((key, "tight"), {**parameters, **tight}, str(fmu_path), max_cycles, min_cycles, queue))
     workers = max(1, min(workers or os.cpu_count() or 1, len(jobs)))
     cycles_done, finished = {}, 0
     with context.Pool(workers) as pool:
@@ -222,7 +260,14 @@ def run_study(base, fmu_path=runner.DEFAULT_FMU, max_cycles=30, min_cycles=8, wo
                             "cycle_count": len(tight_record["cycles"]), "settled": tight_record["cycles"][-1]})
         results[key] = record
         traces[key] = trace
-    return results, traces
+    diagnostics = {}
+    for key in DIAGNOSTICS:
+        record, error, _ = runs[(key, "default")]
+        diagnostics[key] = ({"label": DIAGNOSTICS[key][0], "error": error} if record is None else
+                            {"label": record["label"], "periodic": record["periodic"],
+                             "cycle_count": len(record["cycles"]), "settled": settled_metrics(record["cycles"][-1]),
+                             "ring2_motion": record["ring2_motion"]})
+    return results, traces, diagnostics
 
 
 # ---------------------------------------------------------------------------------------
@@ -370,15 +415,15 @@ def main(argv=None):
         results = json.loads((arguments.out / "results.json").read_text())
     else:
         calibration = json.loads(arguments.parameters.read_text())
-        cases, traces = run_study(calibration["parameters"], arguments.fmu, arguments.max_cycles,
-                                  arguments.min_cycles, arguments.workers)
+        cases, traces, diagnostics = run_study(calibration["parameters"], arguments.fmu, arguments.max_cycles,
+                                               arguments.min_cycles, arguments.workers)
         failed = {key: record["error"] for key, record in cases.items() if "error" in record}
         if failed:
             for key, error in failed.items():
                 print(f"{key} failed: {error}")
             return 1
         results = {"calibration": calibration, "twist": TWIST, "max_cycles": arguments.max_cycles,
-                   "min_cycles": arguments.min_cycles, "cases": cases}
+                   "min_cycles": arguments.min_cycles, "cases": cases, "diagnostics": diagnostics}
         # Through JSON and back, so that the report is made of exactly what results.json
         # holds (key order included) and --report-only gives the same files.
         results = json.loads(results_json(results))

@@ -156,3 +156,21 @@ def test_ring_motion_counts_flutter_and_finds_where_the_ring_comes_to_rest():
     assert study.ring_motion(flutter) == {"mid_groove_crossings": 14, "seated_from_deg": 60}
     # Halfway up all the first half cycle, never within a tenth of a flank for 30 degrees.
     assert study.ring_motion([0.5 + 0.3 * (degree % 2) for degree in range(720)])["seated_from_deg"] is None
+
+
+def test_periodic_states_group_starts_that_settle_alike_and_keep_the_others_apart():
+    def start(blowby, land2, land3, periodic=True, crossings=12):
+        return {"periodic": periodic, "settled": {"blowby_mg": blowby, "peak_land2_bar": land2,
+                                                  "peak_land3_bar": land3},
+                "ring2_motion": {"mid_groove_crossings": crossings}}
+    # The cold and the -20 % start settle within 1 % of each other; the +20 % start on a
+    # sealed state with twice the land-2 peak; a failed start is left out.
+    starts = {"cold": start(1.03, 3.54, 1.69), "kick_up": start(0.94, 7.10, 1.06, crossings=0),
+              "kick_down": start(1.035, 3.56, 1.68), "other": {"error": "failed"}}
+    states = study.periodic_states(starts)
+    assert [state["starts"] for state in states] == [["cold", "kick_down"], ["kick_up"]]
+    assert states[0]["blowby_mg"] == 1.03 and states[1]["ring2_crossings"] == 0
+    # 3 % apart is another state; a start that never became periodic is one of its own.
+    assert len(study.periodic_states({"cold": start(1.0, 3.5, 1.7), "kick_up": start(1.03, 3.5, 1.7)})) == 2
+    lone = study.periodic_states({"cold": start(1.0, 3.5, 1.7), "kick_up": start(1.0, 3.5, 1.7, periodic=False)})
+    assert [state["periodic"] for state in lone] == [True, False]

@@ -128,6 +128,66 @@ def agrees(verdict):
     return verdict.startswith("agrees") or verdict.startswith("direction agrees")
 
 
+START_TEXT = {"cold": "cold", "kick_up": "+20 % kick", "kick_down": "-20 % kick"}
+
+
+def periodic_states_section(cases):
+    """Every periodic state of each case, from the study's three starts (study.STARTS), with
+    the starts that reach it."""
+    kicks = ", ".join(f"{START_TEXT[name]} ({scale:g} x the cylinder pressure for the first {count} cycles)"
+                      for name, (scale, count) in ((n, k) for n, k in study.STARTS.items() if k is not None))
+    lines = [
+        "## Periodic states",
+        "",
+        "The ring pack need not have one periodic state. Each case was run from three starts: cold "
+        f"(every volume at crankcase pressure, the rings seated), {kicks}. Two starts reach the same "
+        f"state when their settled blow-by and both peak land pressures agree within "
+        f"{100 * study.STATE_TOLERANCE:g} %. The tables above and the findings below are the cold "
+        "start's.",
+        "",
+        "| case | state | reached from | peak p loc. 1 (bar) | peak p loc. 2 (bar) | blow-by (mg/cycle) | "
+        "ring 2 mid-groove crossings |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    several = []
+    for key in study.CASES:
+        record = cases[key]
+        states = study.periodic_states(record.get("starts", {}))
+        if len(states) > 1:
+            several.append(record["label"])
+        for number, state in enumerate(states, start=1):
+            reached = ", ".join(START_TEXT[name] for name in state["starts"])
+            if not state["periodic"]:
+                reached += " (not periodic, last cycle)"
+            lines.append(f"| {record['label'] if number == 1 else ''} | {number} | {reached} | "
+                         f"{state['peak_land2_bar']:.3f} | {state['peak_land3_bar']:.3f} | "
+                         f"{state['blowby_mg']:.4f} | {state['ring2_crossings']} |")
+    lines += [""]
+    if several:
+        lines += [f"More than one state from these starts: {', '.join(several)}. A finding that compares a "
+                  "case with the reference holds for the cold starts; where either case has another "
+                  "state, the same comparison can come out otherwise.", ""]
+    else:
+        lines += ["Every case reaches one state from all three starts.", ""]
+    reference_states = study.periodic_states(cases["reference"].get("starts", {}))
+    if len(reference_states) > 1:
+        lines += ["Each modification's cold state against each of the reference's states (peak p loc. 1, "
+                  "blow-by):", "",
+                  "| case | " + " | ".join(f"against reference state {number}"
+                                          for number in range(1, len(reference_states) + 1)) + " |",
+                  "|---|" + "---|" * len(reference_states)]
+        for key in study.CASES:
+            if key == "reference":
+                continue
+            ours = study.settled_metrics(cases[key]["cycles"][-1])
+            cells = [f"{study.relative_percent(ours['peak_land2_bar'], state['peak_land2_bar']):+.0f} %, "
+                     f"{study.relative_percent(ours['blowby_mg'], state['blowby_mg']):+.0f} %"
+                     for state in reference_states]
+            lines.append(f"| {cases[key]['label']} | " + " | ".join(cells) + " |")
+        lines += [""]
+    return lines
+
+
 def second_ring_account(results):
     """What moves the second ring, from the reference, modification 4 and the study's two
     diagnostic runs (study.DIAGNOSTICS): the piston's deceleration against its gas load,
@@ -268,6 +328,9 @@ def render(results):
         f"At most {worst:.1f} %. {robust} of the {relative} changes against the reference that the "
         "findings below compare are more than twice their case's own numerical change.",
         "",
+    ]
+    lines += periodic_states_section(cases)
+    lines += [
         "## Finding by finding",
         "",
     ]

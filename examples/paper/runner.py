@@ -109,9 +109,12 @@ def cycle_metrics(number, samples):
 
 
 def run_case(parameters, fmu_path=DEFAULT_FMU, max_cycles=30, min_cycles=8, tolerance=0.005,
-             progress=None):
+             progress=None, pressure_kick=None):
     """Run one case until periodic (see the module docstring). `parameters` maps FMU
-    variable names to start values. `progress(cycle)` is called after every cycle."""
+    variable names to start values. `progress(cycle)` is called after every cycle.
+    `pressure_kick` = (scale, cycles) starts the run with the cylinder pressure scaled by
+    `scale` for its first `cycles` cycles, another way into the periodic state (or into
+    another one); periodicity is then judged from the third cycle after the kick on."""
     try:
         slave, references = reference_run.open_slave(fmu_path, parameters, instance_name="paper")
     except reference_run.ReferenceRunError as error:
@@ -121,15 +124,18 @@ def run_case(parameters, fmu_path=DEFAULT_FMU, max_cycles=30, min_cycles=8, tole
     p_cyl = reference_run.reference_engine.cylinder_pressure(angles)
     slopes = np.diff(p_cyl) / STEP
     cycles, periodic = [], False
+    kick_scale, kick_cycles = pressure_kick or (1.0, 0)
+    min_cycles = max(min_cycles, kick_cycles + 3)
     try:
         p_reference = references["p_cyl"]
         rows = np.zeros((SAMPLES_PER_CYCLE + 1, len(outputs)))
         rows[0] = slave.getReal(outputs)
         time = 0.0
         for number in range(1, max_cycles + 1):
+            scale = kick_scale if number <= kick_cycles else 1.0
             for k in range(SAMPLES_PER_CYCLE):
-                slave.setReal([p_reference], [float(p_cyl[k])])
-                slave.setRealInputDerivatives([p_reference], [1], [float(slopes[k])])
+                slave.setReal([p_reference], [scale * float(p_cyl[k])])
+                slave.setRealInputDerivatives([p_reference], [1], [scale * float(slopes[k])])
                 slave.doStep(currentCommunicationPoint=time, communicationStepSize=STEP)
                 time = (number - 1) * CYCLE_DURATION + (k + 1) * STEP
                 rows[k + 1] = slave.getReal(outputs)

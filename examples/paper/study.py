@@ -65,6 +65,16 @@ DIAGNOSTICS = {
 }
 RUNS = {**CASES, **DIAGNOSTICS}
 
+# The starts every case is run from, to find each periodic state it has: cold (every
+# volume at crankcase pressure, the rings seated), and with the cylinder pressure 20 %
+# above or below the reference for the first three cycles. The tables and verdicts are the
+# cold start's; REPORT.md lists every state and which starts reach it.
+STARTS = {"cold": None, "kick_up": (1.2, 3), "kick_down": (0.8, 3)}
+# Two starts have reached the same periodic state when the settled blow-by and both peak
+# land pressures agree to this share (the study's numerical check moves them by 0.7 % at
+# most).
+STATE_TOLERANCE = 0.02
+
 # A ring is taken as resting on a flank while it stays within this share of its clearance
 # of it for SEATED_DEGREES in a row.
 SEATED_SHARE = 0.1
@@ -155,6 +165,30 @@ def ring_motion(lift):
     return {"mid_groove_crossings": crossings, "seated_from_deg": seated_from}
 
 
+def periodic_states(starts):
+    """The distinct periodic states that `starts` (name -> {"periodic", "settled", ...}, in
+    STARTS order) reach: each a dict of its settled figures (from the first start that
+    reached it) and the starts that reach it. A start that is not periodic counts as a state
+    of its own, marked so."""
+    states = []
+    for name, run in starts.items():
+        if "error" in run:
+            continue
+        figures = run["settled"]
+        for state in states:
+            if state["periodic"] and run["periodic"] and all(
+                    abs(figures[key] / state[key] - 1.0) <= STATE_TOLERANCE
+                    for key in ("blowby_mg", "peak_land2_bar", "peak_land3_bar")):
+                state["starts"].append(name)
+                break
+        else:
+            states.append({"starts": [name], "periodic": run["periodic"],
+                           "blowby_mg": figures["blowby_mg"], "peak_land2_bar": figures["peak_land2_bar"],
+                           "peak_land3_bar": figures["peak_land3_bar"],
+                           "ring2_crossings": run["ring2_motion"]["mid_groove_crossings"]})
+    return states
+
+
 def settled_metrics(cycle):
     """The table's quantities from one cycle's metrics (runner.Cycle as a dict)."""
     return {
@@ -183,7 +217,7 @@ def run_one(arguments):
     key = job[0]
     try:
         run = runner.run_case(parameters, fmu_path=fmu_path, max_cycles=max_cycles, min_cycles=min_cycles,
-                              progress=lambda cycle: queue.put((job, cycle)))
+                              progress=lambda cycle: queue.put((job, cycle)), pressure_kick=STARTS.get(job[1]))
     except runner.RunnerError as error:
         queue.put((job, None))
         return job, None, str(error).splitlines()[0], None
@@ -232,6 +266,9 @@ def run_study(base, fmu_path=runner.DEFAULT_FMU, max_cycles=30, min_cycles=8, wo
         jobs.append(((key, "default"), parameters, str(fmu_path), max_cycles, min_cycles, queue))
         if key in CASES:
             jobs.append(((key, "tight"), {**parameters, **tight}, str(fmu_path), max_cycles, min_cycles, queue))
+            for start in STARTS:
+                if STARTS[start] is not None:
+                    jobs.append(((key, start), parameters, str(fmu_path), max_cycles, min_cycles, queue))
     workers = max(1, min(workers or os.cpu_count() or 1, len(jobs)))
     cycles_done, finished = {}, 0
     with context.Pool(workers) as pool:
@@ -258,6 +295,14 @@ def run_study(base, fmu_path=runner.DEFAULT_FMU, max_cycles=30, min_cycles=8, wo
         record["tight"] = ({"error": tight_error} if tight_record is None else
                            {"relative_tolerance": TIGHT_TOLERANCE, "periodic": tight_record["periodic"],
                             "cycle_count": len(tight_record["cycles"]), "settled": tight_record["cycles"][-1]})
+        starts = {}
+        for start in STARTS:
+            start_record, start_error, _ = runs[(key, "default" if STARTS[start] is None else start)]
+            starts[start] = ({"error": start_error} if start_record is None else
+                             {"periodic": start_record["periodic"], "cycle_count": len(start_record["cycles"]),
+                              "settled": settled_metrics(start_record["cycles"][-1]),
+                              "ring2_motion": start_record["ring2_motion"]})
+        record["starts"] = starts
         results[key] = record
         traces[key] = trace
     diagnostics = {}

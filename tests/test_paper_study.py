@@ -174,3 +174,23 @@ def test_periodic_states_group_starts_that_settle_alike_and_keep_the_others_apar
     assert len(study.periodic_states({"cold": start(1.0, 3.5, 1.7), "kick_up": start(1.03, 3.5, 1.7)})) == 2
     lone = study.periodic_states({"cold": start(1.0, 3.5, 1.7), "kick_up": start(1.0, 3.5, 1.7, periodic=False)})
     assert [state["periodic"] for state in lone] == [True, False]
+
+
+def test_only_independent_predictions_are_counted_as_such():
+    results = json.loads((PAPER / "results.json").read_text())
+    reference = study.settled_metrics(results["cases"]["reference"]["cycles"][-1])
+    flagged = {}
+    for row in study.comparisons(results):
+        why = report.not_a_prediction(row, results["cases"])
+        if row["case"] == "reference" and row["kind"] == "absolute":
+            assert why == "a calibration target", row
+        elif why is not None:
+            # Only a threshold that our reference meets on its own.
+            assert row["kind"] in ("below", "at_least"), row
+            value = reference[row["quantity"]]
+            assert value < row["paper"] if row["kind"] == "below" else value >= row["paper"], row
+            flagged[(row["case"], row["quantity"])] = why
+        elif row["kind"] == "below":
+            assert reference[row["quantity"]] >= row["paper"], row
+    # Mod 3's third land "below 2 bar all cycle": our reference's peak is already 1.7 bar.
+    assert flagged == {("mod3", "peak_land3_bar"): "our reference already has it"}

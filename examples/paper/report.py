@@ -355,7 +355,7 @@ def render(results):
                       f"results now give '{row['verdict']}': rewrite it.**", ""]
         else:
             lines += [text, ""]
-        reproduced.append((label, header, agrees(row["verdict"])))
+        reproduced.append((label, header, agrees(row["verdict"]), not_a_prediction(row, cases)))
     lines += ["## Ring positions", "",
               "Mean relative position (0 = on the lower flank, 1 = on the upper) per 90 degrees of the "
               "last cycle, 0 = firing TDC: 0-90 expansion, 180-270 exhaust, 360 gas-exchange TDC, "
@@ -388,12 +388,30 @@ def render(results):
     lines += [
         "## Summary",
         "",
-        "| finding | quantity | reproduced |",
-        "|---|---|---|",
+        "| finding | quantity | reproduced | an independent prediction |",
+        "|---|---|---|---|",
     ]
-    lines += [f"| {label} | {header} | {VERDICT_MARK[ok]} |" for label, header, ok in reproduced]
-    lines += [f"| Reference | {text[0].lower() + text[1:]} | {VERDICT_MARK[ok]} |" for text, ok in checks]
-    count = sum(ok for _, _, ok in reproduced) + sum(ok for _, ok in checks)
+    lines += [f"| {label} | {header} | {VERDICT_MARK[ok]} | {'no: ' + why if why else 'yes'} |"
+              for label, header, ok, why in reproduced]
+    lines += [f"| Reference | {text[0].lower() + text[1:]} | {VERDICT_MARK[ok]} | yes |" for text, ok in checks]
+    count = sum(ok for _, _, ok, _ in reproduced) + sum(ok for _, ok in checks)
     total = len(reproduced) + len(checks)
-    lines += ["", f"{count} of {total} findings agree in direction or value.", ""]
+    independent = [ok for _, _, ok, why in reproduced if not why] + [ok for _, ok in checks]
+    lines += ["", f"{count} of {total} findings agree in direction or value; of the {len(independent)} that "
+              f"the model predicts (not a calibration target, not what our reference already has), "
+              f"{sum(independent)}. All for the cold starts: see Periodic states.", ""]
     return "\n".join(lines)
+
+
+def not_a_prediction(row, cases):
+    """Why a finding is not an independent prediction of the model, or None: the reference's
+    three calibration targets (calibrate.py fits them), and a threshold a modification is
+    said to meet that our reference already meets (its modification did not make it so)."""
+    if row["case"] == "reference" and row["kind"] == "absolute":
+        return "a calibration target"
+    if row["case"] != "reference" and row["kind"] in ("below", "at_least"):
+        reference = study.settled_metrics(cases["reference"]["cycles"][-1])[row["quantity"]]
+        met = reference < row["paper"] if row["kind"] == "below" else reference >= row["paper"]
+        if met:
+            return "our reference already has it"
+    return None

@@ -194,3 +194,26 @@ def test_only_independent_predictions_are_counted_as_such():
             assert reference[row["quantity"]] >= row["paper"], row
     # Mod 3's third land "below 2 bar all cycle": our reference's peak is already 1.7 bar.
     assert flagged == {("mod3", "peak_land3_bar"): "our reference already has it"}
+
+
+def test_position_claims_follow_the_windows():
+    # Positions per 90-degree window, from firing TDC, under which every claim of the paper
+    # about the ring positions holds; then one window moved breaks exactly its claim.
+    def case(ring1, ring2=(0.0,) * 8, ring3=(0.0,) * 8, edges=None, crossings=12):
+        positions = {f"ring{ring}.lift": list(lift) for ring, lift in ((1, ring1), (2, ring2), (3, ring3))}
+        for name, lift in (edges or {}).items():
+            positions[name] = list(lift)
+        return {"label": "case", "positions": positions, "ring2_motion": {"mid_groove_crossings": crossings}}
+    cases = {
+        "reference": case((0.0, 0.4, 0.0, 0.6, 0.6, 0.0, 0.0, 0.0), ring3=(0.6, 0, 0, 0, 0.6, 0, 0, 0)),
+        "mod1": case((0.0,) * 8),
+        "mod2": case((0.9,) * 8),
+        "mod3": case((0.0, 0.0, 0.0, 0.0, 0.6, 0.0, 0.0, 0.0)),
+        "mod4": case((0.0, 0.0, 0.0, 0.6, 0.0, 0.0, 0.0, 0.0), ring2=(0, 0, 0, 0, 0.9, 0.9, 0.9, 0.9)),
+        "mod5": case((0.9,) * 8, edges={"ring1.lift_ID": (0.9,) * 8, "ring1.lift_OD": (0.9,) * 8,
+                                        "ring2.lift_ID": (0.0,) * 8, "ring2.lift_OD": (0,) * 6 + (0.3, 0.3)}),
+    }
+    assert all(holds for _, _, holds in report.position_claims(cases))
+    cases["mod4"]["positions"]["ring2.lift"][6] = 0.5
+    failing = [(key, text) for key, text, holds in report.position_claims(cases) if not holds]
+    assert failing == [("mod4", "Second ring at the top in compression and intake")]

@@ -371,18 +371,11 @@ def render(results):
         for ring in (1, 2, 3):
             values = record["positions"][f"ring{ring}.lift"]
             lines.append(f"| {key} | {ring} | " + " | ".join(f"{value:.2f}" for value in values) + " |")
-    reference = cases["reference"]["positions"]["ring1.lift"]
-    second = cases["reference"]["positions"]["ring2.lift"]
-    # Windows: 0 = 0-90 (combustion, early expansion), 1 = 90-180 (late expansion),
-    # 3-4 = 270-450 (around gas-exchange TDC), 6-7 = 540-720 (compression).
-    checks = [
-        ("Top ring seated through compression and combustion", max(reference[0], reference[6], reference[7]) < 0.2),
-        ("Top ring lifts late in expansion", reference[1] > 0.3),
-        ("Top ring lifts around gas-exchange TDC", max(reference[3], reference[4]) > 0.5),
-        ("Second ring at the bottom all cycle", max(second) < 0.2),
-    ]
-    lines += [""]
-    lines += [f"- {text}: **{VERDICT_MARK[ok]}**." for text, ok in checks]
+    checks = position_claims(cases)
+    lines += ["", "The paper's account of the ring positions (its Figs. 11, 14, 17 and 18), claim by claim; "
+              "a window's mean above 0.5 is taken as the upper part of the groove, below 0.2 as seated at "
+              "the bottom, above 0.8 as seated at the top:", ""]
+    lines += [f"- {cases[key]['label']}: {text}: **{VERDICT_MARK[ok]}**." for key, text, ok in checks]
     lines += ["", "The top ring rises when land 2 is above the cylinder, late in the exhaust stroke, and comes "
               "down early in intake; in late expansion it stays seated. " + second_ring_account(results), ""]
     lines += [
@@ -393,14 +386,57 @@ def render(results):
     ]
     lines += [f"| {label} | {header} | {VERDICT_MARK[ok]} | {'no: ' + why if why else 'yes'} |"
               for label, header, ok, why in reproduced]
-    lines += [f"| Reference | {text[0].lower() + text[1:]} | {VERDICT_MARK[ok]} | yes |" for text, ok in checks]
-    count = sum(ok for _, _, ok, _ in reproduced) + sum(ok for _, ok in checks)
+    lines += [f"| {cases[key]['label']} | {text[0].lower() + text[1:]} | {VERDICT_MARK[ok]} | yes |"
+              for key, text, ok in checks]
+    count = sum(ok for _, _, ok, _ in reproduced) + sum(ok for _, _, ok in checks)
     total = len(reproduced) + len(checks)
-    independent = [ok for _, _, ok, why in reproduced if not why] + [ok for _, ok in checks]
+    independent = [ok for _, _, ok, why in reproduced if not why] + [ok for _, _, ok in checks]
     lines += ["", f"{count} of {total} findings agree in direction or value; of the {len(independent)} that "
               f"the model predicts (not a calibration target, not what our reference already has), "
               f"{sum(independent)}. All for the cold starts: see Periodic states.", ""]
     return "\n".join(lines)
+
+
+def position_claims(cases):
+    """The paper's claims about where the rings sit (its Figs. 11, 14, 17, 18; Section 3),
+    each checked against the mean positions of our last cycle per 90-degree window
+    (study.POSITION_WINDOW) and, for the second ring's stability, its mid-groove crossings.
+    Windows from firing TDC: 0 = 0-90 (combustion), 1 = 90-180 (late expansion), 2 = 180-270
+    (exhaust), 3 = 270-360 (late exhaust), 4 = 360-450 (early intake), 5 = 450-540 (late
+    intake), 6-7 = 540-720 (compression). Returns (case, claim, holds)."""
+    def position(key, name):
+        return cases[key]["positions"][name]
+
+    def mean(values):
+        return sum(values) / len(values)
+
+    first, second, third = (position("reference", f"ring{ring}.lift") for ring in (1, 2, 3))
+    mod3_first, mod4_first = position("mod3", "ring1.lift"), position("mod4", "ring1.lift")
+    return [
+        ("reference", "Top ring seated through compression and combustion", max(first[0], first[6], first[7]) < 0.2),
+        ("reference", "Top ring lifts late in expansion", first[1] > 0.3),
+        ("reference", "Top ring lifts around gas-exchange TDC", max(first[3], first[4]) > 0.5),
+        ("reference", "Second ring at the bottom all cycle", max(second) < 0.2),
+        ("reference", "Third ring lifts during combustion and intake", third[0] > 0.5 and max(third[4], third[5]) > 0.5),
+        ("mod1", "Top ring lifts less than in the reference", mean(position("mod1", "ring1.lift")) < mean(first)),
+        ("mod1", "Third ring settles at the bottom late in intake", position("mod1", "ring3.lift")[5] < 0.2),
+        ("mod2", "Top ring in the upper part of its groove almost all cycle",
+         sum(value > 0.5 for value in position("mod2", "ring1.lift")) >= 6),
+        ("mod3", "Top ring at the bottom except early in intake",
+         mod3_first[4] > 0.5 and all(value < 0.2 for k, value in enumerate(mod3_first) if k != 4)),
+        ("mod3", "Second ring unstable during combustion (4 or more mid-groove crossings a cycle)",
+         cases["mod3"]["ring2_motion"]["mid_groove_crossings"] >= 4),
+        ("mod4", "Top ring rises only late in exhaust and early in intake",
+         max(mod4_first[3], mod4_first[4]) > 0.5
+         and all(value < 0.5 for k, value in enumerate(mod4_first) if k not in (3, 4))),
+        ("mod4", "Second ring at the top in compression and intake",
+         all(position("mod4", "ring2.lift")[k] > 0.8 for k in (4, 5, 6, 7))),
+        ("mod5", "Both edges of the top ring at the top from combustion to exhaust",
+         all(position("mod5", f"ring1.{edge}")[k] > 0.8 for edge in ("lift_ID", "lift_OD") for k in (0, 1, 2))),
+        ("mod5", "Second ring's inner edge at the bottom all cycle, its outer edge at about 30 % in compression",
+         max(position("mod5", "ring2.lift_ID")) < 0.2
+         and all(0.15 <= position("mod5", "ring2.lift_OD")[k] <= 0.45 for k in (6, 7))),
+    ]
 
 
 def not_a_prediction(row, cases):

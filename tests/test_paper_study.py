@@ -217,3 +217,15 @@ def test_position_claims_follow_the_windows():
     cases["mod4"]["positions"]["ring2.lift"][6] = 0.5
     failing = [(key, text) for key, text, holds in report.position_claims(cases) if not holds]
     assert failing == [("mod4", "Second ring at the top in compression and intake")]
+
+
+def test_blowby_shares_split_the_cycle_by_the_cumulative_mass():
+    # 1 mg passing uniformly over the first 90 degrees, 0.5 mg coming back over the next 90
+    # (a reverse flow), then 1.5 mg over the last 90: shares 1/2, -1/4, 0, ..., 3/4 of 2 mg.
+    cumulative = [0.0] * 721
+    for degree in range(1, 721):
+        step = 1.0 / 90 if degree <= 90 else -0.5 / 90 if degree <= 180 else 1.5 / 90 if degree > 630 else 0.0
+        cumulative[degree] = cumulative[degree - 1] + step
+    shares = study.blowby_shares(cumulative)
+    assert [round(share, 4) for share in shares] == [0.5, -0.25, 0.0, 0.0, 0.0, 0.0, 0.0, 0.75]
+    assert abs(sum(shares) - 1.0) < 1e-3

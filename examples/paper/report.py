@@ -378,6 +378,7 @@ def render(results):
     lines += [f"- {cases[key]['label']}: {text}: **{VERDICT_MARK[ok]}**." for key, text, ok in checks]
     lines += ["", "The top ring rises when land 2 is above the cylinder, late in the exhaust stroke, and comes "
               "down early in intake; in late expansion it stays seated. " + second_ring_account(results), ""]
+    lines += losses_section(cases)
     lines += [
         "## Summary",
         "",
@@ -395,6 +396,34 @@ def render(results):
               f"the model predicts (not a calibration target, not what our reference already has), "
               f"{sum(independent)}. All for the cold starts: see Periodic states.", ""]
     return "\n".join(lines)
+
+
+def losses_section(cases):
+    """Where in the cycle the blow-by occurs: each case's share of its settled cycle's blow-by
+    per 90-degree window."""
+    windows = range(0, 720, study.POSITION_WINDOW)
+    lines = ["## Where in the cycle the losses occur", "",
+             "Share of the settled cycle's blow-by in each 90-degree window from firing TDC (from the "
+             "cumulative blow-by at the windows' ends):", "",
+             "| case | " + " | ".join(f"{start}-{start + study.POSITION_WINDOW}" for start in windows) + " |",
+             "|---|" + "---|" * len(windows)]
+    for key in study.CASES:
+        shares = cases[key]["blowby_share_by_window"]
+        # A window's share is negative where gas comes back from the crankcase; below half a
+        # percent either way it shows as 0.
+        lines.append(f"| {key} | " + " | ".join(f"{100 * share:.0f} %" if abs(share) >= 0.005 else "0 %"
+                                                for share in shares) + " |")
+    shares = cases["reference"]["blowby_share_by_window"]
+    first_half = sum(shares[:4])
+    peak = max(range(len(shares)), key=lambda k: shares[k])
+    lines += ["", f"In the reference {100 * first_half:.0f} % of the blow-by passes in the half cycle after "
+              f"firing TDC, the most ({100 * shares[peak]:.0f} %) between {peak * study.POSITION_WINDOW} and "
+              f"{(peak + 1) * study.POSITION_WINDOW} degrees."]
+    spread = [cases[key]["label"] for key in study.CASES if max(cases[key]["blowby_share_by_window"]) < 0.3]
+    if spread:
+        lines[-1] += f" Spread over the whole cycle instead (no window above 30 %): {', '.join(spread)}."
+    lines += [""]
+    return lines
 
 
 def position_claims(cases):

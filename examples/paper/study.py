@@ -147,6 +147,14 @@ def geometric_mass(ring, values):
     return values["contact.rho_ring"] * math.pi * (values["engine.bore"] - width) * width * height
 
 
+def blowby_shares(cumulative):
+    """Share of a cycle's blow-by in each POSITION_WINDOW-degree window, from the cumulative
+    blow-by mass at the cycle's SAMPLES_PER_CYCLE + 1 one-degree points."""
+    total = float(cumulative[-1] - cumulative[0])
+    return [round(float(cumulative[start + POSITION_WINDOW] - cumulative[start]) / total, 4)
+            for start in range(0, runner.SAMPLES_PER_CYCLE, POSITION_WINDOW)]
+
+
 def ring_motion(lift):
     """How a ring moves over one cycle of 1-degree samples of its normalised lift (0 on the
     lower flank, 1 on the upper), from firing TDC: how often it crosses the middle of its
@@ -236,6 +244,9 @@ def run_one(arguments):
         "positions": {f"ring{ring}.{edge}": [round(float(run.trace[f"ring{ring}.{edge}"][start:start + POSITION_WINDOW]
                                                          .mean()), 3) for start in windows]
                       for ring in (1, 2, 3) for edge in ("lift", "lift_ID", "lift_OD")},
+        # Share of the last cycle's blow-by in each 90-degree window, from the cumulative
+        # blow-by mass at the window's ends (exact, not from sampled flows).
+        "blowby_share_by_window": blowby_shares(run.trace["blowby.mass"]),
     }
     return job, record, None, {name: values.tolist() for name, values in run.trace.items()}
 

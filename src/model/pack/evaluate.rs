@@ -71,6 +71,9 @@ pub struct PackEvaluation {
     /// Groove 1, land 2, groove 2, land 3, groove 3 (Pa).
     pub pressures: [f64; 5],
     pub rings: [RingEvaluation; RING_COUNT],
+    /// The quadratures' rates (blow-by, blow-back, crevice return, outflow, friction power,
+    /// each ring's flows): what the pack's flows add up to, defined once, in the rates.
+    pub quadrature_rates: QuadratureState,
 }
 
 impl PackEvaluation {
@@ -95,29 +98,28 @@ impl PackEvaluation {
     }
     /// Mass flow into the crankcase (kg/s): ring 3's end gap and lower flank.
     pub fn blowby_flow(&self) -> f64 {
-        self.rings[2].end_gap_flow + self.rings[2].lower_flank_flow
+        self.quadrature_rates[BLOWBY_MASS]
     }
     /// Reverse blow-by (kg/s): gas leaving land 2 upward through ring 1's gap and lower flank.
     pub fn blowback_flow(&self) -> f64 {
-        (-self.rings[0].end_gap_flow).max(0.0) + (-self.rings[0].lower_flank_flow).max(0.0)
+        self.quadrature_rates[BLOWBACK_MASS]
     }
     /// Crevice return (kg/s): groove-1 gas flowing back into the cylinder over ring 1's
     /// upper flank.
     pub fn crevice_return_flow(&self) -> f64 {
-        (-self.rings[0].upper_flank_flow).max(0.0)
+        self.quadrature_rates[CREVICE_RETURN_MASS]
     }
     /// Net mass flow out of the cylinder into the pack (kg/s).
     pub fn cylinder_outflow(&self) -> f64 {
-        self.rings[0].end_gap_flow + self.rings[0].upper_flank_flow
+        self.quadrature_rates[CYLINDER_OUTFLOW]
     }
     /// Ring-pack friction force on the piston's rings (N, up positive).
     pub fn friction_force(&self) -> f64 {
         self.rings.iter().map(|ring| ring.friction_force).sum()
     }
-    /// Power the piston spends against ring friction (W), ring by ring as the friction
-    /// work's rate sums it.
+    /// Power the piston spends against ring friction (W).
     pub fn friction_power(&self) -> f64 {
-        self.rings.iter().fold(0.0, |power, ring| power + -(ring.friction_force * self.piston_velocity))
+        self.quadrature_rates[FRICTION_WORK]
     }
 }
 
@@ -179,6 +181,8 @@ pub struct RingRates<S> {
 pub trait RateSink<S> {
     fn core<const K: usize>(&mut self, ring: usize, row: usize, terms: [(f64, &S); K]);
     fn quadrature<const K: usize>(&mut self, ring: usize, row: usize, terms: [(f64, &S); K]);
+    /// The rates' values summed so far.
+    fn values(&self) -> &Rates;
 }
 
 /// The rates of the core and of the quadratures, summed term by term.
@@ -206,6 +210,9 @@ impl<S: Scalar> RateSink<S> for Rates {
         for (sign, term) in terms {
             self.quadrature[row] += sign * term.value();
         }
+    }
+    fn values(&self) -> &Rates {
+        self
     }
 }
 
@@ -238,6 +245,7 @@ impl<B: Boundary> PackSystem<'_, B> {
             crankcase_pressure: crankcase.value(),
             pressures: [0.0; 5],
             rings: [RingEvaluation::default(); RING_COUNT],
+            quadrature_rates: QuadratureState::zeros(),
         };
         let oil = (surroundings.oil_viscosity, surroundings.oil_pressure_coefficient);
         let variables: [RingVariables<S>; RING_COUNT] =
@@ -251,6 +259,7 @@ impl<B: Boundary> PackSystem<'_, B> {
         self.ring_into::<S, 0>(&variables[0], &piston, &films[0], viscosity, &mut evaluation, sink);
         self.ring_into::<S, 1>(&variables[1], &piston, &films[1], viscosity, &mut evaluation, sink);
         self.ring_into::<S, 2>(&variables[2], &piston, &films[2], viscosity, &mut evaluation, sink);
+        evaluation.quadrature_rates = sink.values().quadrature;
         evaluation
     }
 

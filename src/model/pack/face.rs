@@ -52,30 +52,6 @@ impl<S: Scalar> FilmArguments<S> {
         }
     }
 
-    /// The table's response with its partial derivatives by its own four variables (gap,
-    /// sliding velocity, applied load, viscosity: [`FaceTable::respond_with_derivatives`]),
-    /// and by a fifth, the edge pressures' difference `p_U - p_B`, which the table takes as
-    /// given: it acts through the gas-driven shear, `(p_U - p_B)` times the table's
-    /// coefficient (the pressures' other effect, through the gas load, is below in
-    /// [`Self::lift`]).
-    fn respond_with_derivatives(face: &FaceTable, inputs: &FaceInputs) -> FilmValues<FilmDual> {
-        let film = face.respond_with_derivatives(inputs);
-        let widen = |dual: Dual, by_difference: f64| {
-            let [a, b, c, d] = dual.gradient;
-            FilmDual { value: dual.value, gradient: [a, b, c, d, by_difference] }
-        };
-        FilmValues {
-            gap_rate: widen(film.gap_rate, 0.0),
-            gas_load: film.gas_load,
-            hydrodynamic_load: film.hydrodynamic_load,
-            asperity_load: widen(film.asperity_load, 0.0),
-            viscous_friction: widen(film.viscous_friction, film.gas_shear_coefficient),
-            contact_area: widen(film.contact_area, 0.0),
-            gas_weight: film.gas_weight,
-            gas_shear_coefficient: film.gas_shear_coefficient,
-        }
-    }
-
     /// A ring film computed in the film's own variables ([`FilmDual`]) carried into `S` by
     /// the chain rule. The gas load `b (w (p_U - p_B) + p_B)` that the table subtracts from
     /// the applied load (`b` the face width, `w` the table's weight at this gap) makes the
@@ -86,6 +62,30 @@ impl<S: Scalar> FilmArguments<S> {
         let arguments = [self.gap, self.sliding_velocity, load, self.viscosity, difference];
         let lift = |dual: FilmDual| S::chain(dual.value, arguments, dual.gradient);
         RingFilm { response: film.response, rate: lift(film.rate), friction: lift(film.friction) }
+    }
+}
+
+/// The table's response with its partial derivatives by its own four variables (gap,
+/// sliding velocity, applied load, viscosity: [`FaceTable::respond_with_derivatives`]),
+/// and by a fifth, the edge pressures' difference `p_U - p_B`, which the table takes as
+/// given: it acts through the gas-driven shear, `(p_U - p_B)` times the table's
+/// coefficient (the pressures' other effect, through the gas load, is below in
+/// [`FilmArguments::lift`]).
+fn respond_with_derivatives(face: &FaceTable, inputs: &FaceInputs) -> FilmValues<FilmDual> {
+    let film = face.respond_with_derivatives(inputs);
+    let widen = |dual: Dual, by_difference: f64| {
+        let [a, b, c, d] = dual.gradient;
+        FilmDual { value: dual.value, gradient: [a, b, c, d, by_difference] }
+    };
+    FilmValues {
+        gap_rate: widen(film.gap_rate, 0.0),
+        gas_load: film.gas_load,
+        hydrodynamic_load: film.hydrodynamic_load,
+        asperity_load: widen(film.asperity_load, 0.0),
+        viscous_friction: widen(film.viscous_friction, film.gas_shear_coefficient),
+        contact_area: widen(film.contact_area, 0.0),
+        gas_weight: film.gas_weight,
+        gas_shear_coefficient: film.gas_shear_coefficient,
     }
 }
 
@@ -141,7 +141,7 @@ impl PackConstants {
             from_fn(|i| {
                 let face = &self.rings[i].face;
                 let arguments = arguments(i);
-                let response = FilmArguments::<S>::respond_with_derivatives(face, &arguments.values());
+                let response = respond_with_derivatives(face, &arguments.values());
                 let film = self.ring_film(i, &response, direction);
                 arguments.lift(&film, response.gas_weight, face.key.width)
             })

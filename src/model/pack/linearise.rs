@@ -83,6 +83,9 @@ impl RateSink<RingDual> for JacobianSink<'_> {
         }
         self.result.quadrature_by_time[row] += gradient[lane::TIME];
     }
+    fn values(&self) -> &Rates {
+        &self.rates
+    }
 }
 
 impl<B: Boundary> PackSystem<'_, B> {

@@ -1,7 +1,8 @@
 //! [`Rosenbrock`], the integrator, and its outer loop: `advance_to` lands exactly on the
 //! target time, takes the rates at each step's start, decides whether the kept Jacobian
 //! still serves (its age, the last step's error, the system's regime), ends a step at the
-//! system's step limit, and sets the next step from the error norm ([`step_factor`]). What
+//! system's step limit, and sets the next step from the error norm ([`step_factor`]);
+//! `advance_to_observing` shows each accepted step to an observer on the way. What
 //! one step computes is in `step.rs`, how a Jacobian is taken in `jacobian.rs`, the
 //! iteration matrix in `iteration_matrix.rs`.
 
@@ -65,6 +66,23 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
         system: &S,
         state: &mut SolverState<NC, NQ>,
         target_time: f64,
+    ) -> Result<(), SolverError> {
+        self.advance_to_observing(system, state, target_time, |_| {})
+    }
+
+    /// [`Self::advance_to`], showing `accepted` the solution after every accepted step, in
+    /// order: the last one shown ends on `target_time` (or a round-off sliver before it,
+    /// which is then skipped without a step); a rejected step shows nothing. For what step
+    /// ends show and communication points do not: how often a state crossed a threshold
+    /// between points. The observer reads the solution and cannot change it, so a run with
+    /// one is bit for bit the run without; on an error it has seen the steps accepted
+    /// before it.
+    pub fn advance_to_observing<S: OdeSystem<NC, NQ>>(
+        &mut self,
+        system: &S,
+        state: &mut SolverState<NC, NQ>,
+        target_time: f64,
+        mut accepted: impl FnMut(&SolverState<NC, NQ>),
     ) -> Result<(), SolverError> {
         if self.settings.method() != self.method {
             self.method = self.settings.method();
@@ -166,6 +184,7 @@ impl<const NC: usize, const NQ: usize> Rosenbrock<NC, NQ> {
                     // next one.
                     let base = if hits_target { state.next_step.max(proposed) } else { proposed };
                     state.next_step = base.min(self.settings.max_step);
+                    accepted(state);
                 }
                 StepOutcome::Rejected { error_norm } => {
                     state.statistics.rejected_steps += 1;

@@ -4,7 +4,8 @@
 //! invariant, L-stability), `convergence.rs` (the error against the tolerance, the order of
 //! convergence), `kinks_and_regimes.rs` (a step limit at a kink, a regime change),
 //! `chain.rs` (a test system with every path the ring pack takes), `jacobian_paths.rs`
-//! (those paths against each other), `order_conditions.rs` (the tableaus' coefficients).
+//! (those paths against each other), `order_conditions.rs` (the tableaus' coefficients),
+//! `observer.rs` (what an observer of the accepted steps sees, and that it changes nothing).
 
 use super::{Method, SolverSettings};
 
@@ -12,6 +13,7 @@ mod chain;
 mod convergence;
 mod jacobian_paths;
 mod kinks_and_regimes;
+mod observer;
 mod order_conditions;
 mod stiff_problems;
 

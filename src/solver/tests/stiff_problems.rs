@@ -17,7 +17,7 @@ const STEP_BOUND_PR_ROS2S: u64 = 6000;
 
 /// Robertson's chemical kinetics (Hairer & Wanner, Solving ODEs II, p. 144): stiffness
 /// ratio about 1e11. Reference at t = 40 from the IVP test set (Radau5, tol 1e-12).
-struct Robertson;
+pub(super) struct Robertson;
 
 impl OdeSystem<3, 0> for Robertson {
     fn rhs(&self, _t: f64, y: &SVector<f64, 3>) -> (SVector<f64, 3>, SVector<f64, 0>) {
@@ -61,8 +61,8 @@ fn robertson_matches_reference_at_t40() {
 /// Prothero-Robinson: y' = lambda (y - g(t)) + g'(t), exact y = g(t) = sin t. Very stiff
 /// and non-autonomous: tests the time-derivative term, with the quadrature q' = y, exact
 /// q = 1 - cos t.
-struct ProtheroRobinson {
-    lambda: f64,
+pub(super) struct ProtheroRobinson {
+    pub(super) lambda: f64,
 }
 
 impl OdeSystem<1, 1> for ProtheroRobinson {

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{ac3eba1d-4b78-cdae-bc10-7fbd8aaa4331}" description="Piston ring pack of a diesel engine: axial motion, twist and ring-liner oil film of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by and ring friction (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{1fe8acf1-1e51-34d9-c64b-a23f5b01903a}" description="Piston ring pack of a diesel engine: axial motion, twist and ring-liner oil film of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by and ring friction (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RingPack" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -699,6 +699,18 @@
     <ScalarVariable name="ring3.mdot_upper_flank_mean" valueReference="152" description="Mass flow over ring 3&apos;s upper flank into groove 3, positive downward, mean over the last completed communication step (the mass that passed in it over its length; 0 before the first step)" causality="output" variability="continuous">
       <Real unit="kg/s" displayUnit="g/s"/>
     </ScalarVariable>
+    <!-- index 152 -->
+    <ScalarVariable name="ring1.flutter" valueReference="153" description="Ring 1&apos;s groove traverses in the last completed 720-degree cycle (0 until one is complete): with hysteresis on its lift z over the groove clearance c, the ring is down once z &lt; c/4 and up once z &gt; 3c/4, and each change between down and up is one traverse, watched at every accepted solver step, not only at communication points. A whole number: 2 for a ring that lifts once and comes back, 0 for a sealed ring, many for one that flutters" causality="output" variability="continuous">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 153 -->
+    <ScalarVariable name="ring2.flutter" valueReference="154" description="Ring 2&apos;s groove traverses in the last completed 720-degree cycle (0 until one is complete): with hysteresis on its lift z over the groove clearance c, the ring is down once z &lt; c/4 and up once z &gt; 3c/4, and each change between down and up is one traverse, watched at every accepted solver step, not only at communication points. A whole number: 2 for a ring that lifts once and comes back, 0 for a sealed ring, many for one that flutters" causality="output" variability="continuous">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 154 -->
+    <ScalarVariable name="ring3.flutter" valueReference="155" description="Ring 3&apos;s groove traverses in the last completed 720-degree cycle (0 until one is complete): with hysteresis on its lift z over the groove clearance c, the ring is down once z &lt; c/4 and up once z &gt; 3c/4, and each change between down and up is one traverse, watched at every accepted solver step, not only at communication points. A whole number: 2 for a ring that lifts once and comes back, 0 for a sealed ring, many for one that flutters" causality="output" variability="continuous">
+      <Real unit="1"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -775,6 +787,9 @@
       <Unknown index="149" dependencies="" dependenciesKind=""/>
       <Unknown index="150" dependencies="" dependenciesKind=""/>
       <Unknown index="151" dependencies="" dependenciesKind=""/>
+      <Unknown index="152" dependencies="" dependenciesKind=""/>
+      <Unknown index="153" dependencies="" dependenciesKind=""/>
+      <Unknown index="154" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="5"/>
@@ -850,6 +865,9 @@
       <Unknown index="149"/>
       <Unknown index="150"/>
       <Unknown index="151"/>
+      <Unknown index="152"/>
+      <Unknown index="153"/>
+      <Unknown index="154"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

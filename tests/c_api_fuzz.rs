@@ -626,6 +626,20 @@ fn a_state_of_the_previous_format_version_is_refused_with_a_message() {
 }
 
 #[test]
+fn a_state_of_format_version_5_is_refused_with_a_message() {
+    // Version 5's header is this one's: only its payload lacked the rings' traverse
+    // counters, so its version word is what tells it apart before the payload is read.
+    assert_eq!(FORMAT_VERSION, 6);
+    let (fmu, mut bytes) = running();
+    bytes[8..12].copy_from_slice(&5u32.to_le_bytes());
+    fmu.clear();
+    assert_eq!(fmu.deserialize(&bytes).0, ERROR);
+    let message = &fmu.texts_at_least(ERROR)[0];
+    assert!(message.contains("version 5") && message.contains("version 6"), "{message}");
+    assert!(message.contains("take the state again with this FMU"), "{message}");
+}
+
+#[test]
 fn every_mode_written_into_a_state_is_refused_or_runs_cleanly() {
     let (_, bytes) = running();
     let state = decode(&bytes).unwrap();

@@ -18,7 +18,7 @@ STEP_NS = int(h.STEP_1DEG * 1e9)        # 46296 ns, the 1-degree step truncated 
 CYCLES = 5
 STEPS = int(round(CYCLES * h.FOUR_PI / h.OMEGA * 1e9 / STEP_NS))
 RECORDED = ["theta", "land2.p", "land3.p", "groove1.p", "ring1.z", "blowby.mass", "blowby.per_cycle",
-            "cylinder.outflow_mass", "pack.stored_mass", "p_cyl"]
+            "ring2.flutter", "cylinder.outflow_mass", "pack.stored_mass", "p_cyl"]
 RECORDED_VRS = [VR[name] for name in RECORDED]
 
 
@@ -136,5 +136,9 @@ def test_libcosim_run_is_physical(libcosim_run):
     assert column["land3.p"].max() < column["land2.p"].max()
     per_cycle = column["blowby.per_cycle"][-1]
     assert 1.0e-6 < per_cycle < 3.0e-6
+    # Read as a Real like every other output: a whole number, and ring 2 flutters.
+    flutter = column["ring2.flutter"]
+    print(f"ring2.flutter through libcosim, the values read: {sorted(set(flutter.tolist()))}")
+    assert np.all(flutter == np.round(flutter)) and flutter[-1] > 4.0, flutter[-1]
     imbalance = np.diff(column["cylinder.outflow_mass"] - column["blowby.mass"] - column["pack.stored_mass"])
     assert np.abs(imbalance).max() <= 1e-9 * column["pack.stored_mass"].max()

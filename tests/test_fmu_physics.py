@@ -184,7 +184,7 @@ def test_per_cycle_outputs_are_zero_until_a_cycle_completes(reference_run):
     first_cycle = reference_run.angle_deg < 720.0 - 1e-9
     assert first_cycle.sum() == 719
     for name in ["blowby.per_cycle", "blowby.Vdot", "blowby.fraction", "blowback.per_cycle", "crevice.per_cycle",
-                 "friction.fmep"]:
+                 "friction.fmep", "ring1.flutter", "ring2.flutter", "ring3.flutter"]:
         assert reference_run.at_start(name) == 0.0
         assert np.all(reference_run[name][first_cycle] == 0.0), name
         assert reference_run[name][719] > 0.0, name    # after the step ending at 720 deg
@@ -200,11 +200,53 @@ def test_per_cycle_outputs_wait_for_a_full_cycle_when_starting_mid_cycle(fmu):
     nonzero = np.nonzero(per_cycle)[0]
     assert run.angle_deg[nonzero[0]] == pytest.approx(1440.0, abs=1e-9)
     assert np.all(per_cycle[nonzero[0]:] > 0.0)
+    # The groove traverses too (ring 1's lift at gas-exchange TDC, 360-720 deg, is dropped).
+    flutter = run["ring2.flutter"]
+    assert run.angle_deg[np.nonzero(flutter)[0][0]] == pytest.approx(1440.0, abs=1e-9)
     # The crank angle wraps at the 720-degree boundary.
     assert run["theta"][358] == pytest.approx(FOUR_PI - math.radians(1.0), abs=1e-9)
     assert run["theta"][360] == pytest.approx(math.radians(1.0), abs=1e-9)
     # The completed cycle 720..1440 deg blows by the same order as the reference cycle 2.
     assert 1.0 * MG < per_cycle[-1] < 2.5 * MG
+
+
+def traverses_at_the_points(run, name):
+    """Groove traverses per cycle (cycles 1..completed) of the normalised lift `name` sampled
+    at the communication points only, with ring{i}.flutter's hysteresis (down below 1/4,
+    up above 3/4, each change of side one traverse)."""
+    lift = np.concatenate(([run.at_start(name)], run[name]))
+    angle = run.schedule.angle_deg
+    side, count, counts = None, 0, []
+    for k in range(1, len(lift)):
+        now = "down" if lift[k] < 0.25 else "up" if lift[k] > 0.75 else None
+        if now is not None:
+            count += side is not None and now != side
+            side = now
+        if abs(angle[k] / 720.0 - round(angle[k] / 720.0)) < 1e-9:
+            counts.append(count)
+            count = 0
+    return np.array(counts)
+
+
+def test_ring_flutter_counts_the_groove_traverses_of_the_last_cycle(reference_run):
+    angle = reference_run.angle_deg
+    for ring in (1, 2, 3):
+        flutter = reference_run[f"ring{ring}.flutter"]
+        # Whole numbers, that change at the cycle boundaries only.
+        assert np.all(flutter == np.round(flutter)) and np.all(flutter >= 0.0), ring
+        changes = angle[1:][np.diff(flutter) != 0.0] / 720.0
+        assert np.all(np.abs(changes - np.round(changes)) < 1e-9), (ring, changes * 720.0)
+    counts = np.array([reference_run.per_cycle(f"ring{ring}.flutter") for ring in (1, 2, 3)])
+    at_points = np.array([traverses_at_the_points(reference_run, f"ring{ring}.lift") for ring in (1, 2, 3)])
+    report(flutter_per_cycle=counts.T.astype(int).tolist(), at_the_points=at_points.T.tolist())
+    # The FMU watches the lift at every accepted solver step, the communication points among
+    # them: the points alone can only show as many changes of side or fewer. (Measured equal
+    # at these 1-degree steps: [4, 9, 5] in cycle 1, then [2, 8, 4]; at 5-degree steps the
+    # points show ring 2 crossing 6-8 times where it crosses 8, tests/flutter.rs.)
+    assert np.all(counts >= at_points), (counts, at_points)
+    # Ring 2 flutters after firing TDC; rings 1 and 3 lift and come back.
+    assert np.all(counts[1] > 4), counts
+    assert np.all(counts[:, 1:] % 2 == 0), counts
 
 
 # --------------------------------------------------------------------------------------

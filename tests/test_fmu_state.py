@@ -291,10 +291,13 @@ def test_a_state_of_another_guid_is_refused_behind_a_valid_checksum(fmu, referen
                                       "different model description")
 
 
-def test_a_state_of_the_previous_format_version_is_refused(fmu, reference_run, schedule, serialized_snapshot):
+@pytest.mark.parametrize("version", [4, 5])
+def test_a_state_of_a_previous_format_version_is_refused(fmu, reference_run, schedule, serialized_snapshot,
+                                                         version):
+    """5 lacked the rings' traverse counters (ring{i}.flutter), 4 was the hand-written layout."""
     blob, _ = serialized_snapshot
-    old = blob[:8] + (4).to_bytes(4, "little") + blob[12:]
-    _refused_and_the_instance_goes_on(fmu, reference_run, schedule, old, "version 4")
+    old = blob[:8] + version.to_bytes(4, "little") + blob[12:]
+    _refused_and_the_instance_goes_on(fmu, reference_run, schedule, old, f"version {version}")
 
 
 @pytest.mark.parametrize("length", [0, 7, 12, HEADER, HEADER + 1, "half", "all but one"])

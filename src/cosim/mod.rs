@@ -1,9 +1,11 @@
 //! The co-simulation driver, between the FMI shell and the physics: the inputs and their
 //! ramps over a communication step, events, rollback, per-cycle totals and step means, the
+//! rings' groove traverses counted at every accepted solver step ([`flutter`]), the
 //! outputs it reports ([`Outputs`]), and the ownership of the solver and its settings. It drives [`crate::model`] (the physics,
 //! which knows neither the solver nor this room) with [`crate::solver`] through the
 //! [`crate::ode`] interface.
 
+pub mod flutter;
 pub mod outputs;
 pub mod ramp;
 pub mod simulation;

@@ -114,6 +114,10 @@ pub struct RingOutputs {
     pub lower_flank_flow_mean: f64,
     /// [`Self::upper_flank_flow`], mean over the last completed step (kg/s).
     pub upper_flank_flow_mean: f64,
+    /// Groove traverses in the last completed cycle (`super::flutter`: hysteresis at a
+    /// quarter and three quarters of the clearance, watched at every accepted solver step):
+    /// a whole number, 0 until a cycle is complete.
+    pub flutter: f64,
 }
 
 impl Outputs {
@@ -142,6 +146,7 @@ impl Outputs {
                 end_gap_flow_mean: simulation.step_mean(RING_GAP_MASS[i]),
                 lower_flank_flow_mean: simulation.step_mean(RING_LOWER_FLANK_MASS[i]),
                 upper_flank_flow_mean: simulation.step_mean(RING_UPPER_FLANK_MASS[i]),
+                flutter: state.last_cycle.map_or(0.0, |cycle| f64::from(cycle.traverses[i])),
             }
         });
         Self {

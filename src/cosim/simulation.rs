@@ -2,6 +2,7 @@
 //! bookkeeping, advanced one communication step at a time. Pure Rust; the FMI shell wraps
 //! it one-to-one.
 
+use super::flutter::{self, TraverseCounter};
 use super::outputs::Outputs;
 use super::ramp::InputRamp;
 use super::Parameters;
@@ -248,6 +249,8 @@ pub struct CycleTotals {
     pub friction_work: f64,
     /// Cycle duration (s).
     pub duration: f64,
+    /// Each ring's groove traverses over the cycle (`ring{i}.flutter`, `flutter.rs`).
+    pub traverses: [u32; RING_COUNT],
 }
 
 /// Running values at the last cycle boundary.
@@ -292,6 +295,9 @@ pub struct SimulationState {
     pub next_inlet_valve_closing: i64,
     /// Each ring's last twist solved in contact (rad): where the next twist Newton starts.
     pub twist_start: [f64; RING_COUNT],
+    /// Each ring's traverse counter (`flutter.rs`): the side of its groove it was last seen
+    /// on at an accepted step's end, and its traverses in the cycle in progress.
+    pub traverses: [TraverseCounter; RING_COUNT],
 }
 
 /// Angle within which an event counts as reached at a step's end (rad).
@@ -341,6 +347,7 @@ impl Simulation {
                 next_cycle_boundary,
                 next_inlet_valve_closing,
                 twist_start: std::array::from_fn(|i| parameters.rings[i].static_twist),
+                traverses: flutter::counters_at(&core, &groove_clearances(&parameters)),
             },
             solver: Rosenbrock::new(parameters.solver),
             viscosity_cache: std::cell::Cell::new((f64::NAN, 0.0, 0.0)),
@@ -551,6 +558,7 @@ impl Simulation {
         let mut next_boundary = self.state.next_cycle_boundary;
         let mut next_ivc = self.state.next_inlet_valve_closing;
         let system = PackSystem::new(&self.constants, ramp, self.state.twist_start);
+        let clearances = groove_clearances(&self.parameters);
         loop {
             let boundary_angle = next_boundary as f64 * FOUR_PI;
             let ivc_angle = ivc + next_ivc as f64 * FOUR_PI;
@@ -562,7 +570,7 @@ impl Simulation {
             }
             let time = crossing_time(&ramp, angle).unwrap_or(end).clamp(start, end);
             if time > self.state.integrator.time {
-                self.solver.advance_to(&system, &mut self.state.integrator, time)?;
+                advance_watching_rings(&mut self.solver, &system, &mut self.state, &clearances, time)?;
             }
             if is_boundary {
                 self.state.mark_cycle_boundary();
@@ -578,7 +586,7 @@ impl Simulation {
                 next_ivc += 1;
             }
         }
-        self.solver.advance_to(&system, &mut self.state.integrator, end)?;
+        advance_watching_rings(&mut self.solver, &system, &mut self.state, &clearances, end)?;
         self.state.twist_start = system.twist_start.get();
         self.state.theta = theta_end;
         self.state.next_cycle_boundary = next_boundary;
@@ -667,6 +675,26 @@ impl Simulation {
     }
 }
 
+/// The solver's `advance_to` with each ring's lift shown to its traverse counter at every
+/// accepted step (`flutter.rs`): the states are bit for bit those of `advance_to`.
+fn advance_watching_rings(
+    solver: &mut Rosenbrock<CORE_STATES, QUADRATURES>,
+    system: &PackSystem<InputRamp>,
+    state: &mut SimulationState,
+    clearances: &[f64; RING_COUNT],
+    time: f64,
+) -> Result<(), SolverError> {
+    let counters = &mut state.traverses;
+    solver.advance_to_observing(system, &mut state.integrator, time, |solution| {
+        flutter::observe_rings(counters, &solution.core, clearances)
+    })
+}
+
+/// Each ring's groove clearance (m).
+fn groove_clearances(parameters: &Parameters) -> [f64; RING_COUNT] {
+    std::array::from_fn(|ring| parameters.rings[ring].groove_clearance)
+}
+
 /// Cylinder volume above the piston at crank angle `theta` (m3): clearance volume from
 /// the compression ratio plus the swept part.
 fn cylinder_volume(parameters: &Parameters, constants: &PackConstants, theta: f64) -> f64 {
@@ -687,6 +715,8 @@ impl SimulationState {
             crevice_return: integrator.quadrature[CREVICE_RETURN_MASS],
             friction_work: integrator.quadrature[FRICTION_WORK],
         };
+        // The traverses before the first boundary belong to no complete cycle: dropped.
+        let traverses = self.traverses.each_mut().map(TraverseCounter::end_cycle);
         if let Some(previous) = self.cycle_mark {
             self.last_cycle = Some(CycleTotals {
                 blowby: mark.blowby - previous.blowby,
@@ -694,6 +724,7 @@ impl SimulationState {
                 crevice_return: mark.crevice_return - previous.crevice_return,
                 friction_work: mark.friction_work - previous.friction_work,
                 duration: mark.time - previous.time,
+                traverses,
             });
         }
         self.cycle_mark = Some(mark);

@@ -408,8 +408,9 @@ impl Instance {
                         // The boundary's own time, not the step's end: a step may run past it.
                         let event_time =
                             simulation.state.start_time + simulation.state.cycle_mark.map_or(0.0, |m| m.time);
+                        let [ring1, ring2, ring3] = cycle.traverses;
                         Some(format!(
-                            "cycle completed at t = {event_time:.6} s: blow-by {:.4} mg, blow-back {:.4} mg, crevice return {:.4} mg",
+                            "cycle completed at t = {event_time:.6} s: blow-by {:.4} mg, blow-back {:.4} mg, crevice return {:.4} mg, groove traverses of rings 1-3 {ring1}, {ring2}, {ring3}",
                             cycle.blowby * 1e6,
                             cycle.blowback * 1e6,
                             cycle.crevice_return * 1e6

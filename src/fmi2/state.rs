@@ -26,6 +26,7 @@ use std::sync::Mutex;
 use serde::{Deserialize, Serialize};
 
 use super::instance::Mode;
+use crate::cosim::flutter::GrooveSide;
 use crate::cosim::simulation::{Input, Inputs, PackJacobian, Simulation, SimulationState, FOUR_PI};
 use crate::cosim::Parameters;
 use crate::model::pack::{FILM_GAP, GAS_MASSES, MAX_FLANK_PENETRATION, RING_LIFT, RING_LIFT_RATE};
@@ -34,9 +35,12 @@ use crate::model_description::guid;
 use crate::variables::{check_parameters, input_value, variables, Access};
 
 pub const MAGIC: &[u8; 8] = b"RPKSTATE";
-/// 5: serde/postcard payload behind a length and a CRC-32 (4 was the hand-written field
-/// layout with the GUID in the header; it is refused with a message).
-pub const FORMAT_VERSION: u32 = 5;
+/// 6: the rings' groove traverse counters (`SimulationState::traverses`, and each completed
+/// cycle's counts in `CycleTotals`) joined the payload. 5 was the serde/postcard payload
+/// without them, 4 the hand-written field layout with the GUID in the header: both are
+/// refused with a message (a version-5 blob is also another model description's, whose
+/// GUID the new variables changed).
+pub const FORMAT_VERSION: u32 = 6;
 pub const HEADER_LENGTH: usize = 20;
 
 /// Largest |startTime| (s) accepted by `fmi2SetupExperiment` and in a restored state. The
@@ -409,6 +413,31 @@ fn check_simulation(parameters: &Parameters, snapshot: &SimulationSnapshot) -> R
             twist,
             "must tilt the ring's edges by less than twice its groove clearance",
         )?;
+        // The counter saw the ring where the solution is (the last accepted step's end, or
+        // the start): outside the band, its side is the lift's.
+        let counter = &state.traverses[ring];
+        let seen = GrooveSide::of(lift, clearance);
+        require(
+            seen.is_none() || seen == counter.side,
+            format!("ring{n} lift"),
+            lift,
+            &format!(
+                "puts the ring {} in its groove, where its traverse counter last saw it {}",
+                GrooveSide::describe(seen),
+                GrooveSide::describe(counter.side)
+            ),
+        )?;
+        // Each traverse takes an accepted step.
+        let steps = integrator.statistics.accepted_steps;
+        let last_cycle = state.last_cycle.map_or(0, |cycle| cycle.traverses[ring]);
+        for (name, count) in [("in the cycle in progress", counter.count), ("in the last cycle", last_cycle)] {
+            require(
+                u64::from(count) <= steps,
+                format!("ring{n}'s groove traverses {name}"),
+                f64::from(count),
+                &format!("must not exceed the {steps} accepted steps since the start"),
+            )?;
+        }
     }
     require(
         integrator.next_step.is_finite() && integrator.next_step >= 0.0,

@@ -118,6 +118,7 @@ fn outputs_by_name(outputs: &crate::cosim::Outputs) -> Vec<(String, f64)> {
             ("mdot_gap_mean", ring.end_gap_flow_mean),
             ("mdot_flank_mean", ring.lower_flank_flow_mean),
             ("mdot_upper_flank_mean", ring.upper_flank_flow_mean),
+            ("flutter", ring.flutter),
         ] {
             named.push((format!("ring{n}.{field}"), value));
         }

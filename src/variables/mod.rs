@@ -16,8 +16,8 @@
 //! description back.
 //!
 //! **A new variable takes the number after the highest one used** (declared or retired;
-//! today the last of `step_means.rs`; a refusal names the next free one) and may be
-//! declared next to its kin, in whatever group: the table sorts by number, so the
+//! today `ring3.flutter`, 155, in `outputs.rs`; a refusal names the next free one) and may
+//! be declared next to its kin, in whatever group: the table sorts by number, so the
 //! description lists it last and every other variable keeps its place. A removed variable is retired where it was declared,
 //! which keeps its number from ever being given again. Every look-up by number goes through
 //! [`variable`].
@@ -26,9 +26,10 @@
 //! accessors the FMU uses. An output's accessor reads one field of
 //! [`Outputs`](crate::cosim::Outputs), which the driver fills: the table holds no physics.
 //!
-//! The declarations, by group: [`inputs`], the outputs ([`outputs`]), the parameters
-//! ([`parameters`], with two inputs that were parameters once, under their old numbers) and
-//! the step means ([`step_means`], the first variables added after the others). Units and
+//! The declarations, by group: [`inputs`], the outputs ([`outputs`], with the rings' groove
+//! traverses, added after the step means), the parameters ([`parameters`], with two inputs
+//! that were parameters once, under their old numbers) and the step means ([`step_means`],
+//! the first variables added after the others). Units and
 //! display units are in [`units`].
 
 mod inputs;

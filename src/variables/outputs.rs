@@ -1,5 +1,6 @@
-//! The outputs, declared after the inputs: kinematics, pressures, each ring, blow-by and
-//! its relatives, friction.
+//! The outputs, declared after the inputs: kinematics, pressures, each ring (with its
+//! groove traverses, `ring{i}.flutter`, numbered after the step means), blow-by and its
+//! relatives, friction.
 
 use super::units::*;
 use super::TableBuilder;
@@ -166,6 +167,16 @@ pub(super) fn declare(t: &mut TableBuilder) {
             format!("Mass flow over ring {n}'s upper flank into groove {n}, positive downward (a sample at the communication point: for mass balances use ring{n}.mdot_upper_flank_mean)"),
             twist_inputs,
             move |o| &o.rings[i].upper_flank_flow,
+        );
+        // Added after the step means (issue 13), hence the numbers.
+        t.output(
+            [153, 154, 155][i],
+            format!("ring{n}.flutter"),
+            Dimensionless,
+            None,
+            format!("Ring {n}'s groove traverses in the last completed 720-degree cycle (0 until one is complete): with hysteresis on its lift z over the groove clearance c, the ring is down once z < c/4 and up once z > 3c/4, and each change between down and up is one traverse, watched at every accepted solver step, not only at communication points. A whole number: 2 for a ring that lifts once and comes back, 0 for a sealed ring, many for one that flutters"),
+            &[],
+            move |o| &o.rings[i].flutter,
         );
     }
     // Blow-by and its relatives.

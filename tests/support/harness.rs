@@ -1,6 +1,7 @@
 //! A C master in Rust for the boundary tests: an instance with a logger that records every
 //! message, and the few calls the tests repeat. Included with `#[path]` by
-//! `tests/fmi_boundary.rs`, `tests/c_api_fuzz.rs` and `tests/model_description.rs`.
+//! `tests/fmi_boundary.rs`, `tests/c_api_fuzz.rs`, `tests/model_description.rs` and
+//! `tests/flutter.rs`.
 
 #![allow(dead_code)]
 

@@ -69,13 +69,7 @@ fn max_deviation(ours: &[f64], reference: &[f64]) -> f64 {
 fn bare_call_costs() -> (f64, f64, f64) {
     let name = CString::new("benchmark").unwrap();
     let id = CString::new(guid()).unwrap();
-    let callbacks = fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut(),
-    };
+    let callbacks = fmi2CallbackFunctions::none();
     let c = fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, id.as_ptr(), std::ptr::null(), &callbacks, 0, 0);
     assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status::fmi2OK);
     assert_eq!(fmi2EnterInitializationMode(c), fmi2Status::fmi2OK);

@@ -6,13 +6,7 @@
 use super::*;
 
 fn component() -> fmi2Component {
-    let callbacks = fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: std::ptr::null_mut(),
-    };
+    let callbacks = fmi2CallbackFunctions::none();
     Box::into_raw(Box::new(Instance::new(CString::new("t").unwrap(), callbacks, false))) as fmi2Component
 }
 

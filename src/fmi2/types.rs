@@ -65,3 +65,17 @@ pub struct fmi2CallbackFunctions {
     pub step_finished: fmi2StepFinished,
     pub component_environment: fmi2ComponentEnvironment,
 }
+
+impl fmi2CallbackFunctions {
+    /// No logger, no allocator, no step-finished callback: what a caller whose instance's
+    /// messages nobody reads passes (the tests, the benchmark).
+    pub const fn none() -> Self {
+        Self {
+            logger: None,
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: std::ptr::null_mut(),
+        }
+    }
+}

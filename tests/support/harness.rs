@@ -63,13 +63,7 @@ pub fn logger() -> fmi2CallbackLogger {
 
 /// Callbacks without a logger or an allocator, for an instance whose messages no test reads.
 pub fn callbacks() -> fmi2CallbackFunctions {
-    fmi2CallbackFunctions {
-        logger: None,
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: null_mut(),
-    }
+    fmi2CallbackFunctions::none()
 }
 
 pub fn vr(name: &str) -> fmi2ValueReference {

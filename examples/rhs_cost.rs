@@ -55,7 +55,10 @@ fn main() {
             film: core[state],
         });
         let films = median_ns(
-            || simulation.constants.ring_films(black_box(&variables), -10.0, (0.0045, 1e-8))[0].friction,
+            || {
+                simulation.constants.ring_films(black_box(&variables), -10.0, (0.0045, 1e-8), Some([1e-6; 3]))[0]
+                    .friction
+            },
             50_000,
         );
         println!("{degree:4} deg: rhs {rhs:6.0} ns, linearisation {linearisation:6.0} ns, the three rings' films {films:5.0} ns");

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{9a96e48c-efaf-ab53-b1d8-b28855457196}" description="Piston ring pack of a diesel engine: axial motion, twist and ring-liner oil film of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by and ring friction (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{d9a31a61-6fb2-f050-4c1d-85d2a38cfaad}" description="Piston ring pack of a diesel engine: axial motion, twist and ring-liner oil film of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by and ring friction (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RingPack" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -771,6 +771,46 @@
     <ScalarVariable name="ring3.lambda_min" valueReference="170" description="Ring 3&apos;s thinnest running-face film in the last completed 720-degree cycle over the composite roughness contact.sigma (0 until one is complete), watched at every accepted solver step: below 0.5 the film is thinner than the Greenwood-Tripp contact model is valid for" causality="output" variability="continuous">
       <Real unit="1"/>
     </ScalarVariable>
+    <!-- index 170 -->
+    <ScalarVariable name="oil.starved_inlet" valueReference="171" description="1 = each ring&apos;s inlet is fed by the oil film the rings leave on the liner (starved, the default); 0 = every inlet fully flooded" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.0" min="0.0" max="1.0"/>
+    </ScalarVariable>
+    <!-- index 171 -->
+    <ScalarVariable name="oil.supply_film" valueReference="172" description="Oil film on the liner below the pack (skirt and splash): the oil ring&apos;s inlet on its down-stroke, and the whole liner&apos;s film at the start" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="um" start="1e-5" min="1e-8" max="0.001"/>
+    </ScalarVariable>
+    <!-- index 172 -->
+    <ScalarVariable name="land2.height" valueReference="173" description="Axial height of the second land, groove 1 to groove 2: sets where ring 2 meets the oil ring 1 left on the liner" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.004" min="0.0001" max="0.05"/>
+    </ScalarVariable>
+    <!-- index 173 -->
+    <ScalarVariable name="land3.height" valueReference="174" description="Axial height of the third land, groove 2 to groove 3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" start="0.0035" min="0.0001" max="0.05"/>
+    </ScalarVariable>
+    <!-- index 174 -->
+    <ScalarVariable name="ring1.h_inlet" valueReference="175" description="Oil film on the liner at ring 1&apos;s inlet, its leading edge: what the ring before it left there (the supply oil.supply_film for the oil ring on its down-stroke); 0 while the inlets are flooded (oil.starved_inlet = 0)" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <!-- index 175 -->
+    <ScalarVariable name="ring2.h_inlet" valueReference="176" description="Oil film on the liner at ring 2&apos;s inlet, its leading edge: what the ring before it left there (the supply oil.supply_film for the oil ring on its down-stroke); 0 while the inlets are flooded (oil.starved_inlet = 0)" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <!-- index 176 -->
+    <ScalarVariable name="ring3.h_inlet" valueReference="177" description="Oil film on the liner at ring 3&apos;s inlet, its leading edge: what the ring before it left there (the supply oil.supply_film for the oil ring on its down-stroke); 0 while the inlets are flooded (oil.starved_inlet = 0)" causality="output" variability="continuous">
+      <Real unit="m" displayUnit="um"/>
+    </ScalarVariable>
+    <!-- index 177 -->
+    <ScalarVariable name="ring1.starvation" valueReference="178" description="How starved ring 1&apos;s inlet is: 0 flooded, 1 dry (the liner&apos;s film cannot fill the minimum gap), the share of the flooded face&apos;s sliding pressure that the starved one does not build at this film and fill ratio" causality="output" variability="continuous">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 178 -->
+    <ScalarVariable name="ring2.starvation" valueReference="179" description="How starved ring 2&apos;s inlet is: 0 flooded, 1 dry (the liner&apos;s film cannot fill the minimum gap), the share of the flooded face&apos;s sliding pressure that the starved one does not build at this film and fill ratio" causality="output" variability="continuous">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 179 -->
+    <ScalarVariable name="ring3.starvation" valueReference="180" description="How starved ring 3&apos;s inlet is: 0 flooded, 1 dry (the liner&apos;s film cannot fill the minimum gap), the share of the flooded face&apos;s sliding pressure that the starved one does not build at this film and fill ratio" causality="output" variability="continuous">
+      <Real unit="1"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -862,6 +902,12 @@
       <Unknown index="167" dependencies="" dependenciesKind=""/>
       <Unknown index="168" dependencies="" dependenciesKind=""/>
       <Unknown index="169" dependencies="" dependenciesKind=""/>
+      <Unknown index="174" dependencies="" dependenciesKind=""/>
+      <Unknown index="175" dependencies="" dependenciesKind=""/>
+      <Unknown index="176" dependencies="" dependenciesKind=""/>
+      <Unknown index="177" dependencies="" dependenciesKind=""/>
+      <Unknown index="178" dependencies="" dependenciesKind=""/>
+      <Unknown index="179" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="5"/>
@@ -952,6 +998,12 @@
       <Unknown index="167"/>
       <Unknown index="168"/>
       <Unknown index="169"/>
+      <Unknown index="174"/>
+      <Unknown index="175"/>
+      <Unknown index="176"/>
+      <Unknown index="177"/>
+      <Unknown index="178"/>
+      <Unknown index="179"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -626,21 +626,41 @@ fn a_state_of_the_previous_format_version_is_refused_with_a_message() {
 }
 
 #[test]
-fn states_of_format_versions_5_to_7_are_refused_with_a_message() {
-    // Versions 5 to 7 share this one's header: only their payloads differ (5 lacked the
+fn states_of_format_versions_5_to_8_are_refused_with_a_message() {
+    // Versions 5 to 8 share this one's header: only their payloads differ (5 lacked the
     // rings' traverse counters, 6 the land clearances and the face-leak masses, 7 the
-    // thinnest films), so the version word is what tells them apart before the payload is
-    // read.
-    assert_eq!(FORMAT_VERSION, 8);
-    for old in [5u32, 6, 7] {
+    // thinnest films, 8 the liner's oil film and the starved inlet's parameters), so the
+    // version word is what tells them apart before the payload is read.
+    assert_eq!(FORMAT_VERSION, 9);
+    for old in [5u32, 6, 7, 8] {
         let (fmu, mut bytes) = running();
         bytes[8..12].copy_from_slice(&old.to_le_bytes());
         fmu.clear();
         assert_eq!(fmu.deserialize(&bytes).0, ERROR);
         let message = &fmu.texts_at_least(ERROR)[0];
-        assert!(message.contains(&format!("version {old}")) && message.contains("version 8"), "{message}");
+        assert!(message.contains(&format!("version {old}")) && message.contains("version 9"), "{message}");
         assert!(message.contains("take the state again with this FMU"), "{message}");
     }
+}
+
+#[test]
+fn a_state_whose_liner_film_is_thicker_than_the_supply_or_negative_is_refused_by_cell() {
+    // The rings lay at most the film they meet and the liner starts at the supply, so a
+    // cell beyond it (or below 0, or NaN) is a corrupt state: refused, naming the cell.
+    let (fmu, bytes) = running();
+    let state = decode(&bytes).unwrap();
+    for (cell, film) in [(17usize, 1.0), (200, -1e-9), (3, f64::NAN)] {
+        let mut altered = state.clone();
+        altered.simulation.as_mut().unwrap().state.liner.cells_mut()[cell] = film;
+        fmu.clear();
+        assert_eq!(fmu.deserialize(&encode(&altered)).0, ERROR);
+        let message = &fmu.texts_at_least(ERROR)[0];
+        assert!(message.contains(&format!("liner's oil film in cell {cell}")), "{message}");
+        // The instance goes on from where it was.
+        assert_eq!(runs_cleanly(&fmu), Ok(()));
+    }
+    // The untouched state restores.
+    assert_eq!(fmu.deserialize(&encode(&state)).0, OK);
 }
 
 #[test]

@@ -31,7 +31,26 @@ struct Condition {
     crank_speed: f64,
 }
 
-const CONDITIONS: [Condition; 4] = [
+const CONDITIONS: [Condition; 7] = [
+    // The liner's oil film and where the rings meet it act only on starved inlets.
+    Condition {
+        parameter: "oil.supply_film",
+        selector: Some(("oil.starved_inlet", 1.0)),
+        step_degrees: 1,
+        crank_speed: OMEGA,
+    },
+    Condition {
+        parameter: "land2.height",
+        selector: Some(("oil.starved_inlet", 1.0)),
+        step_degrees: 1,
+        crank_speed: OMEGA,
+    },
+    Condition {
+        parameter: "land3.height",
+        selector: Some(("oil.starved_inlet", 1.0)),
+        step_degrees: 1,
+        crank_speed: OMEGA,
+    },
     // A positive tangential force sets the elastic pressure; 0 takes it from the free gap.
     Condition {
         parameter: "ring1.free_gap",
@@ -62,13 +81,15 @@ const CANNOT_MOVE: [(&str, &str); 0] = [];
 
 /// The perturbed value: 10 % up (down where up leaves the range or the parameter set is
 /// inconsistent), a small in-range value for a zero default, the other method for the
-/// integer-like `solver.order`.
+/// integer-like `solver.order`, the other inlet for the switch `oil.starved_inlet`.
 fn perturbed(variable: &Variable, base: &Parameters) -> (f64, Parameters) {
     let Access::Parameter(field) = &variable.access else { unreachable!("parameters only") };
     let mut copy = *base;
     let value = *field(&mut copy);
     let candidates: Vec<f64> = if variable.name == "solver.order" {
         vec![if value == 2.0 { 3.0 } else { 2.0 }]
+    } else if variable.name == "oil.starved_inlet" {
+        vec![1.0 - value]
     } else if variable.name == "solver.max_step" {
         // An upper bound binds only when lowered: the controller may keep every step below
         // it, so that raising it changes nothing.

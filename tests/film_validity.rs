@@ -67,15 +67,54 @@ fn the_thinnest_film_is_at_most_what_the_points_see_and_close_to_it_at_fine_poin
 }
 
 #[test]
-fn on_the_readme_reference_the_second_ring_runs_far_below_greenwood_tripp_validity() {
-    // Measured in cycles 1-3: ring 2 0.0112-0.0115 (0.006 um against the 0.5 um composite
-    // roughness: its taper edge scrapes in boundary friction on down-strokes, outside
-    // lambda >= 0.5 where Greenwood-Tripp holds; issue 13's starved-inlet item is to bound
-    // it), ring 1 0.67-0.77 (at firing TDC), ring 3 1.10-1.15.
+fn on_the_readme_reference_the_asperity_barrier_keeps_every_film_at_greenwood_tripp_validity() {
+    // Measured in cycles 1-3 (starved inlets, the default): ring 1 0.55, ring 3 1.23, and
+    // ring 2 0.494-0.498: its taper edge sits on the asperity barrier below lambda = 0.5
+    // (`ringpack::model::film`, exponent 200: a hundredfold load costs 2.3 % of the bound)
+    // on its down-strokes, where the flooded films without the barrier ran at 0.011.
     let (outputs, _) = run(1.0, 3);
-    let [first, second, third] = outputs[2];
-    assert!(second < 0.05, "ring 2: {second}");
-    assert!(first > 0.5 && third > 0.5, "rings 1 and 3: {first}, {third}");
+    for cycle in &outputs {
+        for (ring, &lambda) in cycle.iter().enumerate() {
+            assert!(lambda > 0.48, "ring {}: {lambda}", ring + 1);
+        }
+        assert!(cycle[1] < 0.52, "ring 2 carried by its asperities: {}", cycle[1]);
+    }
+}
+
+#[test]
+fn a_stage_deep_in_the_asperity_barrier_leaves_a_twist_start_the_state_accepts() {
+    // Regression (found by the C-API fuzz once the barrier was in): a stage deep in the
+    // face's asperity barrier gives a huge boundary friction, whose moment drove ring 2's
+    // twist Newton to -2.4 rad; that value became the next Newton's start, and the FMU
+    // refused its own state ("twist start ... must tilt the ring's edges by less than twice
+    // its groove clearance"). The start is now kept within what the flanks allow.
+    use ringpack::cosim::InputRamp;
+    use ringpack::model::pack::{PackConstants, PackSystem};
+    use ringpack::ode::OdeSystem;
+    let simulation =
+        Simulation::new(Parameters::default(), Inputs { crank_speed: OMEGA, ..Inputs::default() }, 0.0).unwrap();
+    let parameters = &simulation.parameters;
+    let constants = PackConstants::new(parameters, Inputs::default().land_temperature);
+    let statics = std::array::from_fn(|i| parameters.rings[i].static_twist);
+    for theta in [0.2f64, 1.0, 2.0, 4.0, 8.0] {
+        for depth in [0.3, 0.1, 0.01] {
+            let ramp = InputRamp::held(0.0, theta, OMEGA, (60e5, 1e5), (0.01, 1e-8));
+            let system = PackSystem::new(&constants, ramp, statics);
+            let mut core = simulation.state.integrator.core;
+            for k in FILM_GAP {
+                core[k] = depth * parameters.contact.roughness;
+            }
+            let _ = system.rhs(0.0, &core);
+            for (ring, &start) in system.twist_start.get().iter().enumerate() {
+                let reach = 4.0 * parameters.rings[ring].groove_clearance / parameters.rings[ring].radial_width;
+                assert!(
+                    (start - statics[ring]).abs() <= reach,
+                    "ring {} at theta {theta}, film {depth} sigma: twist start {start}",
+                    ring + 1
+                );
+            }
+        }
+    }
 }
 
 #[test]

@@ -334,7 +334,12 @@ fn distinct_values(settable: &[&ringpack::variables::Variable]) -> Vec<f64> {
             let start = v.start().unwrap();
             let fraction = 0.01 + 1e-4 * k as f64;
             // The method is chosen by its order, 2 or 3: the other one.
-            let value = if v.name == "solver.order" { 5.0 - start } else { start + fraction * (v.max - start) };
+            // The inlet is starved (1) or flooded (0): the other one.
+            let value = match v.name.as_str() {
+                "solver.order" => 5.0 - start,
+                "oil.starved_inlet" => 1.0 - start,
+                _ => start + fraction * (v.max - start),
+            };
             assert!(v.in_range(value) && value != start, "{}: {value}", v.name);
             value
         })

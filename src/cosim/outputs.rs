@@ -123,6 +123,10 @@ pub struct RingOutputs {
     /// The thinnest film of the last completed cycle over the composite roughness (1); 0
     /// until a cycle is complete.
     pub lambda_min: f64,
+    /// The liner's oil film at the ring's inlet (m); 0 while the inlets are flooded.
+    pub inlet_film: f64,
+    /// One less the starved inlet's factor on the sliding speed (1): 0 flooded, 1 dry.
+    pub starvation: f64,
     /// Groove traverses in the last completed cycle (`super::flutter`: hysteresis at a
     /// quarter and three quarters of the clearance, watched at every accepted solver step):
     /// a whole number, 0 until a cycle is complete.
@@ -162,6 +166,8 @@ impl Outputs {
                     .last_cycle
                     .map_or(0.0, |cycle| cycle.thinnest_films[i] / simulation.parameters.contact.roughness),
                 flutter: state.last_cycle.map_or(0.0, |cycle| f64::from(cycle.traverses[i])),
+                inlet_film: if ring.inlet_film.is_finite() { ring.inlet_film } else { 0.0 },
+                starvation: 1.0 - ring.starvation,
             }
         });
         Self {

@@ -7,6 +7,7 @@ use super::outputs::Outputs;
 use super::ramp::InputRamp;
 use super::Parameters;
 use crate::math;
+use crate::model::liner::LinerFilm;
 use crate::model::oil::{roelands_pressure_coefficient, roelands_viscosity};
 use crate::model::pack::*;
 use crate::model::parameters::{ParameterError, ATMOSPHERIC_PRESSURE, RING_COUNT};
@@ -304,6 +305,9 @@ pub struct SimulationState {
     /// Each ring's thinnest film in the cycle in progress (m): the least of the film state
     /// at the ends of the accepted steps since the last cycle boundary (or the start).
     pub thinnest_films: [f64; RING_COUNT],
+    /// The oil film on the liner (`crate::model::liner`), laid by the rings at the ends of
+    /// the accepted steps; at the start the supply film everywhere.
+    pub liner: LinerFilm,
 }
 
 /// Angle within which an event counts as reached at a step's end (rad).
@@ -355,6 +359,7 @@ impl Simulation {
                 twist_start: std::array::from_fn(|i| parameters.rings[i].static_twist),
                 traverses: flutter::counters_at(&core, &groove_clearances(&parameters)),
                 thinnest_films: FILM_GAP.map(|k| core[k]),
+                liner: LinerFilm::uniform(parameters.oil.supply_film),
             },
             solver: Rosenbrock::new(parameters.solver),
             viscosity_cache: std::cell::Cell::new((f64::NAN, 0.0, 0.0)),
@@ -564,7 +569,10 @@ impl Simulation {
         let ivc = self.parameters.engine.inlet_valve_closing;
         let mut next_boundary = self.state.next_cycle_boundary;
         let mut next_ivc = self.state.next_inlet_valve_closing;
-        let system = PackSystem::new(&self.constants, ramp, self.state.twist_start);
+        // The liner's film is read by the right-hand side and laid between steps: a copy
+        // shared by both for this step, stored back when it succeeds.
+        let mut liner = self.state.liner;
+        let system = PackSystem::new(&self.constants, ramp, self.state.twist_start).with_liner(liner.shared());
         let clearances = groove_clearances(&self.parameters);
         loop {
             let boundary_angle = next_boundary as f64 * FOUR_PI;
@@ -595,6 +603,8 @@ impl Simulation {
         }
         advance_watching_rings(&mut self.solver, &system, &mut self.state, &clearances, end)?;
         self.state.twist_start = system.twist_start.get();
+        drop(system);
+        self.state.liner = liner;
         self.state.theta = theta_end;
         self.state.next_cycle_boundary = next_boundary;
         self.state.next_inlet_valve_closing = next_ivc;
@@ -647,15 +657,18 @@ impl Simulation {
 
     /// Everything the model computes at the current time with the current inputs.
     pub fn evaluate(&self) -> PackEvaluation {
-        // Outputs do not move the twist start: reading them leaves the run unchanged.
-        let system = PackSystem::new(&self.constants, self.ramp(), self.state.twist_start);
+        // Outputs do not move the twist start (nor the liner's film): reading them leaves
+        // the run unchanged.
+        let mut liner = self.state.liner;
+        let system = PackSystem::new(&self.constants, self.ramp(), self.state.twist_start).with_liner(liner.shared());
         system.evaluate(self.state.integrator.time, &self.state.integrator.core)
     }
 
     /// The rates of the core states and quadratures at the current time with the current
     /// inputs (the right-hand side the integrator sees).
     pub fn rates(&self) -> (CoreState, QuadratureState) {
-        let system = PackSystem::new(&self.constants, self.ramp(), self.state.twist_start);
+        let mut liner = self.state.liner;
+        let system = PackSystem::new(&self.constants, self.ramp(), self.state.twist_start).with_liner(liner.shared());
         system.rhs(self.state.integrator.time, &self.state.integrator.core)
     }
 
@@ -700,11 +713,14 @@ fn advance_watching_rings(
     time: f64,
 ) -> Result<(), SolverError> {
     let (counters, thinnest) = (&mut state.traverses, &mut state.thinnest_films);
+    let mut previous = state.integrator.time;
     solver.advance_to_observing(system, &mut state.integrator, time, |solution| {
         flutter::observe_rings(counters, &solution.core, clearances);
         for (least, &k) in thinnest.iter_mut().zip(&FILM_GAP) {
             *least = least.min(solution.core[k]);
         }
+        system.lay_liner_film(previous, solution.time, &solution.core);
+        previous = solution.time;
     })
 }
 

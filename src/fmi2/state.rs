@@ -35,7 +35,9 @@ use crate::model_description::guid;
 use crate::variables::{check_parameters, input_value, variables, Access};
 
 pub const MAGIC: &[u8; 8] = b"RPKSTATE";
-/// 8: each ring's thinnest film, in the cycle in progress (`SimulationState::
+/// 9: the liner's oil film (`SimulationState::liner`) joined the payload, and the
+/// parameters of the starved inlet and the land heights. 8: each ring's thinnest film, in
+/// the cycle in progress (`SimulationState::
 /// thinnest_films`) and in each completed cycle (`CycleTotals`), joined the payload. 7 added
 /// each ring's land clearance (`RingParameters::land_clearance`) and the masses across
 /// the rings' faces (the quadratures `RING_FACE_MASS`). 6 added the
@@ -44,7 +46,7 @@ pub const MAGIC: &[u8; 8] = b"RPKSTATE";
 /// hand-written field layout with the GUID in the header: all are refused with a message
 /// (an older blob is also another model description's, whose GUID the new variables
 /// changed).
-pub const FORMAT_VERSION: u32 = 8;
+pub const FORMAT_VERSION: u32 = 9;
 pub const HEADER_LENGTH: usize = 20;
 
 /// Largest |startTime| (s) accepted by `fmi2SetupExperiment` and in a restored state. The
@@ -458,6 +460,17 @@ fn check_simulation(parameters: &Parameters, snapshot: &SimulationSnapshot) -> R
                 &format!("must not exceed the {steps} accepted steps since the start"),
             )?;
         }
+    }
+    // Every ring lays at most the film it met, and the liner starts at the supply: no cell
+    // is thicker than it.
+    let supply = parameters.oil.supply_film;
+    for (k, &film) in state.liner.cells().iter().enumerate() {
+        require(
+            film >= 0.0 && film <= supply,
+            format!("the liner's oil film in cell {k}"),
+            film,
+            &format!("must lie between 0 and oil.supply_film = {supply:e} m"),
+        )?;
     }
     require(
         integrator.next_step.is_finite() && integrator.next_step >= 0.0,

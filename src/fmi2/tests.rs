@@ -117,6 +117,8 @@ fn outputs_by_name(outputs: &crate::cosim::Outputs) -> Vec<(String, f64)> {
             ("mdot_face", ring.face_flow),
             ("mdot_face_mean", ring.face_flow_mean),
             ("lambda_min", ring.lambda_min),
+            ("h_inlet", ring.inlet_film),
+            ("starvation", ring.starvation),
         ] {
             named.push((format!("ring{n}.{field}"), value));
         }
@@ -134,6 +136,8 @@ fn every_output_read_through_fmi2_get_real_is_its_field_of_outputs() {
         assert_eq!(fmi2SetReal(c, &reference, 1, &value), fmi2Status::fmi2OK, "{name}");
     };
     assert_eq!(fmi2EnterInitializationMode(c), fmi2Status::fmi2OK);
+    // Starved inlets, so that the inlet films and the starvation are not 0.
+    set("oil.starved_inlet", 1.0);
     assert_eq!(fmi2ExitInitializationMode(c), fmi2Status::fmi2OK);
     // One and a half cycles: past a cycle boundary and an inlet valve closing, so that the
     // per-cycle outputs and the trapped mass are no longer 0, with the liner warmer than
@@ -164,7 +168,9 @@ fn every_output_read_through_fmi2_get_real_is_its_field_of_outputs() {
     // ring 2's asperity load and the reverse flows are all 0): here none do.
     // The collapse outputs are 0 while no ring collapses, as here: they are left out
     // (tests/collapse.rs reads them where a ring collapses).
-    let collapse_output = |name: &str| name.ends_with(".collapse") || name.contains(".mdot_face");
+    // Ring 3's starvation is 0 always: its flat rails have no converging inlet to starve.
+    let collapse_output =
+        |name: &str| name.ends_with(".collapse") || name.contains(".mdot_face") || name == "ring3.starvation";
     let compared: Vec<_> = table.iter().zip(&values).filter(|(variable, _)| !collapse_output(&variable.name)).collect();
     let coinciding: Vec<&str> = compared
         .iter()

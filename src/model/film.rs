@@ -59,7 +59,9 @@ use std::sync::Arc;
 
 use super::contact::{f_two, AsperityContact};
 use super::dual::{Dual, Scalar};
-use super::lubrication::{asperity_load, solve_film, FaceProfile, FilmConditions};
+use super::lubrication::{
+    asperity_load, shear_flow_factor, solve_film, solve_wetted_film, FaceProfile, FilmConditions, FilmSolution,
+};
 use crate::math;
 
 pub use crate::cache::SharedCache;
@@ -75,6 +77,11 @@ pub const ANGLE_KNOTS: usize = 49;
 /// Smallest and largest tabulated gap, as multiples of the roughness and in m.
 const SMALLEST_GAP_RATIO: f64 = 0.02;
 const LARGEST_GAP: f64 = 100e-6;
+/// Knots of the starved inlet's fill-ratio axis ([`FaceTable::starvation`]).
+pub const FILL_KNOTS: usize = 17;
+/// Meniscus positions the starvation tables are solved at, from the inlet edge to the
+/// minimum gap (and the minimum gap itself, in closed form).
+const MENISCUS_POSITIONS: usize = 16;
 /// Suction of a separating film as a fraction of the full-film squeeze load.
 pub const SEPARATION_SUCTION: f64 = 1.0;
 /// Share of full-film squeeze resistance blended into an approaching film, times the
@@ -91,6 +98,23 @@ pub const FILM_STOP: f64 = 50e-6;
 /// Stop stiffness (N/m per m^2 of excess film): 10 um beyond the stop carries 1e5 N/m,
 /// 500 bar over a 2 mm face.
 const STOP_STIFFNESS: f64 = 1e15;
+/// Smallest film over the composite roughness, `lambda = h / sigma`, for which
+/// Greenwood-Tripp's asperity model holds (its asperities deform independently; below it
+/// the surfaces' bulk meets and the model would extrapolate): 0.5, the bound of issue 13
+/// and of Greenwood & Tripp's own range (`lambda` from about 0.5 to 4, where `F_5/2` is
+/// fitted).
+pub const GREENWOOD_TRIPP_VALIDITY: f64 = 0.5;
+/// Exponent of the asperity barrier below [`GREENWOOD_TRIPP_VALIDITY`]: the load there is
+/// `W_a(h_v) (h_v / h)^n`, so a hundredfold load costs `ln 100 / n` = 2.3 % of `h_v` in
+/// depth. Stiff enough that the film stays within a few per cent of the bound however
+/// hard the ring presses; soft enough that the film's rate stays a smooth function of its
+/// load (the table interpolates `ln W` linearly in `ln h`, exact for a power law).
+pub const BARRIER_EXPONENT: f64 = 200.0;
+/// Depth in `ln h` over which the barrier rises at [`BARRIER_EXPONENT`]: 0.1, a factor
+/// `e^20` (5e8) on the load at 10 % below the bound, beyond any ring's load; below it the
+/// load rises as `h^-3`, so that it stays finite down to zero gap.
+const BARRIER_DEPTH: f64 = 0.1;
+const BEYOND_BARRIER_EXPONENT: f64 = 3.0;
 /// Floor added before taking logarithms of loads that vanish out of contact (N/m, m).
 const LOG_FLOOR: f64 = 1e-9;
 
@@ -127,6 +151,14 @@ pub struct FaceTable {
     friction: Vec<f64>,
     angle_cos: [f64; ANGLE_KNOTS],
     angle_sin: [f64; ANGLE_KNOTS],
+    /// `[side][gap]`: the fill ratio `h_L / h` (liner oil over minimum gap) at and above
+    /// which the inlet is flooded, and the one at which a starved face's pressure vanishes
+    /// (its meniscus reached the minimum gap): [`Self::starvation`].
+    flooded_fill: Vec<f64>,
+    starved_fill: Vec<f64>,
+    /// `[side][gap][FILL_KNOTS]`: the starved face's pure-sliding load over the flooded
+    /// one, on fill ratios evenly spaced from `starved_fill` (0) to `flooded_fill` (1).
+    starvation: Vec<f64>,
 }
 
 /// The film's state and surroundings at one instant.
@@ -242,6 +274,9 @@ impl FaceTable {
         });
         let angle_cos = angles.map(|a| if j_is_end(a) { 0.0 } else { math::cos(a) });
         let angle_sin = angles.map(math::sin);
+        let validity_gap = GREENWOOD_TRIPP_VALIDITY * sigma;
+        let validity_load = asperity_load::<TABLE_NODES>(&base(validity_gap), &key.contact);
+        let validity_contact = contact_integral(&base(validity_gap), &key.contact);
         let mut gas_weight = Vec::with_capacity(GAP_KNOTS);
         let mut gas_shear = Vec::with_capacity(GAP_KNOTS);
         let mut log_asperity = Vec::with_capacity(GAP_KNOTS);
@@ -259,8 +294,21 @@ impl FaceTable {
             });
             gas_weight.push(gas.load / width);
             gas_shear.push(gas.viscous_friction);
-            log_asperity.push(math::ln(asperity_load::<TABLE_NODES>(&base(gap), &key.contact) + LOG_FLOOR));
-            log_contact.push(math::ln(contact_integral(&base(gap), &key.contact) + LOG_FLOOR));
+            // Below Greenwood-Tripp's validity the asperities bound the film (the barrier
+            // of the module documentation); the contact area stays at its edge value.
+            let (asperity, contact_area) = if gap < validity_gap {
+                let depth = math::ln(validity_gap) - math::ln(gap);
+                let steep = depth.min(BARRIER_DEPTH);
+                let rise = BARRIER_EXPONENT * steep + BEYOND_BARRIER_EXPONENT * (depth - steep);
+                (math::ln(validity_load + LOG_FLOOR) + rise, math::ln(validity_contact + LOG_FLOOR))
+            } else {
+                (
+                    math::ln(asperity_load::<TABLE_NODES>(&base(gap), &key.contact) + LOG_FLOOR),
+                    math::ln(contact_integral(&base(gap), &key.contact) + LOG_FLOOR),
+                )
+            };
+            log_asperity.push(asperity);
+            log_contact.push(contact_area);
             let scale = width / gap;
             for side in 0..2 {
                 let direction = if side == 0 { 1.0 } else { -1.0 };
@@ -289,8 +337,12 @@ impl FaceTable {
                 }
             }
         }
+        let (flooded_fill, starved_fill, starvation) = starvation_tables(&key, &gaps);
         FaceTable {
             key,
+            flooded_fill,
+            starved_fill,
+            starvation,
             log_smallest,
             log_spacing,
             inverse_width: 1.0 / width,
@@ -365,6 +417,46 @@ impl FaceTable {
             return gap - self.gaps[last] + math::exp(self.log_channel_gap[last]);
         }
         S::exp(Self::lerp(&self.log_channel_gap, index, weight))
+    }
+
+    /// The starved inlet's effect on a face sliding at minimum gap `h` over a liner oil
+    /// film `h_L` (`negative`: sliding along `-x`, the piston moving down): the factor
+    /// `s` in `[0, 1]` by which the sliding speed that builds hydrodynamic pressure is
+    /// multiplied, the ratio of the starved face's pure-sliding load to the flooded one's
+    /// at the fill ratio `h_L / h` (module documentation). 1 from the flooded fill ratio
+    /// up, 0 at and below the one at which the meniscus reaches the minimum gap; between,
+    /// interpolated in the fill ratio and in `ln h` (held at the table's ends).
+    pub fn starvation<S: Scalar>(&self, gap: S, liner_film: S, negative: bool) -> S {
+        let (index, weight, _) = self.locate(gap);
+        let row = usize::from(negative) * GAP_KNOTS + index;
+        let flooded = Self::lerp(&self.flooded_fill, row, weight);
+        let starved = Self::lerp(&self.starved_fill, row, weight);
+        let span = flooded - starved;
+        if !(span.value() > 0.0) {
+            return S::constant(1.0);
+        }
+        let fill = liner_film / gap;
+        let position = (fill - starved) / span * (FILL_KNOTS - 1) as f64;
+        if position.value() >= (FILL_KNOTS - 1) as f64 {
+            return S::constant(1.0);
+        }
+        if !(position.value() > 0.0) {
+            return S::constant(0.0);
+        }
+        let k = (position.value() as usize).min(FILL_KNOTS - 2);
+        let t = position - k as f64;
+        let at = |row: usize, k: usize| self.starvation[row * FILL_KNOTS + k];
+        let knot = |k: usize| weight * (at(row + 1, k) - at(row, k)) + at(row, k);
+        let (low, high) = (knot(k), knot(k + 1));
+        t * (high - low) + low
+    }
+
+    /// The fill ratio `q / (|U| h)` of the flooded face at minimum gap `h` sliding along
+    /// `-x` if `negative`: the oil film a flooded ring leaves on the liner over its minimum
+    /// gap (what it passes; the rest of the oil before it is scraped off).
+    pub fn flooded_fill(&self, gap: f64, negative: bool) -> f64 {
+        let (index, weight, _) = self.locate(gap);
+        Self::lerp(&self.flooded_fill, usize::from(negative) * GAP_KNOTS + index, weight)
     }
 
     /// The smallest tabulated gap (m): below it the asperity load is a power law.
@@ -538,6 +630,92 @@ impl FaceTable {
     }
 }
 
+/// The starved inlet's tables of a face ([`FaceTable::starvation`]): for each sliding
+/// direction and gap, the flooded face's fill ratio, the one at which the meniscus reaches
+/// the minimum gap, and the load ratio between, from pure-sliding Reynolds solves on the
+/// wetted part `[x_in, outlet]` with the meniscus `x_in` stepped from the inlet edge to
+/// the minimum gap. A side whose inlet edge is its minimum gap (a taper sliding towards
+/// its narrow edge, a flat rail) has no converging inlet to starve: its ratio is 1.
+fn starvation_tables(key: &FaceKey, gaps: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let (width, sigma) = (key.width, key.contact.roughness);
+    // Where each side's minimum gap is: the first minimum from the upper edge (sliding
+    // along +x, inlet at x = 0), the last from it (sliding along -x, inlet at x = width).
+    const SAMPLES: usize = 400;
+    let profile = |k: usize| key.profile.at(k as f64 * width / SAMPLES as f64, width);
+    let least = (0..=SAMPLES).map(profile).fold(f64::INFINITY, f64::min);
+    let tolerance = 1e-12 + 1e-9 * width;
+    let first = (0..=SAMPLES).find(|&k| profile(k) <= least + tolerance).unwrap_or(0);
+    let last = (0..=SAMPLES).rev().find(|&k| profile(k) <= least + tolerance).unwrap_or(SAMPLES);
+    let minimum_at = [first as f64 * width / SAMPLES as f64, last as f64 * width / SAMPLES as f64];
+    let mut flooded_fill = vec![0.0; 2 * GAP_KNOTS];
+    let mut starved_fill = vec![0.0; 2 * GAP_KNOTS];
+    let mut starvation = vec![1.0; 2 * GAP_KNOTS * FILL_KNOTS];
+    for (i, &gap) in gaps.iter().enumerate() {
+        let conditions = |direction: f64| FilmConditions {
+            width,
+            minimum_gap: gap,
+            profile: key.profile,
+            sliding_velocity: direction,
+            squeeze_rate: 0.0,
+            viscosity: 1.0,
+            pressure_upper: 0.0,
+            pressure_lower: 0.0,
+            cavitation_pressure: 0.0,
+            roughness: sigma,
+        };
+        // Couette flow through the minimum gap, with the roughness' shear flow.
+        let shear_flow = if sigma > 0.0 { sigma * shear_flow_factor(gap / sigma) } else { 0.0 };
+        let through_minimum = 0.5 * (gap + shear_flow) / gap;
+        for side in 0..2 {
+            let direction = if side == 0 { 1.0 } else { -1.0 };
+            let inlet = if side == 0 { 0.0 } else { width };
+            let inflow = |solution: &FilmSolution<TABLE_NODES>| {
+                direction * if side == 0 { solution.edge_flows.0 } else { solution.edge_flows.1 } / gap
+            };
+            let flooded = solve_film::<TABLE_NODES>(&conditions(direction));
+            let row = side * GAP_KNOTS + i;
+            flooded_fill[row] = inflow(&flooded);
+            starved_fill[row] = flooded_fill[row];
+            let run = (minimum_at[side] - inlet).abs();
+            if run <= tolerance || !(flooded.load > 0.0) || flooded_fill[row] <= through_minimum {
+                continue;
+            }
+            // (fill, load ratio) from the flooded inlet inwards, the fill falling.
+            let mut points = vec![(flooded_fill[row], 1.0)];
+            for m in 1..MENISCUS_POSITIONS {
+                let meniscus = inlet + (minimum_at[side] - inlet) * m as f64 / MENISCUS_POSITIONS as f64;
+                let wetted = if side == 0 { (meniscus, width) } else { (0.0, meniscus) };
+                let solution = solve_wetted_film::<TABLE_NODES>(&conditions(direction), wetted);
+                let (previous_fill, previous_ratio) = points[points.len() - 1];
+                // Kept monotone against the discretisation's wobble.
+                points.push((inflow(&solution).min(previous_fill), (solution.load / flooded.load).min(previous_ratio)));
+            }
+            points.push((through_minimum.min(points[points.len() - 1].0), 0.0));
+            starved_fill[row] = through_minimum;
+            let span = flooded_fill[row] - through_minimum;
+            for k in 0..FILL_KNOTS {
+                let fill = through_minimum + span * k as f64 / (FILL_KNOTS - 1) as f64;
+                // The segment of the falling sequence that holds `fill`.
+                let ratio = points.windows(2).find(|pair| pair[1].0 <= fill && fill <= pair[0].0).map_or(
+                    if k == 0 { 0.0 } else { 1.0 },
+                    |pair| {
+                        let ((high_fill, high), (low_fill, low)) = (pair[0], pair[1]);
+                        if high_fill - low_fill <= 0.0 {
+                            high
+                        } else {
+                            low + (high - low) * (fill - low_fill) / (high_fill - low_fill)
+                        }
+                    },
+                );
+                starvation[row * FILL_KNOTS + k] = ratio.clamp(0.0, 1.0);
+            }
+            starvation[row * FILL_KNOTS] = 0.0;
+            starvation[row * FILL_KNOTS + FILL_KNOTS - 1] = 1.0;
+        }
+    }
+    (flooded_fill, starved_fill, starvation)
+}
+
 fn j_is_end(angle: f64) -> bool {
     (angle.abs() - std::f64::consts::FRAC_PI_2).abs() < 1e-12
 }
@@ -601,6 +779,38 @@ mod tests {
             assert!((below / (0.5 * table.channel_gap(smallest)) - 1.0).abs() < 1e-12);
             let largest = table.gaps[GAP_KNOTS - 1];
             assert!(table.channel_gap(2.0 * largest) > table.channel_gap(largest));
+        }
+    }
+
+    #[test]
+    fn starved_taper_matches_the_inclined_slider_in_closed_form() {
+        // A smooth taper sliding towards its narrow edge is the inclined slider: with the
+        // meniscus where the gap is h1 and h0 at the outlet, the flow is U h1 h0 / (h1 + h0)
+        // (fill ratio phi = h1 / (h1 + h0)) and the load 6 eta U / t^2 (ln(1 + K) - 2K /
+        // (2 + K)), K = h1 / h0 - 1 (Hamrock, Fundamentals of Fluid Film Lubrication, ch.
+        // 8). So at fill phi, K = (2 phi - 1) / (1 - phi), and the load ratio to the
+        // flooded face (h1 = h0 + t b) follows. Roughness 1 nm: the flow factors are 1.
+        let angle = 0.2f64.to_radians();
+        let smooth = AsperityContact::new(1e-9, 0.04, 0.001, equivalent_modulus(110e9, 0.3, 110e9, 0.3), 10.0);
+        let table = FaceTable::build(FaceKey { width: 2e-3, profile: FaceProfile::Taper { angle }, contact: smooth });
+        let load = |k: f64| math::ln(1.0 + k) - 2.0 * k / (2.0 + k);
+        for gap in [1e-6, 3e-6, 10e-6] {
+            let k_flooded = math::tan(angle) * 2e-3 / gap;
+            let flooded_fill = (1.0 + k_flooded) / (2.0 + k_flooded);
+            let tabulated = table.flooded_fill(gap, false);
+            assert!((tabulated / flooded_fill - 1.0).abs() < 2e-3, "{gap:e}: {tabulated} vs {flooded_fill}");
+            for share in [0.1, 0.3, 0.5, 0.7, 0.9] {
+                let fill = 0.5 + share * (flooded_fill - 0.5);
+                let k = (2.0 * fill - 1.0) / (1.0 - fill);
+                let exact = load(k) / load(k_flooded);
+                let ratio = table.starvation(gap, fill * gap, false);
+                assert!((ratio - exact).abs() < 0.02, "{gap:e} at fill {fill}: {ratio} vs {exact}");
+            }
+            // Flooded above its fill ratio, dry below a half; sliding the other way (a
+            // diverging inlet) there is nothing to starve.
+            assert_eq!(table.starvation(gap, 1.01 * flooded_fill * gap, false), 1.0);
+            assert_eq!(table.starvation(gap, 0.49 * gap, false), 0.0);
+            assert_eq!(table.starvation(gap, 0.3 * gap, true), 1.0);
         }
     }
 
@@ -693,8 +903,11 @@ mod tests {
     #[test]
     fn derivatives_agree_with_differences_of_the_response() {
         for table in [barrel(), taper(), rails()] {
+            // Inside the asperity barrier below lambda = 0.5: half-way between two knots.
+            let k = table.gaps.iter().position(|&g| g > 0.45 * 0.5e-6).unwrap() - 1;
+            let barrier = (table.gaps[k] * table.gaps[k + 1]).sqrt();
             for &(gap, velocity, load) in
-                &[(1.3e-6, 8.0, 9000.0), (2.7e-6, -12.0, 3000.0), (0.4e-6, 0.5, 20000.0), (0.005e-6, -3.0, 5000.0)]
+                &[(1.3e-6, 8.0, 9000.0), (2.7e-6, -12.0, 3000.0), (0.4e-6, 0.5, 20000.0), (barrier, -3.0, 5000.0)]
             {
                 let inputs = FaceInputs {
                     gap,

@@ -181,6 +181,10 @@ pub struct FilmSolution<const N: usize> {
     pub viscous_friction: f64,
     /// Active-set iterations used.
     pub iterations: u32,
+    /// Oil flow along `+x` through the first and the last cell, per unit circumference
+    /// (m2/s): `(U/2)(h + sigma phi_s) - (phi_x h^3 / (12 eta)) dp/dx`. At a starved
+    /// inlet it is what the oil on the liner brings.
+    pub edge_flows: (f64, f64),
 }
 
 /// Node positions and gaps of a face on `N` uniform nodes.
@@ -195,8 +199,24 @@ fn gaps<const N: usize>(conditions: &FilmConditions) -> ([f64; N], f64) {
 /// `d/dx (phi_x h^3/(12 eta) dp/dx) = (U/2) d/dx (h + sigma phi_s) + dh/dt`
 /// with the edge pressures as boundary conditions and `p >= p_cav`.
 pub fn solve_film<const N: usize>(conditions: &FilmConditions) -> FilmSolution<N> {
-    assert!(N >= 3, "at least one interior node");
     let (gap, spacing) = gaps::<N>(conditions);
+    solve_on_nodes(conditions, &gap, spacing)
+}
+
+/// [`solve_film`] on the wetted part `[from, to]` of the face only (`0 <= from < to <=
+/// width`), its `N` nodes spread over that part and the edge pressures at its ends: a
+/// starved face whose inlet meniscus stands at `from` (sliding towards `+x`) or at `to`
+/// (towards `-x`), the gap outside dry (`crate::model::film`).
+pub fn solve_wetted_film<const N: usize>(conditions: &FilmConditions, (from, to): (f64, f64)) -> FilmSolution<N> {
+    let spacing = (to - from) / (N - 1) as f64;
+    let gap = std::array::from_fn(|i| {
+        conditions.minimum_gap + conditions.profile.at(from + i as f64 * spacing, conditions.width)
+    });
+    solve_on_nodes(conditions, &gap, spacing)
+}
+
+fn solve_on_nodes<const N: usize>(conditions: &FilmConditions, gap: &[f64; N], spacing: f64) -> FilmSolution<N> {
+    assert!(N >= 3, "at least one interior node");
     let sigma = conditions.roughness;
     let twelve_eta = 12.0 * conditions.viscosity;
     // Face coefficients k_{i+1/2} / dx and the transported gap g = h + sigma phi_s.
@@ -255,7 +275,8 @@ pub fn solve_film<const N: usize>(conditions: &FilmConditions) -> FilmSolution<N
             viscous_friction += (conditions.viscosity * conditions.sliding_velocity / h - 0.5 * h * gradient) * spacing;
         }
     }
-    FilmSolution { pressure, cavitated, load, viscous_friction, iterations }
+    let flow = |i: usize| half_u * transported[i] - conductance[i] * (pressure[i + 1] - pressure[i]);
+    FilmSolution { pressure, cavitated, load, viscous_friction, iterations, edge_flows: (flow(0), flow(N - 2)) }
 }
 
 /// Load `int p dx` (N/m) of the same Reynolds problem as [`solve_film`], in one pass

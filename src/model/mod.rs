@@ -7,6 +7,7 @@ pub mod film;
 pub mod flank_gas;
 pub mod gas;
 pub mod kinematics;
+pub mod liner;
 pub mod lubrication;
 pub mod oil;
 pub mod pack;

@@ -34,6 +34,11 @@ pub struct EngineParameters {
     pub land2_volume: f64,
     /// Third-land (between rings 2 and 3) gas volume (m3).
     pub land3_volume: f64,
+    /// Axial height of the second land, from groove 1 to groove 2 (m): where ring 2 meets
+    /// the oil ring 1 left on the liner (`crate::model::liner`).
+    pub land2_height: f64,
+    /// Axial height of the third land, from groove 2 to groove 3 (m).
+    pub land3_height: f64,
 }
 
 impl EngineParameters {
@@ -139,6 +144,14 @@ pub struct OilParameters {
     pub temperature_viscosity_coefficient: f64,
     /// Barus pressure-viscosity coefficient `alpha0` (1/Pa).
     pub pressure_viscosity_coefficient: f64,
+    /// 1: each ring's inlet is starved, fed by the oil film the rings leave on the liner
+    /// (`crate::model::liner`); 0: every inlet fully flooded (MODEL.md 2.7 as first
+    /// written).
+    pub starved_inlet: f64,
+    /// Oil film on the liner below the oil ring, which the skirt and the crankcase splash
+    /// supply (m): the oil ring's inlet on the down-stroke, and the whole liner's film at
+    /// the start.
+    pub supply_film: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -226,6 +239,11 @@ impl Default for ModelParameters {
                 charge_temperature_at_ivc: 330.0,
                 land2_volume: 0.40 * CM3,
                 land3_volume: 0.40 * CM3,
+                // Assumed (the paper gives no piston drawing): 2 and 1.75 ring heights, a
+                // small diesel's lands. They set only the delay between one ring's pass
+                // over the liner and the next's (`crate::model::liner`).
+                land2_height: 4.0e-3,
+                land3_height: 3.5e-3,
             },
             // MODEL.md 4 table: axial height, radial width, closed end gap, side clearance,
             // groove-back volume (typical values for a 78 mm bore light-duty diesel).
@@ -258,6 +276,12 @@ impl Default for ModelParameters {
                 // Chosen so that Roelands gives 11.9 mPa s at 373 K (SAE 15W-40 at 100 C).
                 temperature_viscosity_coefficient: 0.046_64,
                 pressure_viscosity_coefficient: 1.5e-8,
+                // Flooded until the paper study and the references are regenerated with the
+                // starved inlet (issue 13): `oil.starved_inlet = 1` selects it.
+                starved_inlet: 0.0,
+                // Assumed: thick enough to flood the oil ring's rails (their film is under
+                // 1 um), the skirt and the splash keeping the liner below the pack wet.
+                supply_film: 10e-6,
             },
             contact: ContactParameters {
                 roughness: 0.5e-6,
@@ -308,6 +332,14 @@ impl ModelParameters {
                     "engine.rod_length = {} m must exceed the crank radius plus |pin offset| = {} m",
                     engine.rod_length,
                     crank_radius + engine.pin_offset.abs()
+                ),
+            });
+        }
+        if self.oil.starved_inlet != 0.0 && self.oil.starved_inlet != 1.0 {
+            return Err(ParameterError::Inconsistent {
+                message: format!(
+                    "oil.starved_inlet = {} must be 1 (inlets fed by the liner's oil film) or 0 (flooded)",
+                    self.oil.starved_inlet
                 ),
             });
         }

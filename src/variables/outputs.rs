@@ -206,6 +206,24 @@ pub(super) fn declare(t: &mut TableBuilder) {
             &[],
             move |o| &o.rings[i].lambda_min,
         );
+        t.output(
+            [175, 176, 177][i],
+            format!("ring{n}.h_inlet"),
+            Metre,
+            UM,
+            format!("Oil film on the liner at ring {n}'s inlet, its leading edge: what the ring before it left there (the supply oil.supply_film for the oil ring on its down-stroke); 0 while the inlets are flooded (oil.starved_inlet = 0)"),
+            &[],
+            move |o| &o.rings[i].inlet_film,
+        );
+        t.output(
+            [178, 179, 180][i],
+            format!("ring{n}.starvation"),
+            Dimensionless,
+            None,
+            format!("How starved ring {n}'s inlet is: 0 flooded, 1 dry (the liner's film cannot fill the minimum gap), the share of the flooded face's sliding pressure that the starved one does not build at this film and fill ratio"),
+            &[],
+            move |o| &o.rings[i].starvation,
+        );
     }
     // Blow-by and its relatives.
     t.output(

@@ -71,6 +71,43 @@ pub(super) fn declare(t: &mut TableBuilder) {
     t.parameter(73, "land3.volume", CubicMetre, CM3, (1e-9, 1e-4), "Third-land gas volume", |p| {
         &mut p.engine.land3_volume
     });
+    // Added with the starved inlet (issue 13), hence the numbers.
+    t.parameter(
+        173,
+        "land2.height",
+        Metre,
+        MM,
+        (1e-4, 0.05),
+        "Axial height of the second land, groove 1 to groove 2: sets where ring 2 meets the oil ring 1 left on the liner",
+        |p| &mut p.engine.land2_height,
+    );
+    t.parameter(
+        174,
+        "land3.height",
+        Metre,
+        MM,
+        (1e-4, 0.05),
+        "Axial height of the third land, groove 2 to groove 3",
+        |p| &mut p.engine.land3_height,
+    );
+    t.parameter(
+        171,
+        "oil.starved_inlet",
+        Dimensionless,
+        None,
+        (0.0, 1.0),
+        "1 = each ring's inlet is fed by the oil film the rings leave on the liner (starved, the default); 0 = every inlet fully flooded",
+        |p| &mut p.oil.starved_inlet,
+    );
+    t.parameter(
+        172,
+        "oil.supply_film",
+        Metre,
+        UM,
+        (1e-8, 1e-3),
+        "Oil film on the liner below the pack (skirt and splash): the oil ring's inlet on its down-stroke, and the whole liner's film at the start",
+        |p| &mut p.oil.supply_film,
+    );
     for i in 0..RING_COUNT {
         let n = i + 1;
         t.parameter(

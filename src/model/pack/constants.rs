@@ -10,6 +10,7 @@ use crate::model::film::{FaceInputs, FaceKey, FaceTable};
 use crate::model::flank_gas::FlankSpan;
 use crate::model::gas::{sutherland_viscosity, OrificeLaw};
 use crate::model::kinematics::CrankGeometry;
+use crate::model::liner::LinerGrid;
 use crate::model::lubrication::elastic_pressure_from_free_gap;
 use crate::model::parameters::{GasParameters, ModelParameters, RING_COUNT};
 use crate::model::twist::{flat_ring_gas_moment, twist_stiffness};
@@ -98,6 +99,12 @@ pub struct PackConstants {
     /// `c_p T_land` (J/kg): the enthalpy per kg of the gas leaving the cylinder, which the
     /// model takes at the land temperature like all leakage gas.
     pub enthalpy_per_mass: f64,
+    /// Where the liner's oil film cells and the rings' edges are (`crate::model::liner`).
+    pub liner: LinerGrid,
+    /// Whether the rings' inlets are starved, fed by the liner's oil film (else flooded).
+    pub starved_inlet: bool,
+    /// The oil film below the pack (m): the oil ring's inlet on its down-stroke.
+    pub supply_film: f64,
 }
 
 impl PackConstants {
@@ -201,12 +208,16 @@ impl PackConstants {
             core_scale[FILM_GAP[i]] = 30.0 * contact.roughness;
         }
         let land_mass = reference_pressure * engine.land2_volume / rt;
+        let crank = CrankGeometry {
+            crank_radius: 0.5 * engine.stroke,
+            rod_length: engine.rod_length,
+            pin_offset: engine.pin_offset,
+        };
         let mut constants = Self {
-            crank: CrankGeometry {
-                crank_radius: 0.5 * engine.stroke,
-                rod_length: engine.rod_length,
-                pin_offset: engine.pin_offset,
-            },
+            crank,
+            liner: LinerGrid::new(parameters, &crank),
+            starved_inlet: parameters.oil.starved_inlet == 1.0,
+            supply_film: parameters.oil.supply_film,
             circumference,
             orifice: OrificeLaw::new(gas.gas_constant, NOMINAL_LAND_TEMPERATURE, gas.heat_capacity_ratio),
             pressure_per_mass: std::array::from_fn(|k| rt / volumes[k]),

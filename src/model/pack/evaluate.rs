@@ -62,6 +62,12 @@ pub struct RingEvaluation {
     /// Ring-liner friction on the ring (N, up positive).
     pub friction_force: f64,
     pub film: FaceResponse,
+    /// The oil film on the liner at the ring's inlet (m; `crate::model::liner`), infinite
+    /// while the inlets are flooded.
+    pub inlet_film: f64,
+    /// The starved inlet's factor on the sliding speed that builds the film's pressure
+    /// ([`crate::model::film::FaceTable::starvation`]): 1 flooded, 0 dry.
+    pub starvation: f64,
     /// Quasi-static twist (rad) and the Newton iterations it took.
     pub twist: f64,
     pub twist_iterations: u32,
@@ -264,7 +270,8 @@ impl<B: Boundary> PackSystem<'_, B> {
         let oil = (surroundings.oil_viscosity, surroundings.oil_pressure_coefficient);
         let variables: [RingVariables<S>; RING_COUNT] =
             std::array::from_fn(|i| self.ring_variables(i, core, cylinder, crankcase));
-        let films = constants.ring_films(&variables, piston.velocity, oil);
+        let inlets = self.inlet_films::<S>(&motion);
+        let films = constants.ring_films(&variables, piston.velocity, oil, inlets);
         // Ring by ring with the ring's number a constant, so that which volumes are inputs
         // and which lanes are state columns is settled at compile time (a sixth of the
         // linearisation's time went to looking them up).
@@ -401,6 +408,8 @@ impl<B: Boundary> PackSystem<'_, B> {
             squeeze_force: squeeze.value(),
             friction_force: film.friction.value(),
             film: film.response,
+            inlet_film: film.inlet_film,
+            starvation: film.starvation,
             twist: solved.twist,
             twist_iterations: solved.iterations,
             acceleration: rates.acceleration.value(),

@@ -30,6 +30,10 @@ pub struct RingFilm<S> {
     /// outweighs what presses the ring on the liner: the ring collapses radially
     /// ([`crate::model::film`]). Its derivative leaves out the gas weight's slope in `h`.
     pub collapse_margin: S,
+    /// The inlet's oil film (m; infinite while flooded) and the starvation factor on the
+    /// sliding speed ([`FaceTable::starvation`]; 1 flooded).
+    pub inlet_film: f64,
+    pub starvation: f64,
 }
 
 /// What a face table is evaluated at, of type `S`: its gap, the sliding speed, the applied
@@ -71,6 +75,8 @@ impl<S: Scalar> FilmArguments<S> {
             rate: lift(film.rate),
             friction: lift(film.friction),
             collapse_margin: load,
+            inlet_film: film.inlet_film,
+            starvation: film.starvation,
         }
     }
 
@@ -120,20 +126,19 @@ impl PackConstants {
         piston_velocity: S,
         (above, groove, below): (S, S, S),
         (viscosity_at_zero_pressure, pressure_coefficient): (f64, f64),
+        starvation: Option<S>,
     ) -> FilmArguments<S> {
         let ring = &self.rings[i];
         let applied_load = groove * ring.axial_height + ring.elastic_load;
         let mean_gauge = groove + ring.elastic_pressure - AMBIENT_PRESSURE;
         let viscosity = S::exp(mean_gauge.positive_part() * pressure_coefficient) * viscosity_at_zero_pressure;
-        // The liner moves past the ring at -v: along +x (downward) when the piston rises.
-        FilmArguments {
-            gap,
-            sliding_velocity: piston_velocity,
-            applied_load,
-            viscosity,
-            pressure_upper: above,
-            pressure_lower: below,
-        }
+        // The liner moves past the ring at -v: along +x (downward) when the piston rises. A
+        // starved inlet builds the pressure of a flooded one sliding slower.
+        let sliding_velocity = match starvation {
+            Some(factor) => piston_velocity * factor,
+            None => piston_velocity,
+        };
+        FilmArguments { gap, sliding_velocity, applied_load, viscosity, pressure_upper: above, pressure_lower: below }
     }
 
     /// Each ring's film: its rate and the axial friction on the ring (N, up positive),
@@ -146,10 +151,19 @@ impl PackConstants {
         variables: &[RingVariables<S>; RING_COUNT],
         piston_velocity: S,
         oil: (f64, f64),
+        inlet_films: Option<[S; RING_COUNT]>,
     ) -> [RingFilm<S>; RING_COUNT] {
+        let falling = piston_velocity.value() < 0.0;
+        let starvation: Option<[S; RING_COUNT]> =
+            inlet_films.map(|films| from_fn(|i| self.rings[i].face.starvation(variables[i].film, films[i], falling)));
         let arguments = |i: usize| {
             let v = &variables[i];
-            self.film_arguments(i, v.film, piston_velocity, (v.above, v.groove, v.below), oil)
+            let factor = starvation.map(|s| s[i]);
+            self.film_arguments(i, v.film, piston_velocity, (v.above, v.groove, v.below), oil, factor)
+        };
+        let inlet = |i: usize| {
+            let film = inlet_films.map_or(f64::INFINITY, |films| films[i].value());
+            (film, starvation.map_or(1.0, |s| s[i].value()))
         };
         if S::DERIVATIVES {
             // Friction in the film's own five variables ([`FilmDual`]), then carried into
@@ -159,7 +173,7 @@ impl PackConstants {
                 let face = &self.rings[i].face;
                 let arguments = arguments(i);
                 let response = respond_with_derivatives(face, &arguments.values());
-                let film = self.ring_film(i, &response, direction);
+                let film = self.ring_film(i, &response, direction, inlet(i));
                 arguments.lift(&film, response.gas_weight, face.key.width)
             })
         } else {
@@ -168,7 +182,7 @@ impl PackConstants {
             let arguments: [FilmArguments<S>; RING_COUNT] = from_fn(arguments);
             let responses = FaceTable::respond_each(tables, arguments.map(|a| a.values()));
             from_fn(|i| {
-                let film = self.ring_film(i, &responses[i].constants(), direction);
+                let film = self.ring_film(i, &responses[i].constants(), direction, inlet(i));
                 let margin = arguments[i].collapse_margin(responses[i].gas_weight, tables[i].key.width);
                 RingFilm { collapse_margin: margin, ..film }
             })
@@ -177,7 +191,13 @@ impl PackConstants {
 
     /// Ring `i`'s film rate and axial friction from its face's response.
     #[inline]
-    fn ring_film<T: Scalar>(&self, i: usize, film: &FilmValues<T>, direction: T) -> RingFilm<T> {
+    fn ring_film<T: Scalar>(
+        &self,
+        i: usize,
+        film: &FilmValues<T>,
+        direction: T,
+        (inlet_film, starvation): (f64, f64),
+    ) -> RingFilm<T> {
         let boundary =
             film.contact_area * self.rings[i].boundary_shear + film.asperity_load * self.asperity_friction_coefficient;
         RingFilm {
@@ -185,6 +205,8 @@ impl PackConstants {
             rate: film.gap_rate,
             friction: (film.viscous_friction + boundary * direction) * (-self.circumference),
             collapse_margin: T::constant(0.0),
+            inlet_film,
+            starvation,
         }
     }
 }

@@ -38,6 +38,7 @@
 
 use std::cell::Cell;
 
+use super::dual::Scalar;
 use super::kinematics::PistonMotion;
 use super::parameters::RING_COUNT;
 
@@ -67,11 +68,56 @@ pub struct PackSystem<'a, B> {
     pub twist_start: Cell<[f64; RING_COUNT]>,
     /// The surroundings and the piston's motion at the last time asked for.
     instant: Cell<Option<(f64, Surroundings, PistonMotion)>>,
+    /// The liner's oil film cells (`crate::model::liner`), which the driver rewrites
+    /// between steps; `None`: every inlet flooded, whatever the parameters say.
+    pub liner: Option<&'a [Cell<f64>]>,
 }
 
 impl<'a, B: Boundary> PackSystem<'a, B> {
     pub fn new(constants: &'a PackConstants, boundary: B, twist_start: [f64; RING_COUNT]) -> Self {
-        Self { constants, boundary, twist_start: Cell::new(twist_start), instant: Cell::new(None) }
+        Self { constants, boundary, twist_start: Cell::new(twist_start), instant: Cell::new(None), liner: None }
+    }
+
+    /// The system with the liner's oil film `cells` feeding the rings' inlets (when the
+    /// parameters starve them).
+    pub fn with_liner(self, cells: &'a [Cell<f64>]) -> Self {
+        Self { liner: Some(cells), ..self }
+    }
+
+    /// Each ring's inlet film (m) at `motion`, with its rate in time (the pin's motion over
+    /// the liner's film): the liner's film at the ring's leading edge, the supply below the
+    /// pack for the oil ring on its down-stroke. `None` while the inlets are flooded.
+    fn inlet_films<S: Scalar>(&self, motion: &PistonMotion) -> Option<[S; RING_COUNT]> {
+        let constants = self.constants;
+        let cells = self.liner.filter(|_| constants.starved_inlet)?;
+        let velocity = motion.velocity;
+        Some(std::array::from_fn(|i| {
+            if i + 1 == RING_COUNT && velocity < 0.0 {
+                return S::constant(constants.supply_film);
+            }
+            let edge = constants.liner.leading_edge(i, motion.position, velocity);
+            let (film, slope) = constants.liner.film_at(cells, edge);
+            S::seeded(film, lane::TIME, slope * velocity)
+        }))
+    }
+
+    /// Lay each ring's film on the liner after an accepted step from `from` to `to` (s)
+    /// that ended at `core` (`crate::model::liner`): the cells its trailing edge crossed
+    /// take the oil it passed, `min(h_L, phi_f h)`. Nothing while the inlets are flooded.
+    pub fn lay_liner_film(&self, from: f64, to: f64, core: &CoreState) {
+        let constants = self.constants;
+        let Some(cells) = self.liner.filter(|_| constants.starved_inlet) else { return };
+        let (_, before) = self.surroundings_at(from);
+        let (_, after) = self.surroundings_at(to);
+        let Some(inlets) = self.inlet_films::<f64>(&after) else { return };
+        let falling = after.velocity < 0.0;
+        for (i, ring) in constants.rings.iter().enumerate() {
+            let gap = core[FILM_GAP[i]];
+            let passed = ring.face.flooded_fill(gap, falling) * gap;
+            let start = constants.liner.trailing_edge(i, before.position, before.velocity);
+            let end = constants.liner.trailing_edge(i, after.position, after.velocity);
+            constants.liner.sweep(cells, start, end, inlets[i].min(passed).max(0.0));
+        }
     }
 
     /// Twist of ring `i` from the last seated twist, which it then replaces.
@@ -79,7 +125,13 @@ impl<'a, B: Boundary> PackSystem<'a, B> {
         let mut starts = self.twist_start.get();
         let twist = self.constants.ring_twist(i, lift, pressures, friction_force, starts[i]);
         if twist.iterations > 0 {
-            starts[i] = twist.twist;
+            // A start beyond what the flanks allow is no start: a trial stage deep in the
+            // face's asperity barrier (a huge boundary friction and its moment) can drive
+            // the Newton far off, and the next one must not begin there. Kept to edges
+            // within one and a half clearances of the static twist.
+            let ring = &self.constants.rings[i];
+            let reach = 3.0 * ring.groove_clearance / ring.radial_width;
+            starts[i] = twist.twist.clamp(ring.static_twist - reach, ring.static_twist + reach);
             self.twist_start.set(starts);
         }
         twist

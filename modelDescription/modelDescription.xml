@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{d9a31a61-6fb2-f050-4c1d-85d2a38cfaad}" description="Piston ring pack of a diesel engine: axial motion, twist and ring-liner oil film of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by and ring friction (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{55bf7a9c-5938-70b0-cdfd-d8e85dbc685d}" description="Piston ring pack of a diesel engine: axial motion, twist and ring-liner oil film of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by and ring friction (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RingPack" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -810,6 +810,10 @@
     <!-- index 179 -->
     <ScalarVariable name="ring3.starvation" valueReference="180" description="How starved ring 3&apos;s inlet is: 0 flooded, 1 dry (the liner&apos;s film cannot fill the minimum gap), the share of the flooded face&apos;s sliding pressure that the starved one does not build at this film and fill ratio" causality="output" variability="continuous">
       <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 180 -->
+    <ScalarVariable name="contact.lambda_bound" valueReference="181" description="Film over composite roughness below which the asperities bound the running-face film (Greenwood-Tripp&apos;s validity, 0.5): the asperity load rises steeply below it instead of extrapolating the model; 0 = Greenwood-Tripp continued to zero gap" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.0" min="0.0" max="4.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

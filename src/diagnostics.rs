@@ -34,7 +34,12 @@ pub extern "C" fn ringpack_diagnostic_initial_state(p_crankcase: f64, core: *mut
         return -1;
     }
     let result = std::panic::catch_unwind(|| {
-        let parameters = Parameters::default();
+        // Without the asperity barrier below lambda = 0.5 (`contact.lambda_bound = 0`): scipy's
+        // Radau, with its finite-difference Jacobian, stalls on it just before firing TDC
+        // (358.6 degrees, measured), so the cross-check runs on the model without it and
+        // the FMU side sets the same.
+        let mut parameters = Parameters::default();
+        parameters.contact.lambda_bound = 0.0;
         PackConstants::new(&parameters, Inputs::default().land_temperature).initial_state(
             p_crankcase,
             0.0,
@@ -67,7 +72,9 @@ pub extern "C" fn ringpack_diagnostic_rhs(
     // SAFETY: the caller provides CORE_STATES readable doubles.
     let state = CoreState::from_column_slice(unsafe { std::slice::from_raw_parts(core, CORE_STATES) });
     let result = std::panic::catch_unwind(|| {
-        let parameters = Parameters::default();
+        // Without the asperity barrier, as in `ringpack_diagnostic_initial_state`.
+        let mut parameters = Parameters::default();
+        parameters.contact.lambda_bound = 0.0;
         let constants = PackConstants::new(&parameters, Inputs::default().land_temperature);
         let system = PackSystem::new(
             &constants,

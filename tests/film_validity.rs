@@ -20,10 +20,9 @@ const OMEGA: f64 = 3600.0 * std::f64::consts::PI / 30.0;
 /// Cycles 1..=`cycles` of the README reference at `degrees` steps: each cycle's
 /// `lambda_min` outputs, read in the step after its boundary, and the least film seen at
 /// the communication points of each cycle over the roughness.
-fn run(degrees: f64, cycles: usize) -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
+fn run(degrees: f64, cycles: usize, parameters: Parameters) -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
     let trace = PressureTrace::reference().unwrap();
-    let mut simulation =
-        Simulation::new(Parameters::default(), Inputs { crank_speed: OMEGA, ..Inputs::default() }, 0.0).unwrap();
+    let mut simulation = Simulation::new(parameters, Inputs { crank_speed: OMEGA, ..Inputs::default() }, 0.0).unwrap();
     let sigma = simulation.parameters.contact.roughness;
     let step = degrees.to_radians() / OMEGA;
     let per_cycle = (720.0 / degrees).round() as usize;
@@ -47,8 +46,8 @@ fn run(degrees: f64, cycles: usize) -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
 
 #[test]
 fn the_thinnest_film_is_at_most_what_the_points_see_and_close_to_it_at_fine_points() {
-    let (outputs, coarse) = run(1.0, 3);
-    let (fine_outputs, fine) = run(0.1, 3);
+    let (outputs, coarse) = run(1.0, 3, Parameters::default());
+    let (fine_outputs, fine) = run(0.1, 3, Parameters::default());
     for cycle in 0..3 {
         for ring in 0..3 {
             let (lambda, points) = (outputs[cycle][ring], coarse[cycle][ring]);
@@ -67,18 +66,37 @@ fn the_thinnest_film_is_at_most_what_the_points_see_and_close_to_it_at_fine_poin
 }
 
 #[test]
-fn on_the_readme_reference_the_asperity_barrier_keeps_every_film_at_greenwood_tripp_validity() {
-    // Measured in cycles 1-3 (starved inlets, the default): ring 1 0.55, ring 3 1.23, and
-    // ring 2 0.494-0.498: its taper edge sits on the asperity barrier below lambda = 0.5
-    // (`ringpack::model::film`, exponent 200: a hundredfold load costs 2.3 % of the bound)
-    // on its down-strokes, where the flooded films without the barrier ran at 0.011.
-    let (outputs, _) = run(1.0, 3);
+fn on_the_readme_reference_the_second_ring_runs_far_below_greenwood_tripp_validity() {
+    // Measured in cycles 1-3: ring 2 0.0112-0.0115 (0.006 um against the 0.5 um composite
+    // roughness: its taper edge scrapes in boundary friction on down-strokes, outside
+    // lambda >= 0.5 where Greenwood-Tripp holds), ring 1 0.67-0.77 (at firing TDC), ring 3
+    // 1.10-1.15. With the asperity barrier (`contact.lambda_bound = 0.5`, the next test) it
+    // does not.
+    let (outputs, _) = run(1.0, 3, Parameters::default());
+    let [first, second, third] = outputs[2];
+    assert!(second < 0.05, "ring 2: {second}");
+    assert!(first > 0.5 && third > 0.5, "rings 1 and 3: {first}, {third}");
+}
+
+#[test]
+fn with_the_asperity_barrier_every_film_stays_at_greenwood_tripp_validity() {
+    // Measured in cycles 1-3 with `contact.lambda_bound = 0.5`: ring 1 0.68, ring 3 1.27, and
+    // ring 2 0.497-0.499: its taper edge sits on the barrier (`ringpack::model::film`,
+    // exponent 200: a hundredfold load costs 2.3 % of the bound) on its down-strokes.
+    let (outputs, _) = run(1.0, 3, barrier());
     for cycle in &outputs {
         for (ring, &lambda) in cycle.iter().enumerate() {
             assert!(lambda > 0.48, "ring {}: {lambda}", ring + 1);
         }
         assert!(cycle[1] < 0.52, "ring 2 carried by its asperities: {}", cycle[1]);
     }
+}
+
+/// The default parameters with the asperity barrier at Greenwood-Tripp's validity.
+fn barrier() -> Parameters {
+    let mut parameters = Parameters::default();
+    parameters.contact.lambda_bound = ringpack::model::film::GREENWOOD_TRIPP_VALIDITY;
+    parameters
 }
 
 #[test]
@@ -91,8 +109,7 @@ fn a_stage_deep_in_the_asperity_barrier_leaves_a_twist_start_the_state_accepts()
     use ringpack::cosim::InputRamp;
     use ringpack::model::pack::{PackConstants, PackSystem};
     use ringpack::ode::OdeSystem;
-    let simulation =
-        Simulation::new(Parameters::default(), Inputs { crank_speed: OMEGA, ..Inputs::default() }, 0.0).unwrap();
+    let simulation = Simulation::new(barrier(), Inputs { crank_speed: OMEGA, ..Inputs::default() }, 0.0).unwrap();
     let parameters = &simulation.parameters;
     let constants = PackConstants::new(parameters, Inputs::default().land_temperature);
     let statics = std::array::from_fn(|i| parameters.rings[i].static_twist);

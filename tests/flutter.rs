@@ -118,36 +118,25 @@ fn at_both_steps(name: &str, parameters: Parameters, cycles: usize) -> (Counts, 
 
 #[test]
 fn ring_2_flutters_on_the_paper_reference_alike_at_every_step_once_the_tolerance_resolves_it() {
-    // Measured from the cold start, with the asperity barrier below lambda = 0.5
-    // (`ringpack::model::film`): [2, 13, 5] in cycle 1, then the top ring lifts once around
-    // gas-exchange TDC and comes back, the oil ring lifts twice, and the second ring
-    // flutters after firing TDC, 10 or 12 traverses a cycle: 10 in every cycle at 1-degree
-    // steps, 10 or 12 (cycles 3 and 8) at quarter-degree ones and at 5-degree ones (cycle
-    // 8), 12 in every cycle at rtol 1e-5 at 1- and 5-degree steps alike. The sixth lift is
-    // marginal: whether ring 2 makes it is the integration error's, not the counting's.
-    // (Before the barrier, when ring 2 ran at 0.02 sigma, the 5-degree run at rtol 1e-3
-    // tipped into the pack's sealed state; it no longer does.)
+    // Measured from the cold start (`examples/orbit_check.rs`): [2, 11, 5] in cycle 1, then
+    // [2, 12, 4] in every cycle at quarter- and 1-degree steps (1.05-1.08 mg blow-by) and at
+    // 5-degree steps with rtol 1e-5 (1.050 mg): the top ring lifts once around gas-exchange
+    // TDC and comes back, the second ring flutters after firing TDC, the oil ring lifts
+    // twice. At 5-degree steps and the default rtol 1e-3 the integration error tips the
+    // pack into its other, sealed periodic state (ring 2 seated all cycle from cycle 3,
+    // 0.81 mg: the state the paper study's +20 % kick reaches): the pack is bistable there,
+    // and which state a run settles on is the trajectory's, not the counting's.
     let parameters = paper_reference();
     let mut tight = parameters;
     tight.solver.relative_tolerance = 1e-5;
     tight.solver.absolute_tolerance_factor = 1e-5;
     let (fine, coarse, _) = at_both_steps("paper reference", parameters, 8);
-    let (tight_fine, tight_coarse, tight_coarse_at_points) = {
-        let fine = traverses_per_cycle(tight, 1.0, 8).iter().map(|cycle| cycle.0).collect::<Counts>();
-        let (_, coarse, at_points) = at_both_steps("paper reference at rtol 1e-5", tight, 8);
-        (fine, coarse, at_points)
-    };
+    let (_, tight_coarse, tight_coarse_at_points) = at_both_steps("paper reference at rtol 1e-5", tight, 8);
     let quarter: Counts = traverses_per_cycle(parameters, 0.25, 8).iter().map(|cycle| cycle.0).collect();
-    println!("paper reference at quarter-degree steps: {quarter:?}; at rtol 1e-5 and 1-degree steps {tight_fine:?}");
-    assert_eq!(&tight_fine[1..], &tight_coarse[1..], "5-degree steps at rtol 1e-5 against 1-degree steps");
-    // At the default tolerance: the same lifts of rings 1 and 3 at every step, ring 2's
-    // marginal sixth lift aside.
-    for run in [&quarter, &coarse] {
-        for (cycle, (counts, reference)) in run.iter().zip(&fine).enumerate().skip(1) {
-            let close = counts[0] == reference[0] && counts[2] == reference[2] && counts[1].abs_diff(reference[1]) <= 2;
-            assert!(close, "cycle {}: {counts:?} against {reference:?} at 1-degree steps", cycle + 1);
-        }
-    }
+    println!("paper reference at quarter-degree steps: {quarter:?}");
+    assert_eq!(&fine[1..], &quarter[1..], "the count depends on the communication step");
+    assert_eq!(&fine[1..], &tight_coarse[1..], "5-degree steps at rtol 1e-5 against 1-degree steps");
+    assert!(coarse[2..].iter().all(|c| c[1] <= 1 && c[0] == fine[2][0] && c[2] == fine[2][2]), "{coarse:?}");
     for (cycle, counts) in fine.iter().enumerate() {
         assert!(counts[1] >= 10, "cycle {}: ring 2 does not flutter: {counts:?}", cycle + 1);
         // The other two lift off their flanks and come back at least once.

@@ -168,9 +168,11 @@ fn every_output_read_through_fmi2_get_real_is_its_field_of_outputs() {
     // ring 2's asperity load and the reverse flows are all 0): here none do.
     // The collapse outputs are 0 while no ring collapses, as here: they are left out
     // (tests/collapse.rs reads them where a ring collapses).
-    // Ring 3's starvation is 0 always: its flat rails have no converging inlet to starve.
+    // The starvation outputs are left out too: ring 3's is 0 always (its flat rails have no
+    // converging inlet to starve), and rings 1 and 2 are often both flooded (0) or both dry
+    // (1) at once, as here.
     let collapse_output =
-        |name: &str| name.ends_with(".collapse") || name.contains(".mdot_face") || name == "ring3.starvation";
+        |name: &str| name.ends_with(".collapse") || name.contains(".mdot_face") || name.ends_with(".starvation");
     let compared: Vec<_> = table.iter().zip(&values).filter(|(variable, _)| !collapse_output(&variable.name)).collect();
     let coinciding: Vec<&str> = compared
         .iter()

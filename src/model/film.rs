@@ -113,7 +113,7 @@ pub const BARRIER_EXPONENT: f64 = 200.0;
 /// Depth in `ln h` over which the barrier rises at [`BARRIER_EXPONENT`]: 0.1, a factor
 /// `e^20` (5e8) on the load at 10 % below the bound, beyond any ring's load; below it the
 /// load rises as `h^-3`, so that it stays finite down to zero gap.
-const BARRIER_DEPTH: f64 = 0.1;
+const BARRIER_DEPTH: f64 = 0.05;
 const BEYOND_BARRIER_EXPONENT: f64 = 3.0;
 /// Floor added before taking logarithms of loads that vanish out of contact (N/m, m).
 const LOG_FLOOR: f64 = 1e-9;
@@ -124,6 +124,9 @@ pub struct FaceKey {
     pub width: f64,
     pub profile: FaceProfile,
     pub contact: AsperityContact,
+    /// `lambda` below which the asperity barrier bounds the film ([`GREENWOOD_TRIPP_VALIDITY`]
+    /// by default; 0: none, Greenwood-Tripp continued to zero gap).
+    pub lambda_bound: f64,
 }
 
 /// Tables of one ring face; see the module documentation.
@@ -274,7 +277,7 @@ impl FaceTable {
         });
         let angle_cos = angles.map(|a| if j_is_end(a) { 0.0 } else { math::cos(a) });
         let angle_sin = angles.map(math::sin);
-        let validity_gap = GREENWOOD_TRIPP_VALIDITY * sigma;
+        let validity_gap = key.lambda_bound * sigma;
         let validity_load = asperity_load::<TABLE_NODES>(&base(validity_gap), &key.contact);
         let validity_contact = contact_integral(&base(validity_gap), &key.contact);
         let mut gas_weight = Vec::with_capacity(GAP_KNOTS);
@@ -745,6 +748,7 @@ mod tests {
             width: 2e-3,
             profile: FaceProfile::Barrel { crown_height: 5e-6 },
             contact: contact(),
+            lambda_bound: GREENWOOD_TRIPP_VALIDITY,
         })
     }
 
@@ -753,6 +757,7 @@ mod tests {
             width: 3e-3,
             profile: FaceProfile::Rails { rail_width: 0.3e-3, recess: 50e-6 },
             contact: contact(),
+            lambda_bound: GREENWOOD_TRIPP_VALIDITY,
         })
     }
 
@@ -792,7 +797,12 @@ mod tests {
         // flooded face (h1 = h0 + t b) follows. Roughness 1 nm: the flow factors are 1.
         let angle = 0.2f64.to_radians();
         let smooth = AsperityContact::new(1e-9, 0.04, 0.001, equivalent_modulus(110e9, 0.3, 110e9, 0.3), 10.0);
-        let table = FaceTable::build(FaceKey { width: 2e-3, profile: FaceProfile::Taper { angle }, contact: smooth });
+        let table = FaceTable::build(FaceKey {
+            width: 2e-3,
+            profile: FaceProfile::Taper { angle },
+            contact: smooth,
+            lambda_bound: GREENWOOD_TRIPP_VALIDITY,
+        });
         let load = |k: f64| math::ln(1.0 + k) - 2.0 * k / (2.0 + k);
         for gap in [1e-6, 3e-6, 10e-6] {
             let k_flooded = math::tan(angle) * 2e-3 / gap;
@@ -819,6 +829,7 @@ mod tests {
             width: 2e-3,
             profile: FaceProfile::Taper { angle: 1f64.to_radians() },
             contact: contact(),
+            lambda_bound: GREENWOOD_TRIPP_VALIDITY,
         })
     }
 

@@ -179,6 +179,9 @@ pub struct ContactParameters {
     pub limiting_shear_stress: f64,
     /// Asperity friction coefficient `zeta`, Eq. 20.
     pub asperity_friction_coefficient: f64,
+    /// `lambda = h / sigma` below which the asperities bound the running-face film (the
+    /// barrier of `crate::model::film`); 0: Greenwood-Tripp continued down to zero gap.
+    pub lambda_bound: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -296,6 +299,9 @@ impl Default for ModelParameters {
                 // MODEL.md 2.7 (the paper's values).
                 limiting_shear_stress: 2e6,
                 asperity_friction_coefficient: 0.17,
+                // Off until the paper study is regenerated with it (issue 13): 0.5, where
+                // Greenwood-Tripp's own range starts, is what `contact.lambda_bound` is for.
+                lambda_bound: 0.0,
             },
             theta_start: 0.0,
         }

@@ -359,6 +359,15 @@ pub(super) fn declare(t: &mut TableBuilder) {
         "Limiting shear stress of the boundary film (Eq. 20)",
         |p| &mut p.contact.limiting_shear_stress,
     );
+    t.parameter(
+        181,
+        "contact.lambda_bound",
+        Dimensionless,
+        None,
+        (0.0, 4.0),
+        "Film over composite roughness below which the asperities bound the running-face film (Greenwood-Tripp's validity, 0.5): the asperity load rises steeply below it instead of extrapolating the model; 0 = Greenwood-Tripp continued to zero gap",
+        |p| &mut p.contact.lambda_bound,
+    );
     t.parameter(132, "contact.zeta", Dimensionless, None, (0.0, 1.0), "Asperity friction coefficient (Eq. 20)", |p| {
         &mut p.contact.asperity_friction_coefficient
     });

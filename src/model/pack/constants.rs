@@ -181,6 +181,7 @@ impl PackConstants {
                     width: ring.axial_height,
                     profile: ring.face_profile(),
                     contact: asperity_contact,
+                    lambda_bound: contact.lambda_bound,
                 }),
                 elastic_load: elastic_pressure * ring.axial_height,
                 elastic_pressure,

@@ -119,9 +119,9 @@ def run_fmu(fmu_path, tmp_path, relative_tolerance=None):
     slave.setupExperiment(startTime=0.0)
     slave.enterInitializationMode()
     slave.setReal([references["omega"]], [OMEGA])
-    # The diagnostic right-hand side is the model without the asperity barrier (scipy's
+    # The diagnostic right-hand side is the model without the asperity barrier and with flooded inlets (scipy's
     # Radau stalls on it): the FMU runs the same model.
-    slave.setReal([references["contact.lambda_bound"]], [0.0])
+    slave.setReal([references["contact.lambda_bound"], references["oil.starved_inlet"]], [0.0, 0.0])
     if relative_tolerance is not None:
         slave.setReal([references["solver.relative_tolerance"], references["solver.absolute_tolerance_factor"]],
                       [relative_tolerance, relative_tolerance])

@@ -48,8 +48,31 @@
 //! orifice of the same area as a flank's. The share of the gap open rises from 0 at a
 //! margin of 0 to 1 at `-COLLAPSE_BAND` (10 N/m), so that the right-hand side has no jump.
 //! Choices: the whole gap passes gas while the ring collapses (the oil in it is not taken
-//! from the channel: the fully flooded film gives no liner oil film to take); the margin's
+//! from the channel); the margin's
 //! derivative leaves out the gas weight's slope in `h`.
+//!
+//! **The asperity barrier** (issue 13): below Greenwood-Tripp's validity, `lambda = h /
+//! sigma < 0.5` ([`GREENWOOD_TRIPP_VALIDITY`], `contact.lambda_bound`; 0 turns it off), the
+//! model is not extrapolated: the asperity load rises as `W_a(h_v) (h_v/h)^200` from its
+//! value at the bound `h_v` over 0.05 in `ln h`, then as `h^-3` (finite to zero gap), and the
+//! contact area (the boundary shear's) stays at its value at `h_v`. So a ring whose face
+//! cannot carry its load by Greenwood-Tripp alone (a taper's sharp edge) sits on the bound
+//! with its asperities carrying the load, instead of scraping at nanometres with a contact
+//! area that grows without limit.
+//!
+//! **The starved inlet** (`crate::model::liner`, `oil.starved_inlet`): a ring sliding over
+//! a liner oil film `h_L` thinner than what its flooded face passes builds its pressure
+//! only behind the inlet meniscus, where the oil meets the face. Per sliding direction and
+//! gap the tables hold the fill ratio `h_L / h` of the flooded face (its flow over `|U| h`)
+//! and the ratio of the starved to the flooded pure-sliding load as the fill ratio falls,
+//! from Reynolds solves on the wetted part `[x_in, outlet]` with the meniscus `x_in`
+//! stepped from the inlet edge to the minimum gap, where the load vanishes at the fill
+//! ratio of Couette flow through the minimum gap (about 1/2). The starved face is taken
+//! as the flooded face sliding at the speed times that ratio ([`FaceTable::starvation`]):
+//! exact at pure sliding, flooded at pure squeeze (the gap under the minimum is full), and
+//! continuous at the dead centres, where the speed vanishes. Tested against the inclined
+//! slider in closed form. A face whose inlet edge is its minimum gap (a taper sliding
+//! towards its narrow edge, a flat rail) has no converging inlet and is not starved.
 //!
 //! Gaps are tabulated on a logarithmic grid, [`GAP_KNOTS`] knots from
 //! `0.02 sigma` to 100 um; below it the hydrodynamic terms are held at the
@@ -110,8 +133,9 @@ pub const GREENWOOD_TRIPP_VALIDITY: f64 = 0.5;
 /// hard the ring presses; soft enough that the film's rate stays a smooth function of its
 /// load (the table interpolates `ln W` linearly in `ln h`, exact for a power law).
 pub const BARRIER_EXPONENT: f64 = 200.0;
-/// Depth in `ln h` over which the barrier rises at [`BARRIER_EXPONENT`]: 0.1, a factor
-/// `e^20` (5e8) on the load at 10 % below the bound, beyond any ring's load; below it the
+/// Depth in `ln h` over which the barrier rises at [`BARRIER_EXPONENT`]: 0.05, a factor
+/// `e^10` (2e4) on the load at 5 % below the bound, far beyond what a ring's load needs (the
+/// second ring's taper edge, the one that sits on the bound, needs about 2); below it the
 /// load rises as `h^-3`, so that it stays finite down to zero gap.
 const BARRIER_DEPTH: f64 = 0.05;
 const BEYOND_BARRIER_EXPONENT: f64 = 3.0;

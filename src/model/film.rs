@@ -52,7 +52,7 @@
 //! derivative leaves out the gas weight's slope in `h`.
 //!
 //! **The asperity barrier** (issue 13): below Greenwood-Tripp's validity, `lambda = h /
-//! sigma < 0.5` ([`GREENWOOD_TRIPP_VALIDITY`], `contact.lambda_bound`; 0 turns it off), the
+//! sigma < 0.5` ([`GREENWOOD_TRIPP_VALIDITY`], `contact.lambda_bound`, 0 by default: off), the
 //! model is not extrapolated: the asperity load rises as `W_a(h_v) (h_v/h)^200` from its
 //! value at the bound `h_v` over 0.05 in `ln h`, then as `h^-3` (finite to zero gap), and the
 //! contact area (the boundary shear's) stays at its value at `h_v`. So a ring whose face
@@ -60,7 +60,8 @@
 //! with its asperities carrying the load, instead of scraping at nanometres with a contact
 //! area that grows without limit.
 //!
-//! **The starved inlet** (`crate::model::liner`, `oil.starved_inlet`): a ring sliding over
+//! **The starved inlet** (`crate::model::liner`, `oil.starved_inlet`, 0 by default: every
+//! inlet flooded): a ring sliding over
 //! a liner oil film `h_L` thinner than what its flooded face passes builds its pressure
 //! only behind the inlet meniscus, where the oil meets the face. Per sliding direction and
 //! gap the tables hold the fill ratio `h_L / h` of the flooded face (its flow over `|U| h`)

@@ -279,8 +279,9 @@ impl Default for ModelParameters {
                 // Chosen so that Roelands gives 11.9 mPa s at 373 K (SAE 15W-40 at 100 C).
                 temperature_viscosity_coefficient: 0.046_64,
                 pressure_viscosity_coefficient: 1.5e-8,
-                // Starved (issue 13): each ring meets the oil the ring before it left.
-                starved_inlet: 1.0,
+                // Flooded until the paper study and the references are regenerated with the
+                // starved inlet (issue 13): `oil.starved_inlet = 1` selects it.
+                starved_inlet: 0.0,
                 // Assumed: thick enough to flood the oil ring's rails (their film is under
                 // 1 um), the skirt and the splash keeping the liner below the pack wet.
                 supply_film: 10e-6,
@@ -298,8 +299,9 @@ impl Default for ModelParameters {
                 // MODEL.md 2.7 (the paper's values).
                 limiting_shear_stress: 2e6,
                 asperity_friction_coefficient: 0.17,
-                // Greenwood-Tripp's own range starts near lambda = 0.5 (issue 13).
-                lambda_bound: 0.5,
+                // Off until the paper study is regenerated with it (issue 13): 0.5, where
+                // Greenwood-Tripp's own range starts, is what `contact.lambda_bound` is for.
+                lambda_bound: 0.0,
             },
             theta_start: 0.0,
         }

@@ -285,18 +285,7 @@ impl FaceTable {
         let log_smallest = math::ln(SMALLEST_GAP_RATIO * sigma);
         let log_spacing = (math::ln(LARGEST_GAP) - log_smallest) / (GAP_KNOTS - 1) as f64;
         let gaps: Vec<f64> = (0..GAP_KNOTS).map(|i| math::exp(log_smallest + i as f64 * log_spacing)).collect();
-        let base = |gap: f64| FilmConditions {
-            width,
-            minimum_gap: gap,
-            profile: key.profile,
-            sliding_velocity: 0.0,
-            squeeze_rate: 0.0,
-            viscosity: 1.0,
-            pressure_upper: 0.0,
-            pressure_lower: 0.0,
-            cavitation_pressure: 0.0,
-            roughness: sigma,
-        };
+        let base = |gap: f64| unit_conditions(&key, gap);
         let angles: [f64; ANGLE_KNOTS] = std::array::from_fn(|j| {
             -std::f64::consts::FRAC_PI_2 + j as f64 * std::f64::consts::PI / (ANGLE_KNOTS - 1) as f64
         });
@@ -658,6 +647,24 @@ impl FaceTable {
     }
 }
 
+/// The face's Reynolds problem at minimum gap `gap` with unit viscosity, no motion, zero
+/// edge pressures and cavitation at zero: what every table is solved from, each varying
+/// what it tabulates.
+fn unit_conditions(key: &FaceKey, gap: f64) -> FilmConditions {
+    FilmConditions {
+        width: key.width,
+        minimum_gap: gap,
+        profile: key.profile,
+        sliding_velocity: 0.0,
+        squeeze_rate: 0.0,
+        viscosity: 1.0,
+        pressure_upper: 0.0,
+        pressure_lower: 0.0,
+        cavitation_pressure: 0.0,
+        roughness: key.contact.roughness,
+    }
+}
+
 /// The starved inlet's tables of a face ([`FaceTable::starvation`]): for each sliding
 /// direction and gap, the flooded face's fill ratio, the one at which the meniscus reaches
 /// the minimum gap, and the load ratio between, from pure-sliding Reynolds solves on the
@@ -679,18 +686,7 @@ fn starvation_tables(key: &FaceKey, gaps: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f6
     let mut starved_fill = vec![0.0; 2 * GAP_KNOTS];
     let mut starvation = vec![1.0; 2 * GAP_KNOTS * FILL_KNOTS];
     for (i, &gap) in gaps.iter().enumerate() {
-        let conditions = |direction: f64| FilmConditions {
-            width,
-            minimum_gap: gap,
-            profile: key.profile,
-            sliding_velocity: direction,
-            squeeze_rate: 0.0,
-            viscosity: 1.0,
-            pressure_upper: 0.0,
-            pressure_lower: 0.0,
-            cavitation_pressure: 0.0,
-            roughness: sigma,
-        };
+        let conditions = |direction: f64| FilmConditions { sliding_velocity: direction, ..unit_conditions(key, gap) };
         // Couette flow through the minimum gap, with the roughness' shear flow.
         let shear_flow = if sigma > 0.0 { sigma * shear_flow_factor(gap / sigma) } else { 0.0 };
         let through_minimum = 0.5 * (gap + shear_flow) / gap;

@@ -279,8 +279,9 @@ impl Default for ModelParameters {
                 // Chosen so that Roelands gives 11.9 mPa s at 373 K (SAE 15W-40 at 100 C).
                 temperature_viscosity_coefficient: 0.046_64,
                 pressure_viscosity_coefficient: 1.5e-8,
-                // Flooded until the paper study and the references are regenerated with the
-                // starved inlet (issue 13): `oil.starved_inlet = 1` selects it.
+                // Flooded by default (issue 13): `oil.starved_inlet = 1` selects the starved
+                // inlet, which costs a third of the benchmark's speed (real-time factor
+                // 6.8-7.3 against 10.2) and needs the paper study re-fitted.
                 starved_inlet: 0.0,
                 // Assumed: thick enough to flood the oil ring's rails (their film is under
                 // 1 um), the skirt and the splash keeping the liner below the pack wet.
@@ -299,8 +300,10 @@ impl Default for ModelParameters {
                 // MODEL.md 2.7 (the paper's values).
                 limiting_shear_stress: 2e6,
                 asperity_friction_coefficient: 0.17,
-                // Off until the paper study is regenerated with it (issue 13): 0.5, where
-                // Greenwood-Tripp's own range starts, is what `contact.lambda_bound` is for.
+                // Off by default (issue 13): 0.5, where Greenwood-Tripp's own range starts, is
+                // what `contact.lambda_bound` is for, but at the default tolerance the barrier
+                // costs speed and accuracy (benchmark: real-time factor 6.5-6.9 against 10.2,
+                // first-cycle land-2 error 8.1e-2 of the peak against 2.5e-3).
                 lambda_bound: 0.0,
             },
             theta_start: 0.0,

@@ -4,9 +4,14 @@
 //! cycle, and the cost of a bare `fmi2DoStep` through the C boundary.
 //!
 //! Run: `cargo run --release --example benchmark [-- --cycles N --runs N --rtol X
-//! --order 2|3 --jacobian-age N --reuse-error X --lu-ratio R --step-degrees D]` (`--step-degrees`: the
-//! communication step in crank degrees, 1 by default; 720 / D steps a cycle). A benchmark, not a test: the figures
+//! --order 2|3 --jacobian-age N --reuse-error X --lu-ratio R --step-degrees D
+//! name=value ...]` (`--step-degrees`: the communication step in crank degrees, 1 by
+//! default; 720 / D steps a cycle; `name=value` sets a model parameter by its FMU name,
+//! for the run and its accuracy reference alike). A benchmark, not a test: the figures
 //! depend on the machine and its load.
+
+#[path = "support/cli.rs"]
+mod cli;
 
 use std::ffi::CString;
 use std::time::Instant;
@@ -112,8 +117,10 @@ fn main() {
     let mut step_degrees: f64 = 1.0;
     // --timing-only skips the accuracy reference and the bare-call figures (for profiling).
     let mut timing_only = false;
-    let arguments: Vec<String> = std::env::args()
-        .skip(1)
+    let (options, named) = cli::arguments();
+    cli::set_named(&mut parameters, &named);
+    let arguments: Vec<String> = options
+        .into_iter()
         .filter(|a| {
             let flag = a == "--timing-only";
             timing_only |= flag;
@@ -191,6 +198,7 @@ fn main() {
     // 1e-7, not 1e-8: at 1e-8 the tabulated film (continuous, with kinks at its knots)
     // stalls the step size where ring 2's film runs into its asperity barrier.
     let mut tight = Parameters::default();
+    cli::set_named(&mut tight, &named);
     // ROS34PW2, whose third order makes a tight reference cheaper, and independent of the
     // default ROS2S.
     tight.solver.order = ringpack::solver::Method::Ros34pw2.order();

@@ -1,7 +1,11 @@
 //! Where the solver spends its steps over one periodic cycle of the reference case:
 //! accepted and rejected steps per 30-degree window, beside the ring lifts, with the
 //! cylinder pressure piecewise linear (value and derivative at each 1-degree point).
-//! Run: `cargo run --release --example step_profile [-- JACOBIAN_REUSE_ERROR]`.
+//! Run: `cargo run --release --example step_profile [-- JACOBIAN_REUSE_ERROR]
+//! [name=value ...]` (parameters by their FMU names).
+
+#[path = "support/cli.rs"]
+mod cli;
 
 use ringpack::cosim::{Inputs, Parameters, Simulation};
 use ringpack::reference::PressureTrace;
@@ -11,7 +15,9 @@ fn main() {
     let omega = 3600.0 * std::f64::consts::PI / 30.0;
     let step = 1f64.to_radians() / omega;
     let mut parameters = Parameters::default();
-    if let Some(error) = std::env::args().nth(1) {
+    let (settings, named) = cli::arguments();
+    cli::set_named(&mut parameters, &named);
+    if let Some(error) = settings.first() {
         parameters.solver.jacobian_reuse_error = error.parse().unwrap();
     }
     let mut simulation = Simulation::new(parameters, Inputs { crank_speed: omega, ..Inputs::default() }, 0.0).unwrap();

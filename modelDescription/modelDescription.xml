@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{55bf7a9c-5938-70b0-cdfd-d8e85dbc685d}" description="Piston ring pack of a diesel engine: axial motion, twist and ring-liner oil film of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by and ring friction (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{e6383e7b-89e0-fefb-5e24-3fab78d0950e}" description="Piston ring pack of a diesel engine: axial motion, twist and ring-liner oil film of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by and ring friction (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RingPack" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -773,7 +773,7 @@
     </ScalarVariable>
     <!-- index 170 -->
     <ScalarVariable name="oil.starved_inlet" valueReference="171" description="1 = each ring&apos;s inlet is fed by the oil film the rings leave on the liner (starved, the default); 0 = every inlet fully flooded" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="0.0" min="0.0" max="1.0"/>
+      <Real unit="1" start="1.0" min="0.0" max="1.0"/>
     </ScalarVariable>
     <!-- index 171 -->
     <ScalarVariable name="oil.supply_film" valueReference="172" description="Oil film on the liner below the pack (skirt and splash): the oil ring&apos;s inlet on its down-stroke, and the whole liner&apos;s film at the start" causality="parameter" variability="fixed" initial="exact">
@@ -813,7 +813,11 @@
     </ScalarVariable>
     <!-- index 180 -->
     <ScalarVariable name="contact.lambda_bound" valueReference="181" description="Film over composite roughness below which the asperities bound the running-face film (Greenwood-Tripp&apos;s validity, 0.5): the asperity load rises steeply below it instead of extrapolating the model; 0 = Greenwood-Tripp continued to zero gap" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" start="0.0" min="0.0" max="4.0"/>
+      <Real unit="1" start="0.5" min="0.0" max="4.0"/>
+    </ScalarVariable>
+    <!-- index 181 -->
+    <ScalarVariable name="oil.approach_squeeze_share" valueReference="182" description="Share of full-film squeeze resistance blended into an approaching running-face film, times the approach&apos;s share of the motion: a regularisation of the cavitated diverging wedge (a taper on its down-stroke), 0.3" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.3" min="0.0" max="1.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -27,19 +27,30 @@ pub extern "C" fn ringpack_diagnostic_sizes(core: *mut usize, quadratures: *mut 
     0
 }
 
-/// Initial core state of the default parameter set at crankcase pressure `p_crankcase`.
+/// The parameters of the diagnostic right-hand side: the defaults without the asperity
+/// barrier (`contact.lambda_bound = 0`) and with the approach squeeze share of the model
+/// scipy's Radau was first checked on (`oil.approach_squeeze_share = 0.1`). With either of
+/// the defaults' (0.5 and 0.3), Radau, with its finite-difference Jacobian, stalls just
+/// before firing TDC (341.8-342.0 degrees, measured); the FMU side of the cross-check
+/// (`tests/test_solver_reference.py`) sets the same. The inlets are flooded: the
+/// diagnostic system has no liner.
+fn diagnostic_parameters() -> Parameters {
+    let mut parameters = Parameters::default();
+    parameters.contact.lambda_bound = 0.0;
+    parameters.oil.approach_squeeze_share = 0.1;
+    parameters
+}
+
+/// Initial core state of the diagnostic parameter set (`diagnostic_parameters`) at
+/// crankcase pressure `p_crankcase`.
 #[no_mangle]
 pub extern "C" fn ringpack_diagnostic_initial_state(p_crankcase: f64, core: *mut f64) -> i32 {
     if core.is_null() {
         return -1;
     }
     let result = std::panic::catch_unwind(|| {
-        // Without the asperity barrier below lambda = 0.5 (`contact.lambda_bound = 0`): scipy's
-        // Radau, with its finite-difference Jacobian, stalls on it just before firing TDC
-        // (358.6 degrees, measured), so the cross-check runs on the model without it and
-        // the FMU side sets the same.
-        let mut parameters = Parameters::default();
-        parameters.contact.lambda_bound = 0.0;
+        // The model scipy's Radau can integrate (`diagnostic_parameters`).
+        let parameters = diagnostic_parameters();
         PackConstants::new(&parameters, Inputs::default().land_temperature).initial_state(
             p_crankcase,
             0.0,
@@ -52,7 +63,7 @@ pub extern "C" fn ringpack_diagnostic_initial_state(p_crankcase: f64, core: *mut
     0
 }
 
-/// Rates of the core states and quadratures at the default parameters, crank angle
+/// Rates of the core states and quadratures at the diagnostic parameters, crank angle
 /// `theta` (rad), crank speed `omega` (rad/s, constant), constant inputs `p_cyl`,
 /// `p_crankcase` (Pa) and `t_liner` (K).
 #[no_mangle]
@@ -72,9 +83,7 @@ pub extern "C" fn ringpack_diagnostic_rhs(
     // SAFETY: the caller provides CORE_STATES readable doubles.
     let state = CoreState::from_column_slice(unsafe { std::slice::from_raw_parts(core, CORE_STATES) });
     let result = std::panic::catch_unwind(|| {
-        // Without the asperity barrier, as in `ringpack_diagnostic_initial_state`.
-        let mut parameters = Parameters::default();
-        parameters.contact.lambda_bound = 0.0;
+        let parameters = diagnostic_parameters();
         let constants = PackConstants::new(&parameters, Inputs::default().land_temperature);
         let system = PackSystem::new(
             &constants,

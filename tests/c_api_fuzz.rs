@@ -626,19 +626,20 @@ fn a_state_of_the_previous_format_version_is_refused_with_a_message() {
 }
 
 #[test]
-fn states_of_format_versions_5_to_8_are_refused_with_a_message() {
-    // Versions 5 to 8 share this one's header: only their payloads differ (5 lacked the
+fn states_of_format_versions_5_to_9_are_refused_with_a_message() {
+    // Versions 5 to 9 share this one's header: only their payloads differ (5 lacked the
     // rings' traverse counters, 6 the land clearances and the face-leak masses, 7 the
-    // thinnest films, 8 the liner's oil film and the starved inlet's parameters), so the
-    // version word is what tells them apart before the payload is read.
-    assert_eq!(FORMAT_VERSION, 9);
-    for old in [5u32, 6, 7, 8] {
+    // thinnest films, 8 the liner's oil film and the starved inlet's parameters, 9 the
+    // approach squeeze share), so the version word is what tells them apart before the
+    // payload is read.
+    assert_eq!(FORMAT_VERSION, 10);
+    for old in [5u32, 6, 7, 8, 9] {
         let (fmu, mut bytes) = running();
         bytes[8..12].copy_from_slice(&old.to_le_bytes());
         fmu.clear();
         assert_eq!(fmu.deserialize(&bytes).0, ERROR);
         let message = &fmu.texts_at_least(ERROR)[0];
-        assert!(message.contains(&format!("version {old}")) && message.contains("version 9"), "{message}");
+        assert!(message.contains(&format!("version {old}")) && message.contains("version 10"), "{message}");
         assert!(message.contains("take the state again with this FMU"), "{message}");
     }
 }
@@ -660,6 +661,26 @@ fn a_state_whose_liner_film_is_thicker_than_the_supply_or_negative_is_refused_by
         assert_eq!(runs_cleanly(&fmu), Ok(()));
     }
     // The untouched state restores.
+    assert_eq!(fmu.deserialize(&encode(&state)).0, OK);
+}
+
+#[test]
+fn a_state_whose_film_lies_below_the_asperity_bound_is_refused_by_ring() {
+    // No accepted step crosses the barrier's bound (`contact.lambda_bound` sigma, 0.25 um at
+    // the defaults), and the solver refuses to step from below it: such a state is corrupt,
+    // refused naming the ring, and the instance goes on.
+    let (fmu, bytes) = running();
+    let state = decode(&bytes).unwrap();
+    for (ring, film) in [(0usize, 0.2e-6), (1, 0.25e-6)] {
+        let mut altered = state.clone();
+        altered.simulation.as_mut().unwrap().state.integrator.core[ringpack::model::pack::FILM_GAP[ring]] = film;
+        fmu.clear();
+        assert_eq!(fmu.deserialize(&encode(&altered)).0, ERROR);
+        let message = &fmu.texts_at_least(ERROR)[0];
+        assert!(message.contains(&format!("ring{} film thickness", ring + 1)), "{message}");
+        assert!(message.contains("contact.lambda_bound"), "{message}");
+        assert_eq!(runs_cleanly(&fmu), Ok(()));
+    }
     assert_eq!(fmu.deserialize(&encode(&state)).0, OK);
 }
 

@@ -70,7 +70,10 @@ fn one_long_step_three_cycle_steps_and_one_degree_steps_agree() {
         let other = totals(run);
         assert_eq!((other.boundaries, other.closings), (31, 30), "{name}");
         assert!(relative(other.trapped_mass, reference.trapped_mass) < 1e-12, "{name}: trapped mass");
-        // Within the solver's tolerance (relative 1e-3 per step; measured 5e-6 over 30 cycles).
+        // Within the solver's tolerance (relative 1e-3 per step). Measured at the defaults
+        // (starved inlets, the asperity barrier): 4e-6 to 2e-5 on the outflow, the blow-by
+        // and the last cycle's blow-by (flooded: 5e-6). With the barrier at exponent 60 the
+        // 1-s step was 1e-3 off, its long internal steps meeting the barrier's sensitivity.
         let (outflow, blowby) = (relative(other.outflow, reference.outflow), relative(other.blowby, reference.blowby));
         let last = relative(other.last_cycle_blowby, reference.last_cycle_blowby);
         println!("{name}: outflow {outflow:.2e}, blow-by {blowby:.2e}, last cycle's blow-by {last:.2e}");

@@ -67,12 +67,16 @@ fn the_thinnest_film_is_at_most_what_the_points_see_and_close_to_it_at_fine_poin
 
 #[test]
 fn on_the_readme_reference_the_second_ring_runs_far_below_greenwood_tripp_validity() {
-    // Measured in cycles 1-3: ring 2 0.0112-0.0115 (0.006 um against the 0.5 um composite
-    // roughness: its taper edge scrapes in boundary friction on down-strokes, outside
-    // lambda >= 0.5 where Greenwood-Tripp holds), ring 1 0.67-0.77 (at firing TDC), ring 3
-    // 1.10-1.15. With the asperity barrier (`contact.lambda_bound = 0.5`, the next test) it
-    // does not.
-    let (outputs, _) = run(1.0, 3, Parameters::default());
+    // Without the asperity barrier (`contact.lambda_bound = 0`) and with flooded inlets, the
+    // model as MODEL.md first wrote it. Measured in cycles 1-3: ring 2 0.0112-0.0115 (0.006
+    // um against the 0.5 um composite roughness: its taper edge scrapes in boundary
+    // friction on down-strokes, outside lambda >= 0.5 where Greenwood-Tripp holds), ring 1
+    // 0.67-0.77 (at firing TDC), ring 3 1.10-1.15. With the barrier (the default, the next
+    // test) it does not.
+    let mut parameters = Parameters::default();
+    parameters.contact.lambda_bound = 0.0;
+    parameters.oil.starved_inlet = 0.0;
+    let (outputs, _) = run(1.0, 3, parameters);
     let [first, second, third] = outputs[2];
     assert!(second < 0.05, "ring 2: {second}");
     assert!(first > 0.5 && third > 0.5, "rings 1 and 3: {first}, {third}");
@@ -80,15 +84,18 @@ fn on_the_readme_reference_the_second_ring_runs_far_below_greenwood_tripp_validi
 
 #[test]
 fn with_the_asperity_barrier_every_film_stays_at_greenwood_tripp_validity() {
-    // Measured in cycles 1-3 with `contact.lambda_bound = 0.5`: ring 1 0.68, ring 3 1.27, and
-    // ring 2 0.497-0.499: its taper edge sits on the barrier (`ringpack::model::film`,
-    // exponent 200: a hundredfold load costs 2.3 % of the bound) on its down-strokes.
+    // Measured in cycles 1-3 at the defaults (the barrier at `contact.lambda_bound = 0.5`,
+    // starved inlets): ring 2 0.561, on the barrier (`ringpack::model::film`: its onset is
+    // at 0.642, and the film reaches 0.5 only at 90 times the held load) on its
+    // down-strokes; ring 1 0.60-0.69 and ring 3 1.10-1.15. No ring runs below
+    // Greenwood-Tripp's validity.
     let (outputs, _) = run(1.0, 3, barrier());
+    println!("lambda_min by cycle: {outputs:?}");
     for cycle in &outputs {
         for (ring, &lambda) in cycle.iter().enumerate() {
-            assert!(lambda > 0.48, "ring {}: {lambda}", ring + 1);
+            assert!(lambda > 0.5, "ring {}: {lambda}", ring + 1);
         }
-        assert!(cycle[1] < 0.52, "ring 2 carried by its asperities: {}", cycle[1]);
+        assert!(cycle[1] < 0.642, "ring 2 carried by its asperities: {}", cycle[1]);
     }
 }
 

@@ -15,7 +15,7 @@ mod harness;
 
 use harness::{Fmu, ERROR, OK};
 use ringpack::cosim::flutter::{GrooveSide, TraverseCounter};
-use ringpack::cosim::{Inputs, Parameters, Simulation};
+use ringpack::cosim::{Input, Inputs, Parameters, Simulation};
 use ringpack::fmi2::state::decode;
 use ringpack::fmi2::*;
 use ringpack::model::pack::RING_LIFT;
@@ -118,25 +118,38 @@ fn at_both_steps(name: &str, parameters: Parameters, cycles: usize) -> (Counts, 
 
 #[test]
 fn ring_2_flutters_on_the_paper_reference_alike_at_every_step_once_the_tolerance_resolves_it() {
-    // Measured from the cold start (`examples/orbit_check.rs`): [2, 11, 5] in cycle 1, then
-    // [2, 12, 4] in every cycle at quarter- and 1-degree steps (1.05-1.08 mg blow-by) and at
-    // 5-degree steps with rtol 1e-5 (1.050 mg): the top ring lifts once around gas-exchange
-    // TDC and comes back, the second ring flutters after firing TDC, the oil ring lifts
-    // twice. At 5-degree steps and the default rtol 1e-3 the integration error tips the
-    // pack into its other, sealed periodic state (ring 2 seated all cycle from cycle 3,
-    // 0.81 mg: the state the paper study's +20 % kick reaches): the pack is bistable there,
-    // and which state a run settles on is the trajectory's, not the counting's.
+    // Measured from the cold start (the paper study's calibration, starved inlets, the
+    // asperity barrier below lambda = 0.5): [2, 11, 5] in cycle 1, then the top ring lifts
+    // once around gas-exchange TDC and comes back, the oil ring lifts twice, and the second
+    // ring flutters after firing TDC, 10 or 12 traverses a cycle: 10 in every cycle at
+    // quarter-degree steps and at rtol 1e-5 at 1- and 5-degree steps alike, 10 with a 12 in
+    // cycle 6 at 1-degree steps. The sixth lift is marginal: whether ring 2 makes it is the
+    // integration error's, not the counting's. At 5-degree steps and the default rtol 1e-3
+    // the error also lets the top ring lift a second time in some cycles ([4, 12, 4]).
     let parameters = paper_reference();
     let mut tight = parameters;
     tight.solver.relative_tolerance = 1e-5;
     tight.solver.absolute_tolerance_factor = 1e-5;
     let (fine, coarse, _) = at_both_steps("paper reference", parameters, 8);
-    let (_, tight_coarse, tight_coarse_at_points) = at_both_steps("paper reference at rtol 1e-5", tight, 8);
+    let (tight_fine, tight_coarse, tight_coarse_at_points) = {
+        let fine = traverses_per_cycle(tight, 1.0, 8).iter().map(|cycle| cycle.0).collect::<Counts>();
+        let (_, coarse, at_points) = at_both_steps("paper reference at rtol 1e-5", tight, 8);
+        (fine, coarse, at_points)
+    };
     let quarter: Counts = traverses_per_cycle(parameters, 0.25, 8).iter().map(|cycle| cycle.0).collect();
-    println!("paper reference at quarter-degree steps: {quarter:?}");
-    assert_eq!(&fine[1..], &quarter[1..], "the count depends on the communication step");
-    assert_eq!(&fine[1..], &tight_coarse[1..], "5-degree steps at rtol 1e-5 against 1-degree steps");
-    assert!(coarse[2..].iter().all(|c| c[1] <= 1 && c[0] == fine[2][0] && c[2] == fine[2][2]), "{coarse:?}");
+    println!("paper reference at quarter-degree steps: {quarter:?}; at rtol 1e-5 and 1-degree steps {tight_fine:?}");
+    assert_eq!(&tight_fine[1..], &tight_coarse[1..], "5-degree steps at rtol 1e-5 against 1-degree steps");
+    // At the default tolerance: at quarter-degree steps the same lifts of rings 1 and 3 as
+    // at 1-degree steps, ring 2's marginal sixth lift aside; at 5-degree steps the oil
+    // ring's and ring 2's alike, the top ring's second lift aside.
+    for (cycle, (counts, reference)) in quarter.iter().zip(&fine).enumerate().skip(1) {
+        let close = counts[0] == reference[0] && counts[2] == reference[2] && counts[1].abs_diff(reference[1]) <= 2;
+        assert!(close, "cycle {}: {counts:?} against {reference:?} at 1-degree steps", cycle + 1);
+    }
+    for (cycle, (counts, reference)) in coarse.iter().zip(&fine).enumerate().skip(1) {
+        let close = counts[2] == reference[2] && counts[1].abs_diff(reference[1]) <= 2 && counts[0] >= 2;
+        assert!(close, "cycle {}: {counts:?} against {reference:?} at 1-degree steps", cycle + 1);
+    }
     for (cycle, counts) in fine.iter().enumerate() {
         assert!(counts[1] >= 10, "cycle {}: ring 2 does not flutter: {counts:?}", cycle + 1);
         // The other two lift off their flanks and come back at least once.
@@ -237,8 +250,17 @@ fn the_outputs_read_through_fmi2_get_real_are_the_simulations_counts() {
     assert_eq!(read_flutter(&fmu), [0.0; 3], "before a completed cycle");
     for cycle in 0..3 {
         fmu.reference_steps(&trace, 720 * cycle, 720);
-        for _ in 0..720 {
-            step(&mut simulation, &trace, 1.0);
+        // Driven exactly as `reference_steps` drives the FMU (the crank angle and time of
+        // step k as k degrees and k steps, not the integrated ones): the flutter is
+        // sensitive enough that round-off in the ramp changes ring 2's count in cycle 1.
+        for k in 720 * cycle..720 * (cycle + 1) {
+            let h = 1f64.to_radians() / OMEGA;
+            let theta = k as f64 * 1f64.to_radians();
+            let pressure = trace.pressure(theta);
+            let rate = (trace.pressure(theta + 1f64.to_radians()) - pressure) / h;
+            simulation.set_input(Input::CylinderPressure, pressure).unwrap();
+            simulation.set_input_rate(Input::CylinderPressure, rate).unwrap();
+            simulation.do_step(k as f64 * h, h).unwrap();
         }
         let expected = simulation.state.last_cycle.unwrap().traverses;
         let read = read_flutter(&fmu);

@@ -290,14 +290,11 @@ fn reference_case_blowby_land_pressures_and_crevice_return_are_the_measured_ones
     // the geometry with no integration in it, so to round-off: measured 0.311621 g, the
     // reference engine's own figure (tests/test_fmu_physics.py compares the two to 1e-9).
     assert!((trapped / 0.311_621e-3 - 1.0).abs() < 1e-5, "trapped mass {trapped}");
-    // Blow-by over cycles 4-8, while the pack still settles (cycles 4 and 5 overshoot by up
-    // to 16 %): measured 1.0187 mg, 0.327 % of the trapped mass (1.2206 mg before the flank
-    // gas force followed the ring's attitude and overhang). The settled orbit does not
-    // depend on the tolerance (examples/orbit_check.rs, within 0.1 %), but the settling
-    // overshoots can move by a cycle (tests/test_fmu_physics.py), which moves this five-cycle
-    // mean by a few per cent: 7 % either side. That excludes the 1.50 mg of the model with
-    // a static twist and the 1.96 mg of the one without a film; the old bracket, 0.3-2 %,
-    // took both and five times more.
+    // Blow-by over cycles 4-8: measured 1.5374 mg, 0.493 % of the trapped mass, with the
+    // starved inlets and the asperity barrier (1.0187 mg flooded, 1.2206 mg flooded before
+    // the flank gas force followed the ring's attitude and overhang). The settling can move
+    // by a cycle between tolerances, which moves this five-cycle mean by a few per cent: 7 %
+    // either side.
     let fraction = mean / trapped;
     let crevice = simulation.state.last_cycle.unwrap().crevice_return;
     println!(
@@ -309,22 +306,21 @@ fn reference_case_blowby_land_pressures_and_crevice_return_are_the_measured_ones
         land3_peak * 1e-5,
         crevice * 1e6
     );
-    assert!((0.00304..0.00350).contains(&fraction), "blow-by {:.4} mg/cycle = {:.3} %", mean * 1e6, fraction * 100.0);
-    // Peak second-land pressure over cycles 4-8: measured 4.155 bar, 0.0561 of the 74.0 bar
-    // cylinder peak (4.288 bar before the attitude-following flank force). 5 % either
-    // side, the spread between communication-step strategies
-    // (test_variable_steps_agree_with_fixed_steps). The old 0.05-0.40 took 3.7 to 30 bar.
+    assert!((0.00459..0.00528).contains(&fraction), "blow-by {:.4} mg/cycle = {:.3} %", mean * 1e6, fraction * 100.0);
+    // Peak second-land pressure over cycles 4-8: measured 4.336 bar, 0.0586 of the 74.0 bar
+    // cylinder peak (4.155 bar flooded). 5 % either side, the spread between
+    // communication-step strategies (test_variable_steps_agree_with_fixed_steps).
     let peak = trace.peak();
     let ratio = land2_peak / peak;
-    assert!((0.0533..0.0589).contains(&ratio), "land 2 peak {:.3} bar = {ratio:.4} of p_cyl", land2_peak * 1e-5);
-    // Land 3 fills through ring 2 from land 2: measured 3.324 bar, 0.800 of land 2; 5 %.
-    assert!((3.16e5..3.49e5).contains(&land3_peak), "land 3 peak {:.3} bar", land3_peak * 1e-5);
+    assert!((0.0557..0.0615).contains(&ratio), "land 2 peak {:.3} bar = {ratio:.4} of p_cyl", land2_peak * 1e-5);
+    // Land 3 fills through ring 2 from land 2: measured 3.480 bar, 0.803 of land 2; 5 %.
+    assert!((3.31e5..3.65e5).contains(&land3_peak), "land 3 peak {:.3} bar", land3_peak * 1e-5);
     assert!(land3_peak < land2_peak);
     // MODEL.md 2.4: the crevice return is about 15 mg per cycle, ten times the blow-by.
-    // Measured 16.04 mg in cycle 8 (15.73 before the attitude-following flank force): the top-land crevice and
-    // groove 1 fill to near cylinder pressure and empty back, set by their volumes and the
-    // trace, not by ring 2's flutter. 5 % either side.
-    assert!((15.24e-6..16.84e-6).contains(&crevice), "crevice return {crevice}");
+    // Measured 15.09 mg in cycle 8 (16.04 flooded): the top-land crevice and groove 1 fill
+    // to near cylinder pressure and empty back, set by their volumes and the trace, not by
+    // ring 2's flutter. 5 % either side.
+    assert!((14.33e-6..15.84e-6).contains(&crevice), "crevice return {crevice}");
 }
 
 #[test]

@@ -37,15 +37,16 @@ def test_blowby_per_cycle(reference_run):
     report(blowby_mg_per_cycle=np.round(per_cycle / MG, 4).tolist())
     settled = per_cycle[SETTLED]
     mean = settled.mean()
-    # Measured 0.950 mg (cycles 17-20: 0.9498, 0.9501, 0.9502, 0.9502; 0.948 before the face
-    # leak, 1.163 before the flank gas force followed the rings' attitude and overhang,
-    # MODEL.md 2.5). The settled orbit is the same for tolerances 1e-5 to 1e-3 within 0.1 %
+    # Measured 1.542 mg (cycles 17-20: 1.5418, 1.5420, 1.5427, 1.5422) with the starved
+    # inlets and the asperity barrier (issue 13; 0.950 flooded, 0.948 before the face leak,
+    # 1.163 before the flank gas force followed the rings' attitude and overhang, MODEL.md
+    # 2.5). The settled orbit is the same for tolerances 1e-5 to 1e-3 within 0.1 %
     # (examples/orbit_check.rs) and the run is bit-identical on every host, so 5 % is room
     # for changes of round-off and step sequence only; it excludes the earlier models' 1.50
     # mg (film and friction, static twist), 1.96 mg (no film) and MODEL.md 5's 2.1 mg (no
     # friction). A value outside is a change of the physics or of the orbit the pack settles
     # on: look at it, do not widen this.
-    assert 0.90 * MG <= mean <= 1.00 * MG, f"mean blow-by over cycles 17-20 = {mean / MG:.4f} mg"
+    assert 1.465 * MG <= mean <= 1.619 * MG, f"mean blow-by over cycles 17-20 = {mean / MG:.4f} mg"
     # Periodic by cycle 17: within 1 % from cycle to cycle.
     assert np.all(np.abs(settled / mean - 1.0) < 0.01), settled / MG
     # While the pack settles (cycles 4-16) the top ring goes from one lift a cycle to two and
@@ -65,12 +66,12 @@ def test_blowby_fraction_of_trapped_mass(reference_run):
     assert 0.25e-3 < trapped < 0.35e-3
     fraction = reference_run.per_cycle("blowby.fraction")
     report(blowby_fraction_percent=np.round(100 * fraction, 3).tolist())
-    # Settled, the blow-by bracket over the trapped 0.3116 g: 0.289-0.319 % (measured 0.304-
-    # 0.305 %); while the pack settles (cycles 3-16, measured 0.283-0.398 %) up to the
-    # overshoot test_blowby_per_cycle allows, 35 % above.
+    # Settled, the blow-by bracket over the trapped 0.3116 g: 0.470-0.520 % (measured 0.495
+    # %); while the pack settles (cycles 3-16, measured 0.484-0.495 %, it settles within
+    # five cycles on starved inlets) up to 10 % either side of the settled value.
     settled = fraction[SETTLED]
-    assert np.all((0.00289 <= settled) & (settled <= 0.00319)), fraction
-    assert np.all((0.0027 <= fraction[2:]) & (fraction[2:] <= 1.35 * settled.mean())), fraction
+    assert np.all((0.00470 <= settled) & (settled <= 0.00520)), fraction
+    assert np.all((0.9 * settled.mean() <= fraction[2:]) & (fraction[2:] <= 1.1 * settled.mean())), fraction
     np.testing.assert_allclose(fraction, reference_run.per_cycle() / trapped, rtol=1e-9)
 
 
@@ -91,16 +92,15 @@ def test_land_pressure_peaks(reference_run):
     land3 = reference_run.cycle_peaks("land3.p")
     report(land2_peak_bar=np.round(land2 / BAR, 3).tolist(), land3_peak_bar=np.round(land3 / BAR, 3).tolist(),
            p_cyl_peak_bar=round(p_cyl_peak / BAR, 3))
-    # Measured 0.0539 settled (3.985 bar, cycles 17-20) and 0.0536-0.0560 (3.96-4.15 bar) while the pack
-    # settles (cycles 3-16; 0.0567 settled before the attitude-following flank force); 5 %
-    # either side, the spread test_variable_steps_agree_with_fixed_steps
+    # Measured 0.0586 settled (4.336 bar, cycles 17-20) and 0.0578-0.0586 (4.28-4.34 bar)
+    # while the pack settles (cycles 3-16; flooded 0.0539, 0.0567 before the
+    # attitude-following flank force); 5 % either side, the spread test_variable_steps_agree_with_fixed_steps
     # allows between step strategies. The old bracket, 0.05-0.40, took any land-2 peak from
     # 3.7 to 30 bar.
     ratio = land2[2:] / p_cyl_peak
-    assert np.all((0.0513 <= ratio) & (ratio <= 0.0567)), ratio
-    # Land 3 settles at 3.141 bar (3.12-3.30 while settling; 3.17 before the face leak): within
-    # 5 % of 3.10 bar.
-    assert np.all((2.95 * BAR <= land3[SETTLED]) & (land3[SETTLED] <= 3.26 * BAR)), land3 / BAR
+    assert np.all((0.0549 <= ratio) & (ratio <= 0.0615)), ratio
+    # Land 3 settles at 3.480 bar (3.42-3.48 while settling; flooded 3.141): within 5 %.
+    assert np.all((3.31 * BAR <= land3[SETTLED]) & (land3[SETTLED] <= 3.65 * BAR)), land3 / BAR
     assert np.all(land3 < land2), (land3, land2)
     # The third land is filled through rings 1 and 2: its peak is still well above the
     # crankcase pressure.
@@ -175,11 +175,10 @@ def test_volumetric_blowby(reference_run):
     vdot = reference_run.per_cycle("blowby.Vdot")
     litres_per_minute = vdot * 60000.0
     report(blowby_L_per_min=np.round(litres_per_minute, 3).tolist())
-    # Measured 1.808 L/min settled (0.950 mg/cycle at 373 K and 1.013 bar); 5 % either
-    # side of 1.805, as the blow-by mass it is made of. 3.7 before the film, 2.21 before the
-    # attitude-following flank force: both outside.
+    # Measured 2.935 L/min settled (1.542 mg/cycle at 373 K and 1.013 bar); 5 % either
+    # side, as the blow-by mass it is made of (1.808 flooded, 3.7 before the film).
     settled = litres_per_minute[SETTLED]
-    assert np.all((1.715 <= settled) & (settled <= 1.895)), litres_per_minute
+    assert np.all((2.788 <= settled) & (settled <= 3.082)), litres_per_minute
     # At crankcase conditions (p_crankcase, engine.T_crankcase, gas.R) over one cycle period.
     density = VARIABLES["p_crankcase"].start / (VARIABLES["gas.R"].start * VARIABLES["engine.T_crankcase"].start)
     period = FOUR_PI / OMEGA
@@ -375,20 +374,25 @@ def test_top_ring_film_mid_stroke_and_minimum_at_the_dead_centres(reference_run)
     mid = {centre: film[np.abs(angle - centre) <= 20.0] for centre in MID_STROKES}
     report(ring1_mid_stroke_um={c: (round(float(v.min()) / UM, 3), round(float(v.max()) / UM, 3)) for c, v in mid.items()},
            ring1_film_min_um=round(float(film.min()) / UM, 3), at_deg=float(angle[np.argmin(film)]))
-    # The issue asks for 0.5-5 um; measured 3.7-6.0 um at +-20 deg of mid-stroke (the
-    # thickest, 5.8-6.0 um depending on the cycle, late in the expansion stroke where ring 1
-    # lifts to its upper flank), so the upper bound is 6.5 um.
+    # Starved (its inlet is the film it left itself on the previous stroke): measured
+    # 0.48-0.56 um at +-20 deg of mid-stroke (3.7-6.0 um flooded); 0.4-0.7 um.
     for centre, values in mid.items():
-        assert np.all((0.5 * UM <= values) & (values <= 6.5 * UM)), (centre, values.min(), values.max())
-    # The minimum of every stroke lies within 30 deg of a dead centre (measured 6, 191, 368
-    # and 720 deg: just after the reversal, where the squeeze film has run longest).
+        assert np.all((0.4 * UM <= values) & (values <= 0.7 * UM)), (centre, values.min(), values.max())
+    # The minimum of the expansion and compression strokes lies within 30 deg of a dead
+    # centre (just after the reversal, where the squeeze film has run longest). On the
+    # intake and exhaust strokes the starved film is thinnest near mid-stroke (intake: 280
+    # deg): there the oil the ring meets, not the wedge, bounds it (with flooded inlets
+    # every stroke's minimum was at a dead centre: 6, 191, 368 and 720 deg).
     for index, stroke in enumerate(stroke_masks(angle)):
-        at = angle[stroke][np.argmin(film[stroke])]
-        assert np.abs(DEAD_CENTRES - at).min() <= 30.0, (index, at)
+        if index in (0, 3):
+            at = angle[stroke][np.argmin(film[stroke])]
+            assert np.abs(DEAD_CENTRES - at).min() <= 30.0, (index, at)
     # The thinnest film of the cycle is at firing TDC: the largest gas load behind the
     # ring (land and groove pressures follow the cylinder pressure there).
     assert np.abs(DEAD_CENTRES[[0, -1]] - angle[np.argmin(film)]).min() <= 30.0
-    assert film.min() < 0.5 * min(values.min() for values in mid.values())
+    # Measured 0.28 um there against 0.48 um at the thinnest mid-stroke point (0.34 against
+    # 3.7 um flooded).
+    assert film.min() < 0.7 * min(values.min() for values in mid.values())
 
 
 def test_taper_ring_film_thicker_on_up_strokes(reference_run):
@@ -401,9 +405,11 @@ def test_taper_ring_film_thicker_on_up_strokes(reference_run):
     means = [film[stroke].mean() for stroke in stroke_masks(angle)]
     down, up = means[0::2], means[1::2]             # expansion, intake / exhaust, compression
     report(ring2_mean_film_um_by_stroke=[round(float(m) / UM, 4) for m in means])
-    # Measured: 0.11 and 0.006 um down, 5.6 and 7.1 um up.
-    assert min(up) > 5.0 * max(down), means
-    assert min(up) > 1.0 * UM, means
+    # Measured starved: 0.30 and 0.26 um down, 0.35 and 0.40 um up (flooded 0.11 and 0.006
+    # down, 5.6 and 7.1 up): the inlet's oil, what the oil ring left, bounds the up-stroke
+    # film, and the asperity barrier the down-stroke one at lambda 0.5.
+    assert min(up) > 1.1 * max(down), means
+    assert min(down) > 0.24 * UM, means
 
 
 def test_friction_force_and_fmep_magnitudes(reference_run):
@@ -415,22 +421,29 @@ def test_friction_force_and_fmep_magnitudes(reference_run):
     report(peak_friction_N={k: round(v, 2) for k, v in peaks.items()},
            fmep_bar=np.round(fmep / BAR, 4).tolist())
     # Floating-liner measurements on small engines give ring-pack friction forces of tens
-    # of newtons (e.g. Tomanik & Ferrarese, ASME ICEF2006-1566). Ours: 37.09 N, the same
-    # 37.0-37.2 N in every cycle from the second (README): the gas load at firing presses
-    # ring 1 onto a 0.34 um film, in mixed lubrication, the same way each cycle. 5 % either
-    # side.
-    assert 35.2 <= peaks[1] <= 38.9, peaks
+    # of newtons (e.g. Tomanik & Ferrarese, ASME ICEF2006-1566). Ours: 48.6 N starved (37.1
+    # flooded), 47-48 N in every cycle from the fourth (README): the gas load at firing
+    # presses ring 1 onto a 0.28 um film, in mixed lubrication, the same way each cycle. 5 %
+    # either side.
+    assert 46.1 <= peaks[1] <= 51.0, peaks
     # The ring pack makes about 20 % of a small diesel's mechanical friction (Richardson,
-    # J. Eng. Gas Turbines Power 122 (2000) 506-519), some tenths of a bar. Ours: 0.2143 bar
-    # in cycle 14 (0.273 in cycle 1), still falling by under 1 % a cycle as ring 3's film
-    # settles: 5 % either side of 0.2143, and falling.
-    assert 0.2036 * BAR <= fmep[-1] <= 0.2250 * BAR, fmep / BAR
-    assert np.all(np.diff(fmep) < 0.0), fmep / BAR
+    # J. Eng. Gas Turbines Power 122 (2000) 506-519), some tenths of a bar. Ours: 0.351 bar
+    # in cycle 20 with starved inlets (0.21 flooded), inside the 0.3-0.6 bar of the
+    # literature, still falling by under 1 % a cycle as ring 3's film settles: 5 % either
+    # side of 0.351; falling over the last ten cycles, by under 1 % a cycle either way
+    # (measured up to 0.7 %).
+    assert 0.3335 * BAR <= fmep[-1] <= 0.3686 * BAR, fmep / BAR
+    assert fmep[-1] < fmep[-10], fmep / BAR
+    assert np.all(np.abs(np.diff(fmep[-10:])) < 0.01 * fmep[-1]), fmep / BAR
 
 
 def test_fmep_is_the_cycle_integral_of_friction_power(reference_run):
     """friction.fmep = (integral of friction.power over the last completed cycle) /
-    displacement; here by the trapezoid rule over the 1-degree samples."""
+    displacement; here by the trapezoid rule over the 1-degree samples. The FMU's integral
+    is the solver's (error-controlled) quadrature; the trapezoid of the samples misses what
+    happens between them, most of all the boundary friction of rings that sit on the
+    asperity barrier below lambda = 0.5: measured 2.6 % high in cycle 4 (within 2 % with
+    flooded inlets and no barrier). 4 % either way."""
     run = reference_run
     assert (VARIABLES["engine.bore"].start, VARIABLES["engine.stroke"].start) == (BORE, STROKE)
     time = np.array(run.schedule.t[1:])
@@ -441,7 +454,7 @@ def test_fmep_is_the_cycle_integral_of_friction_power(reference_run):
         work = np.trapezoid(power[start:stop + 1], time[start:stop + 1])
         # The output changes at the boundary step and holds through the next cycle.
         assert fmep[stop] == run.per_cycle("friction.fmep")[cycle - 1]
-        assert fmep[stop] == pytest.approx(work / DISPLACEMENT, rel=0.02), cycle
+        assert fmep[stop] == pytest.approx(work / DISPLACEMENT, rel=0.04), cycle
 
 
 def test_friction_opposes_the_piston_motion(reference_run):

@@ -65,15 +65,16 @@ def test_the_run_is_the_reference_operating_point(run):
 
 def test_the_pack_fills_over_the_first_cycles(run):
     """The pack starts at crankcase pressure, so the lands fill over the first cycles: the
-    second-land peak and the blow-by rise from cycle 1 to cycle 3 (measured 3.18, 4.05, 4.25
-    bar and 0.72, 1.27, 1.37 mg). The oil ring's film thickens as it settles, so the
-    friction mean effective pressure falls every cycle (0.273, 0.264, 0.256, 0.250 bar)."""
+    second-land peak and the blow-by rise from cycle 1 to cycle 3 (measured 3.09, 4.00, 4.27
+    bar and 0.79, 1.37, 1.51 mg). The friction mean effective pressure rises in cycle 2,
+    as the rings' films thin onto the oil the rings leave on the liner, and falls from then
+    on as the oil ring's film settles (0.376, 0.388, 0.379, 0.375 bar)."""
     land2 = [row.peak_land2_pressure for row in run.summary]
     blowby = [row.blowby_mass for row in run.summary]
     fmep = [row.friction_fmep for row in run.summary]
     assert land2[0] < land2[1] < land2[2], land2
     assert blowby[0] < blowby[1] < blowby[2], blowby
-    assert all(a > b for a, b in zip(fmep, fmep[1:])), fmep
+    assert all(a > b for a, b in zip(fmep[1:], fmep[2:])), fmep
 
 
 def test_the_lands_fill_in_series_behind_the_cylinder(run):

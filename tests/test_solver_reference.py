@@ -119,9 +119,11 @@ def run_fmu(fmu_path, tmp_path, relative_tolerance=None):
     slave.setupExperiment(startTime=0.0)
     slave.enterInitializationMode()
     slave.setReal([references["omega"]], [OMEGA])
-    # The diagnostic right-hand side is the model without the asperity barrier and with flooded inlets (scipy's
-    # Radau stalls on it): the FMU runs the same model.
-    slave.setReal([references["contact.lambda_bound"], references["oil.starved_inlet"]], [0.0, 0.0])
+    # The diagnostic right-hand side is the model without the asperity barrier, with flooded inlets and an
+    # approach squeeze share of 0.1 (scipy's Radau stalls at 342 degrees on the defaults' barrier and share):
+    # the FMU runs the same model.
+    names = ["contact.lambda_bound", "oil.starved_inlet", "oil.approach_squeeze_share"]
+    slave.setReal([references[name] for name in names], [0.0, 0.0, 0.1])
     if relative_tolerance is not None:
         slave.setReal([references["solver.relative_tolerance"], references["solver.absolute_tolerance_factor"]],
                       [relative_tolerance, relative_tolerance])

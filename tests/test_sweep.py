@@ -33,10 +33,11 @@ def test_sweep_over_the_top_ring_gap(fmu_path, tmp_path):
     # (measured over these 4 cycles: 3.65 -> 4.36 bar and 2.93 -> 3.44 bar). Blow-by is not
     # asserted to rise: it passes ring 2, whose state (fluttering or seated, the reference is
     # bistable) decides it. Measured 1.12 -> 0.99 mg over 4 cycles, 1.13 -> 1.39 over 12,
-    # and 0.95 at the 0.25 mm between them.
+    # and 0.95 at the 0.25 mm between them (flooded inlets; starved, the 0.20 mm gap gives
+    # 0.28 % of the trapped mass over 4 cycles).
     assert large_results["land2_peak_bar"] > 1.1 * small_results["land2_peak_bar"]
     assert large_results["land3_peak_bar"] > 1.1 * small_results["land3_peak_bar"]
-    assert 0.3 < small_results["blowby_percent_trapped"] < 2.0
+    assert 0.2 < small_results["blowby_percent_trapped"] < 2.0
     # The out-of-range gap is refused by the FMU; the other cases are unaffected.
     assert bad_results is None and "fmi2ExitInitializationMode" in bad_error
     path = sweep.write_csv(rows, list(grid), tmp_path / "sweep.csv")

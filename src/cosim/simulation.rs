@@ -569,11 +569,8 @@ impl Simulation {
         let ivc = self.parameters.engine.inlet_valve_closing;
         let mut next_boundary = self.state.next_cycle_boundary;
         let mut next_ivc = self.state.next_inlet_valve_closing;
-        // The liner's film is read by the right-hand side and laid between steps: a copy
-        // shared by both for this step, stored back when it succeeds.
-        let mut liner = self.state.liner;
-        let system = PackSystem::new(&self.constants, ramp, self.state.twist_start).with_liner(liner.shared());
         let clearances = groove_clearances(&self.parameters);
+        let mut twist_start = self.state.twist_start;
         loop {
             let boundary_angle = next_boundary as f64 * FOUR_PI;
             let ivc_angle = ivc + next_ivc as f64 * FOUR_PI;
@@ -585,7 +582,7 @@ impl Simulation {
             }
             let time = crossing_time(&ramp, angle).unwrap_or(end).clamp(start, end);
             if time > self.state.integrator.time {
-                advance_watching_rings(&mut self.solver, &system, &mut self.state, &clearances, time)?;
+                twist_start = self.advance_segment(ramp, twist_start, &clearances, time)?;
             }
             if is_boundary {
                 self.state.mark_cycle_boundary();
@@ -601,14 +598,32 @@ impl Simulation {
                 next_ivc += 1;
             }
         }
-        advance_watching_rings(&mut self.solver, &system, &mut self.state, &clearances, end)?;
-        self.state.twist_start = system.twist_start.get();
-        drop(system);
-        self.state.liner = liner;
+        self.state.twist_start = self.advance_segment(ramp, twist_start, &clearances, end)?;
         self.state.theta = theta_end;
         self.state.next_cycle_boundary = next_boundary;
         self.state.next_inlet_valve_closing = next_ivc;
         Ok(())
+    }
+
+    /// Integrate to `time` (an event or the step's end) with the twist's Newton starting
+    /// from `twist_start`, and return where it ends. The liner's film, read by the
+    /// right-hand side and laid between steps, is worked on in place while the inlets are
+    /// starved (a failed step is rolled back by [`Self::do_step`] with the rest of the
+    /// state) and not shown to the system at all while they are flooded: copying its 2 kB
+    /// in and out of every step was 1.5 % of the run.
+    fn advance_segment(
+        &mut self,
+        ramp: InputRamp,
+        twist_start: [f64; RING_COUNT],
+        clearances: &[f64; RING_COUNT],
+        time: f64,
+    ) -> Result<[f64; RING_COUNT], SolverError> {
+        let state = &mut self.state;
+        let system = PackSystem::new(&self.constants, ramp, twist_start);
+        let system = if self.constants.starved_inlet { system.with_liner(state.liner.shared()) } else { system };
+        let watched = (&mut state.traverses, &mut state.thinnest_films);
+        advance_watching_rings(&mut self.solver, &system, &mut state.integrator, watched, clearances, time)?;
+        Ok(system.twist_start.get())
     }
 
     /// Volumetric blow-by (m3/s) at the current crankcase pressure and gas temperature,
@@ -657,19 +672,32 @@ impl Simulation {
 
     /// Everything the model computes at the current time with the current inputs.
     pub fn evaluate(&self) -> PackEvaluation {
-        // Outputs do not move the twist start (nor the liner's film): reading them leaves
-        // the run unchanged.
-        let mut liner = self.state.liner;
-        let system = PackSystem::new(&self.constants, self.ramp(), self.state.twist_start).with_liner(liner.shared());
-        system.evaluate(self.state.integrator.time, &self.state.integrator.core)
+        let mut liner = self.starved_liner();
+        self.reading_system(&mut liner).evaluate(self.state.integrator.time, &self.state.integrator.core)
+    }
+
+    /// A copy of the liner's film for [`Self::reading_system`] where the inlets read it
+    /// (starved), none where they do not (flooded: no 2 kB copy for nothing).
+    fn starved_liner(&self) -> Option<LinerFilm> {
+        self.constants.starved_inlet.then_some(self.state.liner)
+    }
+
+    /// The system at the current time and inputs for a reading (outputs, rates), with
+    /// `liner` ([`Self::starved_liner`]) as its liner's film. Readings do not move the
+    /// twist start (nor the liner's film): they leave the run unchanged.
+    fn reading_system<'a>(&'a self, liner: &'a mut Option<LinerFilm>) -> PackSystem<'a, InputRamp> {
+        let system = PackSystem::new(&self.constants, self.ramp(), self.state.twist_start);
+        match liner {
+            Some(liner) => system.with_liner(liner.shared()),
+            None => system,
+        }
     }
 
     /// The rates of the core states and quadratures at the current time with the current
     /// inputs (the right-hand side the integrator sees).
     pub fn rates(&self) -> (CoreState, QuadratureState) {
-        let mut liner = self.state.liner;
-        let system = PackSystem::new(&self.constants, self.ramp(), self.state.twist_start).with_liner(liner.shared());
-        system.rhs(self.state.integrator.time, &self.state.integrator.core)
+        let mut liner = self.starved_liner();
+        self.reading_system(&mut liner).rhs(self.state.integrator.time, &self.state.integrator.core)
     }
 
     /// Every output at the current time with the current inputs, from one [`Self::evaluate`].
@@ -708,19 +736,19 @@ impl Simulation {
 fn advance_watching_rings(
     solver: &mut Rosenbrock<CORE_STATES, QUADRATURES>,
     system: &PackSystem<InputRamp>,
-    state: &mut SimulationState,
+    integrator: &mut SolverState<CORE_STATES, QUADRATURES>,
+    (counters, thinnest): (&mut [TraverseCounter; RING_COUNT], &mut [f64; RING_COUNT]),
     clearances: &[f64; RING_COUNT],
     time: f64,
 ) -> Result<(), SolverError> {
-    let (counters, thinnest) = (&mut state.traverses, &mut state.thinnest_films);
-    let mut previous = state.integrator.time;
-    solver.advance_to_observing(system, &mut state.integrator, time, |solution| {
+    let mut previous = (integrator.time, integrator.core);
+    solver.advance_to_observing(system, integrator, time, |solution| {
         flutter::observe_rings(counters, &solution.core, clearances);
         for (least, &k) in thinnest.iter_mut().zip(&FILM_GAP) {
             *least = least.min(solution.core[k]);
         }
-        system.lay_liner_film(previous, solution.time, &solution.core);
-        previous = solution.time;
+        system.lay_liner_film((previous.0, &previous.1), (solution.time, &solution.core));
+        previous = (solution.time, solution.core);
     })
 }
 

@@ -35,7 +35,7 @@ use crate::model_description::guid;
 use crate::variables::{check_parameters, input_value, variables, Access};
 
 pub const MAGIC: &[u8; 8] = b"RPKSTATE";
-/// 9: the liner's oil film (`SimulationState::liner`) joined the payload, and the
+/// 10: the parameter `oil.approach_squeeze_share` joined the payload. 9: the liner's oil film (`SimulationState::liner`) joined the payload, and the
 /// parameters of the starved inlet and the land heights. 8: each ring's thinnest film, in
 /// the cycle in progress (`SimulationState::
 /// thinnest_films`) and in each completed cycle (`CycleTotals`), joined the payload. 7 added
@@ -46,7 +46,7 @@ pub const MAGIC: &[u8; 8] = b"RPKSTATE";
 /// hand-written field layout with the GUID in the header: all are refused with a message
 /// (an older blob is also another model description's, whose GUID the new variables
 /// changed).
-pub const FORMAT_VERSION: u32 = 9;
+pub const FORMAT_VERSION: u32 = 10;
 pub const HEADER_LENGTH: usize = 20;
 
 /// Largest |startTime| (s) accepted by `fmi2SetupExperiment` and in a restored state. The
@@ -399,7 +399,15 @@ fn check_simulation(parameters: &Parameters, snapshot: &SimulationSnapshot) -> R
     for ring in 0..RING_COUNT {
         let n = ring + 1;
         let film = integrator.core[FILM_GAP[ring]];
-        require(film > 0.0, format!("ring{n} film thickness"), film, "must be > 0 m")?;
+        // Above the asperity barrier's bound (`contact.lambda_bound` sigma), which no
+        // accepted step crosses: the solver would refuse to step from below it.
+        let bound = parameters.contact.lambda_bound * parameters.contact.roughness;
+        require(
+            film > 0.0 && film > bound,
+            format!("ring{n} film thickness"),
+            film,
+            &format!("must be > 0 m and above contact.lambda_bound x contact.sigma = {bound:e} m"),
+        )?;
         let clearance = parameters.rings[ring].groove_clearance;
         let lift = integrator.core[RING_LIFT[ring]];
         require(

@@ -34,7 +34,7 @@
 //! squeeze resistance, [`SEPARATION_SUCTION`] times it, linear in `dh/dt > 0` (homogeneity
 //! holds). A film thicker than [`FILM_STOP`] meets a stiff stop standing in for the groove
 //! back. On the approach side,
-//! [`APPROACH_SQUEEZE_SHARE`] of the full-film squeeze is blended in, so that the load
+//! `oil.approach_squeeze_share` of the full-film squeeze is blended in, so that the load
 //! rises strictly with the approach rate (a vented diverging wedge alone has a plateau).
 //!
 //! **Radial collapse and the face leak** (Tian 2002, Part 1: a ring whose gas load on the
@@ -52,18 +52,25 @@
 //! derivative leaves out the gas weight's slope in `h`.
 //!
 //! **The asperity barrier** (issue 13): below Greenwood-Tripp's validity, `lambda = h /
-//! sigma < 0.5` ([`GREENWOOD_TRIPP_VALIDITY`], `contact.lambda_bound`, 0 by default: off), the
-//! model is not extrapolated: the asperity load rises as `W_a(h_v) (h_v/h)^200` from its
-//! value at the bound `h_v` over 0.05 in `ln h`, then as `h^-3` (finite to zero gap), and the
-//! contact area (the boundary shear's) stays at its value at `h_v`. So a ring whose face
-//! cannot carry its load by Greenwood-Tripp alone (a taper's sharp edge) sits on the bound
-//! with its asperities carrying the load, instead of scraping at nanometres with a contact
-//! area that grows without limit.
+//! sigma < 0.5` ([`GREENWOOD_TRIPP_VALIDITY`], `contact.lambda_bound`, 0.5 by default; 0
+//! continues Greenwood-Tripp to zero gap), the model is not extrapolated. From an onset 10 %
+//! above the bound `h_v` (`lambda` = 0.553) the gap at which Greenwood-Tripp is read is
+//! held (it follows `h` down to the onset and stays 2.5 % below it), and the asperity load
+//! rises on top of it as `(h_onset / h)^60`; within 5 % of the bound a load of the bound's
+//! own adds to it, 100 N/m times `0.039 / ln(h / h_v) - 1`, which diverges at the bound.
+//! All blend in with two continuous derivatives. The film comes within 1 % of the bound
+//! only where the barrier carries about 50 times the held load and 290 N/m more, and no
+//! finite load takes it there: the solver accepts no state below the bound. So a
+//! ring whose face cannot carry its load by Greenwood-Tripp alone (a taper's sharp edge)
+//! sits on the bound with its asperities carrying the load, instead of scraping at
+//! nanometres with a contact area that grows without limit. The barrier is a bound, not a
+//! contact law: what the asperities do below `lambda = 0.5` is outside the model, and its
+//! shape is chosen for the solver ([`BARRIER_EXPONENT`]).
 //!
-//! **The starved inlet** (`crate::model::liner`, `oil.starved_inlet`, 0 by default: every
-//! inlet flooded): a ring sliding over
-//! a liner oil film `h_L` thinner than what its flooded face passes builds its pressure
-//! only behind the inlet meniscus, where the oil meets the face. Per sliding direction and
+//! **The starved inlet** (`crate::model::liner`, `oil.starved_inlet`, on by default; 0
+//! floods every inlet): a ring sliding over a liner oil film `h_L` thinner than what its
+//! flooded face passes builds its pressure only behind the inlet meniscus, where the oil
+//! meets the face. Per sliding direction and
 //! gap the tables hold the fill ratio `h_L / h` of the flooded face (its flow over `|U| h`)
 //! and the ratio of the starved to the flooded pure-sliding load as the fill ratio falls,
 //! from Reynolds solves on the wetted part `[x_in, outlet]` with the meniscus `x_in`
@@ -108,15 +115,6 @@ pub const FILL_KNOTS: usize = 17;
 const MENISCUS_POSITIONS: usize = 16;
 /// Suction of a separating film as a fraction of the full-film squeeze load.
 pub const SEPARATION_SUCTION: f64 = 1.0;
-/// Share of full-film squeeze resistance blended into an approaching film, times the
-/// approach's share of the motion (`-sin` of the squeeze-to-sliding angle; the rest is the
-/// cavitated solution): without it a diverging wedge (a taper on its down-stroke) offers
-/// no resistance to a range of approach rates, and the film rate jumps where the required
-/// load crosses zero (scipy's Radau cannot pass such a jump). The taper ring's film sits
-/// on that jump through its down-strokes, and the integrator chattered across it: 0.1
-/// takes 13 % fewer steps than 0.02 and moves the periodic blow-by by 0.1 % and FMEP by
-/// -2 %. Pure sliding and pure squeeze are left exact.
-pub const APPROACH_SQUEEZE_SHARE: f64 = 0.1;
 /// Film thickness (m) beyond which a stiff stop holds a collapsing ring.
 pub const FILM_STOP: f64 = 50e-6;
 /// Stop stiffness (N/m per m^2 of excess film): 10 um beyond the stop carries 1e5 N/m,
@@ -128,18 +126,42 @@ const STOP_STIFFNESS: f64 = 1e15;
 /// and of Greenwood & Tripp's own range (`lambda` from about 0.5 to 4, where `F_5/2` is
 /// fitted).
 pub const GREENWOOD_TRIPP_VALIDITY: f64 = 0.5;
-/// Exponent of the asperity barrier below [`GREENWOOD_TRIPP_VALIDITY`]: the load there is
-/// `W_a(h_v) (h_v / h)^n`, so a hundredfold load costs `ln 100 / n` = 2.3 % of `h_v` in
-/// depth. Stiff enough that the film stays within a few per cent of the bound however
-/// hard the ring presses; soft enough that the film's rate stays a smooth function of its
-/// load (the table interpolates `ln W` linearly in `ln h`, exact for a power law).
-pub const BARRIER_EXPONENT: f64 = 200.0;
-/// Depth in `ln h` over which the barrier rises at [`BARRIER_EXPONENT`]: 0.05, a factor
-/// `e^10` (2e4) on the load at 5 % below the bound, far beyond what a ring's load needs (the
-/// second ring's taper edge, the one that sits on the bound, needs about 2); below it the
-/// load rises as `h^-3`, so that it stays finite down to zero gap.
-const BARRIER_DEPTH: f64 = 0.05;
-const BEYOND_BARRIER_EXPONENT: f64 = 3.0;
+/// Exponent of the asperity barrier: below its onset the asperity load is Greenwood-Tripp's
+/// at a held gap times `(h_onset / h)^n`, so a load `e^k` times the held one costs `k / n`
+/// in `ln h`. 60: steep enough that the second ring's taper edge, the ring that meets the
+/// barrier on the reference, sits 4 % above the bound; gentle enough for the solver (1 117
+/// accepted steps a cycle on the benchmark; 1 339 at 200, the first barrier's exponent).
+/// The load it carries is `n` times as sensitive to the film as the film itself: the
+/// default tolerance keeps that film within 0.7 % on the barrier (it chatters across the
+/// diverging wedge's knee, `oil.approach_squeeze_share`), which moves the ring's boundary
+/// friction by tens of per cent step to step and puts the benchmark's first-cycle land-2
+/// error at 1.6e-2 of the peak (a gentler 20 with the onset at 0.64 gave 1.1e-2, but lifted
+/// the top ring's peak friction at firing from 49 to 119 N: the top ring runs at 0.55-0.6
+/// there, and an onset above it changes Greenwood-Tripp where it holds).
+pub const BARRIER_EXPONENT: f64 = 60.0;
+/// How far above the bound (in `ln h`) the barrier begins: 0.1, so its onset is at
+/// `lambda = 1.105 lambda_bound` (0.553), just below where the starved top ring runs at
+/// firing.
+const BARRIER_ONSET: f64 = 0.1;
+/// Width (in `ln h`) over which the barrier's slope rises from 0 to [`BARRIER_EXPONENT`]: a
+/// smoothstep, so the load and its first two derivatives are continuous (a kink in the
+/// film's rate costs the solver rejected steps each time a ring crosses it).
+const BARRIER_WIDTH: f64 = 0.05;
+/// Distance above the bound (in `ln h`) within which the bound's own load, [`BOUND_LOAD`]
+/// times `e^R - 1`, diverges as `R` rises like `ln(BOUND_REACH / x)`, `x = ln(h / h_v)`:
+/// 0.05, so it carries 290 N/m within 1 % of the bound, 3 800 N/m within 0.1 %, and no
+/// finite load reaches the bound (the solver refuses states below it).
+const BOUND_REACH: f64 = 0.05;
+/// Load scale of the bound's own divergence (N/m): a tenth of a 1 N/mm ring load. Where
+/// Greenwood-Tripp carries next to nothing at the held gap (a bound far above the
+/// roughness, `contact.lambda_bound = 4`), this alone holds the film off the bound: 1e5
+/// N/m within 0.005 % of it.
+const BOUND_LOAD: f64 = 100.0;
+/// Width (in `ln x`) over which the divergence blends in.
+const BOUND_WIDTH: f64 = 0.5;
+/// Smallest `x` the divergence is evaluated at (below: held), for states below the bound
+/// that are only ever evaluated, never accepted.
+const BOUND_FLOOR: f64 = 1e-6;
 /// Floor added before taking logarithms of loads that vanish out of contact (N/m, m).
 const LOG_FLOOR: f64 = 1e-9;
 
@@ -152,6 +174,9 @@ pub struct FaceKey {
     /// `lambda` below which the asperity barrier bounds the film ([`GREENWOOD_TRIPP_VALIDITY`]
     /// by default; 0: none, Greenwood-Tripp continued to zero gap).
     pub lambda_bound: f64,
+    /// Share of full-film squeeze resistance blended into an approaching film
+    /// (`oil.approach_squeeze_share`, `crate::model::parameters::OilParameters`).
+    pub approach_squeeze_share: f64,
 }
 
 /// Tables of one ring face; see the module documentation.
@@ -170,6 +195,8 @@ pub struct FaceTable {
     /// `ln(W_a + floor)` and `ln(int F_2 dx + floor)`.
     log_asperity: Vec<f64>,
     log_contact: Vec<f64>,
+    /// `ln h` of the asperity barrier's onset (`-inf` without a bound).
+    log_barrier_onset: f64,
     /// `ln` of the face gap's channel height `(b / integral dx/h^3)^(1/3)` (m): the gap of a
     /// parallel channel of the face's width that passes the same laminar flow.
     log_channel_gap: Vec<f64>,
@@ -270,6 +297,47 @@ pub const FACE_CACHE_CAPACITY: usize = 64;
 /// The process-wide face-table cache behind [`FaceTable::shared`].
 pub static FACE_CACHE: SharedCache<FaceKey, FaceTable> = SharedCache::new(FACE_CACHE_CAPACITY);
 
+/// `t^3 - t^4/2` scaled to `width`, continued by its tangent, slope 1, beyond `width`:
+/// zero with its first two derivatives at 0, so a smooth onset of a linear rise (the value
+/// and the slope).
+fn smooth_ramp(depth: f64, width: f64) -> (f64, f64) {
+    let t = depth / width;
+    if t <= 0.0 {
+        (0.0, 0.0)
+    } else if t >= 1.0 {
+        (depth - 0.5 * width, 1.0)
+    } else {
+        (width * t * t * t * (1.0 - 0.5 * t), t * t * (3.0 - 2.0 * t))
+    }
+}
+
+/// The asperity barrier at `depth` = `ln(h_onset / h)` > 0: how far `ln h` is raised to the
+/// held gap at which Greenwood-Tripp is read (the gap follows `h` to the onset and is held
+/// `BARRIER_WIDTH / 2` below it), the rise of `ln W_a` on top of it (slope
+/// [`BARRIER_EXPONENT`] in `ln(1/h)`), and the bound's own load over [`BOUND_LOAD`], which
+/// diverges at the bound (`x = ln(h / h_v)` to 0): `e^R - 1` with `R` rising as
+/// `ln(BOUND_REACH / x)` within [`BOUND_REACH`] of it, so that every finite load has its
+/// film above the bound, however little Greenwood-Tripp carries there. All continuous with
+/// two derivatives; at `x` below [`BOUND_FLOOR`] (a state the solver does not accept,
+/// `PackSystem::admissible`) the bound's load is held at its value there.
+fn barrier_rise<S: Scalar>(depth: S) -> (S, S, S) {
+    let u = depth.value();
+    let (held, held_slope) = smooth_ramp(u, BARRIER_WIDTH);
+    let rise = BARRIER_EXPONENT * held;
+    let rise_slope = BARRIER_EXPONENT * held_slope;
+    let above_bound = BARRIER_ONSET - u;
+    let (x, x_slope) = if above_bound > BOUND_FLOOR { (above_bound, -1.0) } else { (BOUND_FLOOR, 0.0) };
+    let (diverging, diverging_slope) = smooth_ramp(math::ln(BOUND_REACH / x), BOUND_WIDTH);
+    let factor = math::exp(diverging);
+    // d/d depth of ln(reach / x) is -x_slope / x.
+    let bound_slope = -factor * diverging_slope * x_slope / x;
+    (
+        S::chain(held, [depth], [held_slope]),
+        S::chain(rise, [depth], [rise_slope]),
+        S::chain(factor - 1.0, [depth], [bound_slope]),
+    )
+}
+
 impl FaceTable {
     /// The table for `key`, shared by every instance in the process that uses the same
     /// face ([`FACE_CACHE`]): built on first use, kept while it is among the
@@ -291,9 +359,6 @@ impl FaceTable {
         });
         let angle_cos = angles.map(|a| if j_is_end(a) { 0.0 } else { math::cos(a) });
         let angle_sin = angles.map(math::sin);
-        let validity_gap = key.lambda_bound * sigma;
-        let validity_load = asperity_load::<TABLE_NODES>(&base(validity_gap), &key.contact);
-        let validity_contact = contact_integral(&base(validity_gap), &key.contact);
         let mut gas_weight = Vec::with_capacity(GAP_KNOTS);
         let mut gas_shear = Vec::with_capacity(GAP_KNOTS);
         let mut log_asperity = Vec::with_capacity(GAP_KNOTS);
@@ -311,19 +376,9 @@ impl FaceTable {
             });
             gas_weight.push(gas.load / width);
             gas_shear.push(gas.viscous_friction);
-            // Below Greenwood-Tripp's validity the asperities bound the film (the barrier
-            // of the module documentation); the contact area stays at its edge value.
-            let (asperity, contact_area) = if gap < validity_gap {
-                let depth = math::ln(validity_gap) - math::ln(gap);
-                let steep = depth.min(BARRIER_DEPTH);
-                let rise = BARRIER_EXPONENT * steep + BEYOND_BARRIER_EXPONENT * (depth - steep);
-                (math::ln(validity_load + LOG_FLOOR) + rise, math::ln(validity_contact + LOG_FLOOR))
-            } else {
-                (
-                    math::ln(asperity_load::<TABLE_NODES>(&base(gap), &key.contact) + LOG_FLOOR),
-                    math::ln(contact_integral(&base(gap), &key.contact) + LOG_FLOOR),
-                )
-            };
+            // Greenwood-Tripp at every gap; the barrier is applied where the table is read.
+            let asperity = math::ln(asperity_load::<TABLE_NODES>(&base(gap), &key.contact) + LOG_FLOOR);
+            let contact_area = math::ln(contact_integral(&base(gap), &key.contact) + LOG_FLOOR);
             log_asperity.push(asperity);
             log_contact.push(contact_area);
             let scale = width / gap;
@@ -345,8 +400,8 @@ impl FaceTable {
                     // slow approach entirely, and that plateau made the rate jump. Exact at
                     // pure sliding and at pure squeeze.
                     let approach = (-angle_sin[j]).max(0.0);
-                    g = (1.0 - APPROACH_SQUEEZE_SHARE * approach) * g
-                        + APPROACH_SQUEEZE_SHARE * approach * full_film_squeeze;
+                    let share = key.approach_squeeze_share;
+                    g = (1.0 - share * approach) * g + share * approach * full_film_squeeze;
                     g -= SEPARATION_SUCTION * angle_sin[j].max(0.0) * full_film_squeeze;
                     let k = (side * GAP_KNOTS + i) * ANGLE_KNOTS + j;
                     load[k] = g;
@@ -362,6 +417,11 @@ impl FaceTable {
             starvation,
             log_smallest,
             log_spacing,
+            log_barrier_onset: if key.lambda_bound > 0.0 {
+                math::ln(key.lambda_bound * sigma) + BARRIER_ONSET
+            } else {
+                f64::NEG_INFINITY
+            },
             inverse_width: 1.0 / width,
             gaps,
             gas_weight,
@@ -379,7 +439,12 @@ impl FaceTable {
     /// Knot index and weight of gap `h` (clamped to the table), and whether `h` lies
     /// inside it.
     fn locate<S: Scalar>(&self, gap: S) -> (usize, S, bool) {
-        let position = (S::ln(gap) - self.log_smallest) / self.log_spacing;
+        self.locate_log(S::ln(gap))
+    }
+
+    /// [`FaceTable::locate`] from `ln h`.
+    fn locate_log<S: Scalar>(&self, log_gap: S) -> (usize, S, bool) {
+        let position = (log_gap - self.log_smallest) / self.log_spacing;
         if position.value() <= 0.0 {
             return (0, S::constant(0.0), false);
         }
@@ -395,24 +460,42 @@ impl FaceTable {
         weight * (values[index + 1] - values[index]) + values[index]
     }
 
-    /// Asperity load (N/m) and contact integral at gap `h`. Below the table both continue
+    /// Asperity load (N/m) and contact integral at gap `h`, from `ln h` (which
+    /// [`FaceTable::locate_log`] placed: one logarithm per face, not two). Below the table both continue
     /// as the power law of the first cell, the load at least as `1/h`: a barrier, so that
     /// no load pushes the film to zero (a taper's edge saturates Greenwood-Tripp before it
-    /// carries its ring: in the ring the hard stop would take over).
-    fn contact_terms<S: Scalar>(&self, gap: S, index: usize, weight: S, in_table: bool) -> (S, S) {
+    /// carries its ring: in the ring the hard stop would take over). With a bound
+    /// (`lambda_bound > 0`), below the barrier's onset both are Greenwood-Tripp's at the
+    /// held gap and the load rises by the barrier ([`barrier_rise`]).
+    fn contact_terms<S: Scalar>(&self, log_gap: S, index: usize, weight: S, in_table: bool) -> (S, S) {
+        let depth = -(log_gap - self.log_barrier_onset);
+        if depth.value() > 0.0 {
+            let (held, rise, bound) = barrier_rise(depth);
+            let log_held = log_gap + held;
+            let (index, weight, in_table) = self.locate_log(log_held);
+            let (load, area) = self.log_contact_terms(log_held, index, weight, in_table);
+            return (S::exp(load + rise) - LOG_FLOOR + bound * BOUND_LOAD, S::exp(area) - LOG_FLOOR);
+        }
         if in_table {
             // Out of contact both knots hold the floor: skip the exponentials.
             let floor = math::ln(LOG_FLOOR);
             if self.log_contact[index] <= floor && self.log_contact[index + 1] <= floor {
                 return (S::constant(0.0), S::constant(0.0));
             }
-            let value = |table: &[f64]| S::exp(Self::lerp(table, index, weight)) - LOG_FLOOR;
-            return (value(&self.log_asperity), value(&self.log_contact));
         }
-        let depth = -(S::ln(gap) - math::ln(self.gaps[0]));
+        let (load, area) = self.log_contact_terms(log_gap, index, weight, in_table);
+        (S::exp(load) - LOG_FLOOR, S::exp(area) - LOG_FLOOR)
+    }
+
+    /// `ln(W_a + floor)` and `ln(contact integral + floor)` at `ln h` from the table.
+    fn log_contact_terms<S: Scalar>(&self, log_gap: S, index: usize, weight: S, in_table: bool) -> (S, S) {
+        if in_table {
+            return (Self::lerp(&self.log_asperity, index, weight), Self::lerp(&self.log_contact, index, weight));
+        }
+        let depth = -(log_gap - math::ln(self.gaps[0]));
         let extend = |table: &[f64], least_exponent: f64| {
             let exponent = ((table[0] - table[1]) / self.log_spacing).max(least_exponent);
-            S::exp(depth * exponent + table[0]) - LOG_FLOOR
+            depth * exponent + table[0]
         };
         (extend(&self.log_asperity, 1.0), extend(&self.log_contact, 0.0))
     }
@@ -529,7 +612,8 @@ impl FaceTable {
         pressure_lower: [f64; R],
     ) -> [FilmValues<S>; R] {
         use std::array::from_fn;
-        let located: [(usize, S, bool); R] = from_fn(|r| tables[r].locate(gap[r]));
+        let log_gap: [S; R] = from_fn(|r| S::ln(gap[r]));
+        let located: [(usize, S, bool); R] = from_fn(|r| tables[r].locate_log(log_gap[r]));
         let index: [usize; R] = from_fn(|r| located[r].0);
         let weight: [S; R] = from_fn(|r| located[r].1);
         let in_table: [bool; R] = from_fn(|r| located[r].2);
@@ -538,7 +622,7 @@ impl FaceTable {
         let gas_load: [S; R] =
             from_fn(|r| (share[r] * pressure_difference[r] + pressure_lower[r]) * tables[r].key.width);
         let gas_shear_coefficient: [S; R] = from_fn(|r| Self::lerp(&tables[r].gas_shear, index[r], weight[r]));
-        let contact: [(S, S); R] = from_fn(|r| tables[r].contact_terms(gap[r], index[r], weight[r], in_table[r]));
+        let contact: [(S, S); R] = from_fn(|r| tables[r].contact_terms(log_gap[r], index[r], weight[r], in_table[r]));
         let required: [S; R] = from_fn(|r| {
             let excess = gap[r] - FILM_STOP;
             let stop = if excess.value() > 0.0 { excess * excess * STOP_STIFFNESS } else { S::constant(0.0) };
@@ -770,6 +854,7 @@ mod tests {
             profile: FaceProfile::Barrel { crown_height: 5e-6 },
             contact: contact(),
             lambda_bound: GREENWOOD_TRIPP_VALIDITY,
+            approach_squeeze_share: 0.3,
         })
     }
 
@@ -779,6 +864,7 @@ mod tests {
             profile: FaceProfile::Rails { rail_width: 0.3e-3, recess: 50e-6 },
             contact: contact(),
             lambda_bound: GREENWOOD_TRIPP_VALIDITY,
+            approach_squeeze_share: 0.3,
         })
     }
 
@@ -823,6 +909,7 @@ mod tests {
             profile: FaceProfile::Taper { angle },
             contact: smooth,
             lambda_bound: GREENWOOD_TRIPP_VALIDITY,
+            approach_squeeze_share: 0.3,
         });
         let load = |k: f64| math::ln(1.0 + k) - 2.0 * k / (2.0 + k);
         for gap in [1e-6, 3e-6, 10e-6] {
@@ -851,6 +938,7 @@ mod tests {
             profile: FaceProfile::Taper { angle: 1f64.to_radians() },
             contact: contact(),
             lambda_bound: GREENWOOD_TRIPP_VALIDITY,
+            approach_squeeze_share: 0.3,
         })
     }
 
@@ -878,8 +966,8 @@ mod tests {
         // The approach's share of the motion: -sin of the squeeze-to-sliding angle.
         let squeeze = table.key.width / gap * rate;
         let approach = (-squeeze).max(0.0) / (velocity * velocity + squeeze * squeeze).sqrt().max(f64::MIN_POSITIVE);
-        let hydro = (1.0 - APPROACH_SQUEEZE_SHARE * approach) * cavitated
-            + APPROACH_SQUEEZE_SHARE * full_film_squeeze((-rate).max(0.0))
+        let share = table.key.approach_squeeze_share;
+        let hydro = (1.0 - share * approach) * cavitated + share * full_film_squeeze((-rate).max(0.0))
             - SEPARATION_SUCTION * full_film_squeeze(rate.max(0.0));
         let gas = solve_film::<TABLE_NODES>(&FilmConditions {
             sliding_velocity: 0.0,

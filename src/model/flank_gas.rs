@@ -51,6 +51,23 @@ const SERIES: [f64; SERIES_TERMS] = {
     }
     coefficients
 };
+/// Fewer terms for a smaller `|t|`: `(bound, terms)`, the first `terms` of the series below
+/// `|t| = bound`. Each bound is where the terms left out (of the value and of the slope)
+/// reach what the twelve leave out at `|t| = 0.25` (1.2e-20 and 2.5e-18, a hundredth of
+/// an ulp of `d`; checked in the tests): the same accuracy for a third to a half of the
+/// work. Most calls come from a free ring's twist Newton at `|t|` of 1e-3 to 0.1.
+const SERIES_TIERS: [(f64, usize); 3] = [(0.0126, 4), (0.057, 6), (0.12, 8)];
+
+/// `1/12 - sum_{n <= N} c_n x^n` and its slope `-2 t sum_{n <= N} n c_n x^(n-1)`, by Horner.
+#[inline(always)]
+fn truncated_series<const N: usize>(t: f64, x: f64) -> (f64, f64) {
+    let (mut sum, mut slope) = (0.0, 0.0);
+    for n in (0..N).rev() {
+        sum = (sum + SERIES[n]) * x;
+        slope = slope * x + (n + 1) as f64 * SERIES[n];
+    }
+    (1.0 / 12.0 - sum, -2.0 * t * slope)
+}
 
 /// A flank's radial extent: the ring's radial width `a` and the part of it, from the inner
 /// edge, that faces the groove's flank, `L` (m).
@@ -81,19 +98,20 @@ pub fn taper_weights<S: Scalar>(gap_inner: S, gap_outer: S) -> (S, S) {
 }
 
 /// `d(t)` and `d'(t)`: below [`SERIES_BELOW`] by the series (value and slope side by
-/// side), above in closed form, `d' = (3 u^2 A - 3 u t + 4 t^2 u A - 2 t^3) / (8 t^4)` with
+/// side, with the terms of [`SERIES_TIERS`]), above in closed form, `d' = (3 u^2 A - 3 u t + 4 t^2 u A - 2 t^3) / (8 t^4)` with
 /// `u = 1 - t^2`, `A = artanh t`.
 #[inline]
 fn first_moment(t: f64) -> (f64, f64) {
     let x = t * t;
-    if t.abs() < SERIES_BELOW {
-        // 1/12 - sum_n c_n x^n and its slope -2 t sum_n n c_n x^(n-1), by Horner.
-        let (mut sum, mut slope) = (0.0, 0.0);
-        for (n, coefficient) in SERIES.iter().enumerate().rev() {
-            sum = (sum + coefficient) * x;
-            slope = slope * x + (n + 1) as f64 * coefficient;
-        }
-        (1.0 / 12.0 - sum, -2.0 * t * slope)
+    let magnitude = t.abs();
+    if magnitude < SERIES_TIERS[0].0 {
+        truncated_series::<{ SERIES_TIERS[0].1 }>(t, x)
+    } else if magnitude < SERIES_TIERS[1].0 {
+        truncated_series::<{ SERIES_TIERS[1].1 }>(t, x)
+    } else if magnitude < SERIES_TIERS[2].0 {
+        truncated_series::<{ SERIES_TIERS[2].1 }>(t, x)
+    } else if magnitude < SERIES_BELOW {
+        truncated_series::<SERIES_TERMS>(t, x)
     } else {
         let u = 1.0 - x;
         let artanh = 0.5 * math::ln((1.0 + t) / (1.0 - t));
@@ -277,6 +295,36 @@ mod tests {
             let numeric = (first_moment(t + step).0 - first_moment(t - step).0) / (2.0 * step);
             assert!((first_moment(t).1 - numeric).abs() < 1e-7, "{t}: {} vs {numeric}", first_moment(t).1);
             assert!((d - closed).abs() < 1e-14, "{t}: {d} {closed}");
+        }
+    }
+
+    #[test]
+    fn each_series_tier_leaves_out_no_more_than_the_twelve_terms_at_the_edge() {
+        // What the terms past `terms` add at `|t| = bound`, to the value and to the slope's sum.
+        let left_out = |bound: f64, terms: usize| {
+            let x = bound * bound;
+            let (mut value, mut slope) = (0.0, 0.0);
+            for n in terms + 1..=60 {
+                let k = 2.0 * n as f64;
+                let c = 1.0 / ((k - 1.0) * (k + 1.0) * (k + 3.0));
+                value += c * x.powi(n as i32);
+                slope += n as f64 * c * x.powi(n as i32 - 1);
+            }
+            (value, slope)
+        };
+        let (value_edge, slope_edge) = left_out(SERIES_BELOW, SERIES_TERMS);
+        assert!(value_edge < 1.2e-20 && slope_edge < 2.5e-18, "{value_edge:e} {slope_edge:e}");
+        for (bound, terms) in SERIES_TIERS {
+            let (value, slope) = left_out(bound, terms);
+            assert!(value <= value_edge && slope <= slope_edge, "{bound} {terms}: {value:e} {slope:e}");
+        }
+        // And the tiers agree with all twelve terms to rounding, across the series' range.
+        for k in 0..2000 {
+            let t = SERIES_BELOW * k as f64 / 2000.0 * if k % 2 == 0 { 1.0 } else { -1.0 };
+            let (value, slope) = first_moment(t);
+            let (full_value, full_slope) = truncated_series::<SERIES_TERMS>(t, t * t);
+            assert!((value - full_value).abs() <= 2.0 * f64::EPSILON * full_value, "{t}: {value} {full_value}");
+            assert!((slope - full_slope).abs() <= 4.0 * f64::EPSILON * full_slope.abs(), "{t}: {slope} {full_slope}");
         }
     }
 

@@ -14,7 +14,8 @@
 //!   a flooded oil ring.
 //! - **Writing** (at every accepted solver step's end, by the driver): the cells whose
 //!   centres the ring's trailing edge crossed in the step take the film it leaves, the oil
-//!   it passes over its minimum gap per unit of sliding, `min(h_L, phi_f h)`: all of a
+//!   it passes over its minimum gap per unit of sliding, `min(h_L, phi_f h)` (linear along
+//!   the cells between its values at the step's start and end): all of a
 //!   starved inlet's oil passes, a flooded face passes its flooded flow `phi_f |U| h`
 //!   ([`FaceTable::flooded_fill`]) and scrapes the rest, which leaves the model (no puddle
 //!   is kept ahead of the ring, no oil is carried back over the lands). A step that
@@ -100,6 +101,17 @@ impl LinerGrid {
         Self { lowest: bottom - MARGIN_CELLS * spacing, spacing, ring_offsets, half_heights }
     }
 
+    /// The narrowest land between two rings' facing edges (m): the travel over which a
+    /// ring meets what the ring ahead of it laid.
+    pub fn narrowest_land(&self) -> f64 {
+        (0..RING_COUNT - 1)
+            .map(|i| {
+                let lower_edge = self.ring_offsets[i] - self.half_heights[i];
+                lower_edge - (self.ring_offsets[i + 1] + self.half_heights[i + 1])
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
     /// Height of ring `i`'s leading edge (m) at pin height `pin` with the piston moving at
     /// `velocity` (up positive): its upper edge while rising.
     pub fn leading_edge(&self, i: usize, pin: f64, velocity: f64) -> f64 {
@@ -136,18 +148,21 @@ impl LinerGrid {
         (low + (position - k as f64) * (high - low), (high - low) / self.spacing)
     }
 
-    /// Set every cell whose centre lies between heights `from` and `to` (either order, m)
-    /// to `film` (m).
-    pub fn sweep(&self, cells: &[Cell<f64>], from: f64, to: f64, film: f64) {
-        let (low, high) = if from <= to { (from, to) } else { (to, from) };
+    /// Set every cell whose centre lies between heights `from.0` and `to.0` (either order,
+    /// m) to the film linear between `from.1` there and `to.1` there (m).
+    pub fn sweep(&self, cells: &[Cell<f64>], from: (f64, f64), to: (f64, f64)) {
+        let (low, high) = if from.0 <= to.0 { (from, to) } else { (to, from) };
         // Cell k's centre is at lowest + (k + 1/2) spacing.
-        let first = ((low - self.lowest) / self.spacing - 0.5).ceil().max(0.0);
-        let last = ((high - self.lowest) / self.spacing - 0.5).floor().min((LINER_CELLS - 1) as f64);
+        let first = ((low.0 - self.lowest) / self.spacing - 0.5).ceil().max(0.0);
+        let last = ((high.0 - self.lowest) / self.spacing - 0.5).floor().min((LINER_CELLS - 1) as f64);
         if !(first <= last) {
             return;
         }
-        for cell in &cells[first as usize..=last as usize] {
-            cell.set(film);
+        let span = high.0 - low.0;
+        let slope = if span > 0.0 { (high.1 - low.1) / span } else { 0.0 };
+        for k in first as usize..=last as usize {
+            let centre = self.lowest + (k as f64 + 0.5) * self.spacing;
+            cells[k].set(low.1 + slope * (centre - low.0));
         }
     }
 }
@@ -186,6 +201,8 @@ mod tests {
             + defaults.engine.land2_height
             + 0.5 * defaults.rings[1].axial_height);
         assert!((grid.ring_offsets[1] - expected).abs() < 1e-15);
+        // The lands between the rings' facing edges are the land heights.
+        assert!((grid.narrowest_land() - defaults.engine.land2_height.min(defaults.engine.land3_height)).abs() < 1e-15);
     }
 
     #[test]
@@ -194,11 +211,16 @@ mod tests {
         let mut film = LinerFilm::uniform(5e-6);
         let cells = film.shared();
         let centre = |k: usize| grid.lowest + (k as f64 + 0.5) * grid.spacing;
-        // From just above cell 10's centre down to cell 20's: cells 11..=20.
-        grid.sweep(cells, centre(20) + 1e-9, centre(10) + 1e-9, 1e-6);
+        // From just above cell 20's centre down to just above cell 10's: cells 11..=20.
+        grid.sweep(cells, (centre(20) + 1e-9, 1e-6), (centre(10) + 1e-9, 1e-6));
         assert_eq!(cells[10].get(), 5e-6);
         assert!((11..=20).all(|k| cells[k].get() == 1e-6));
         assert_eq!(cells[21].get(), 5e-6);
+        // A film that changes along the sweep is laid linear in height: from 2 um at cell
+        // 40's centre to 4 um at cell 50's, 3 um at cell 45's.
+        grid.sweep(cells, (centre(40), 2e-6), (centre(50), 4e-6));
+        assert!((cells[45].get() - 3e-6).abs() < 1e-18, "{}", cells[45].get());
+        assert!((cells[41].get() - 2.2e-6).abs() < 1e-18 && (cells[49].get() - 3.8e-6).abs() < 1e-18);
         // Half-way between cells 10 and 11: the mean, with the slope between them.
         let (value, slope) = grid.film_at(cells, 0.5 * (centre(10) + centre(11)));
         assert!((value - 3e-6).abs() < 1e-18);

@@ -152,6 +152,10 @@ pub struct OilParameters {
     /// supply (m): the oil ring's inlet on the down-stroke, and the whole liner's film at
     /// the start.
     pub supply_film: f64,
+    /// Share of full-film squeeze resistance blended into an approaching running-face film,
+    /// times the approach's share of the motion (`crate::model::film`): a regularisation of
+    /// the cavitated diverging wedge, not a measured law.
+    pub approach_squeeze_share: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -279,13 +283,21 @@ impl Default for ModelParameters {
                 // Chosen so that Roelands gives 11.9 mPa s at 373 K (SAE 15W-40 at 100 C).
                 temperature_viscosity_coefficient: 0.046_64,
                 pressure_viscosity_coefficient: 1.5e-8,
-                // Flooded by default (issue 13): `oil.starved_inlet = 1` selects the starved
-                // inlet, which costs a third of the benchmark's speed (real-time factor
-                // 6.8-7.3 against 10.2) and needs the paper study re-fitted.
-                starved_inlet: 0.0,
+                // Starved (issue 13): each ring meets the oil the ring before it left.
+                starved_inlet: 1.0,
                 // Assumed: thick enough to flood the oil ring's rails (their film is under
                 // 1 um), the skirt and the splash keeping the liner below the pack wet.
                 supply_film: 10e-6,
+                // Without it a diverging wedge (a taper on its down-stroke) offers no
+                // resistance to a range of approach rates, and the film rate jumps where the
+                // required load crosses zero; the taper ring's film sits there whenever its
+                // asperities carry it, and the integrator chatters across it: the film rate
+                // falls by 0.02 m/s within 1 % of film (the approach at which squeeze
+                // overcomes the wedge, `U` times the taper's slope). 0.1 took 13 % fewer
+                // steps than 0.02; with the asperity barrier, 0.3 takes 1 126 accepted and 64
+                // rejected steps a cycle on the benchmark where 0.1 took 1 775 and 218 (0.2:
+                // 1 188 and 71; 0.5: 1 170 and 84). Pure sliding and pure squeeze are exact.
+                approach_squeeze_share: 0.3,
             },
             contact: ContactParameters {
                 roughness: 0.5e-6,
@@ -300,11 +312,8 @@ impl Default for ModelParameters {
                 // MODEL.md 2.7 (the paper's values).
                 limiting_shear_stress: 2e6,
                 asperity_friction_coefficient: 0.17,
-                // Off by default (issue 13): 0.5, where Greenwood-Tripp's own range starts, is
-                // what `contact.lambda_bound` is for, but at the default tolerance the barrier
-                // costs speed and accuracy (benchmark: real-time factor 6.5-6.9 against 10.2,
-                // first-cycle land-2 error 8.1e-2 of the peak against 2.5e-3).
-                lambda_bound: 0.0,
+                // Greenwood-Tripp's own range starts near lambda = 0.5 (issue 13).
+                lambda_bound: 0.5,
             },
             theta_start: 0.0,
         }

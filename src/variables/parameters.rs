@@ -108,6 +108,15 @@ pub(super) fn declare(t: &mut TableBuilder) {
         "Oil film on the liner below the pack (skirt and splash): the oil ring's inlet on its down-stroke, and the whole liner's film at the start",
         |p| &mut p.oil.supply_film,
     );
+    t.parameter(
+        182,
+        "oil.approach_squeeze_share",
+        Dimensionless,
+        None,
+        (0.0, 1.0),
+        "Share of full-film squeeze resistance blended into an approaching running-face film, times the approach's share of the motion: a regularisation of the cavitated diverging wedge (a taper on its down-stroke), 0.3",
+        |p| &mut p.oil.approach_squeeze_share,
+    );
     for i in 0..RING_COUNT {
         let n = i + 1;
         t.parameter(

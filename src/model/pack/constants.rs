@@ -105,6 +105,8 @@ pub struct PackConstants {
     pub starved_inlet: bool,
     /// The oil film below the pack (m): the oil ring's inlet on its down-stroke.
     pub supply_film: f64,
+    /// The film the asperity barrier bounds (m): `lambda_bound sigma`, 0 without a bound.
+    pub film_bound: f64,
 }
 
 impl PackConstants {
@@ -182,6 +184,7 @@ impl PackConstants {
                     profile: ring.face_profile(),
                     contact: asperity_contact,
                     lambda_bound: contact.lambda_bound,
+                    approach_squeeze_share: parameters.oil.approach_squeeze_share,
                 }),
                 elastic_load: elastic_pressure * ring.axial_height,
                 elastic_pressure,
@@ -238,6 +241,7 @@ impl PackConstants {
             }),
             land_temperature: NOMINAL_LAND_TEMPERATURE,
             enthalpy_per_mass: 0.0,
+            film_bound: contact.lambda_bound * contact.roughness,
         };
         constants.set_land_temperature(gas, land_temperature);
         constants

@@ -101,22 +101,35 @@ impl<'a, B: Boundary> PackSystem<'a, B> {
         }))
     }
 
-    /// Lay each ring's film on the liner after an accepted step from `from` to `to` (s)
-    /// that ended at `core` (`crate::model::liner`): the cells its trailing edge crossed
-    /// take the oil it passed, `min(h_L, phi_f h)`. Nothing while the inlets are flooded.
-    pub fn lay_liner_film(&self, from: f64, to: f64, core: &CoreState) {
+    /// Lay each ring's film on the liner after an accepted step from `(time, core)` at its
+    /// start to its end (`crate::model::liner`): the cells its trailing edge crossed take
+    /// the oil it passed, `min(h_L, phi_f h)`, linear in the edge's height between what it
+    /// passed at the step's start and at its end, so that where the steps fall (the
+    /// communication step, the tolerance) changes the laid film only to second order. A
+    /// step across a dead centre lays the end's film on every cell between the edges.
+    /// Nothing while the inlets are flooded.
+    pub fn lay_liner_film(&self, (from, start): (f64, &CoreState), (to, end): (f64, &CoreState)) {
         let constants = self.constants;
         let Some(cells) = self.liner.filter(|_| constants.starved_inlet) else { return };
         let (_, before) = self.surroundings_at(from);
         let (_, after) = self.surroundings_at(to);
-        let Some(inlets) = self.inlet_films::<f64>(&after) else { return };
+        let (Some(inlets_before), Some(inlets_after)) =
+            (self.inlet_films::<f64>(&before), self.inlet_films::<f64>(&after))
+        else {
+            return;
+        };
         let falling = after.velocity < 0.0;
-        for (i, ring) in constants.rings.iter().enumerate() {
+        let reversed = (before.velocity < 0.0) != falling;
+        let passed = |core: &CoreState, inlets: &[f64; RING_COUNT], i: usize| {
             let gap = core[FILM_GAP[i]];
-            let passed = ring.face.flooded_fill(gap, falling) * gap;
-            let start = constants.liner.trailing_edge(i, before.position, before.velocity);
-            let end = constants.liner.trailing_edge(i, after.position, after.velocity);
-            constants.liner.sweep(cells, start, end, inlets[i].min(passed).max(0.0));
+            inlets[i].min(constants.rings[i].face.flooded_fill(gap, falling) * gap).max(0.0)
+        };
+        for i in 0..RING_COUNT {
+            let from_edge = constants.liner.trailing_edge(i, before.position, before.velocity);
+            let to_edge = constants.liner.trailing_edge(i, after.position, after.velocity);
+            let laid = passed(end, &inlets_after, i);
+            let first = if reversed { laid } else { passed(start, &inlets_before, i) };
+            constants.liner.sweep(cells, (from_edge, first), (to_edge, laid));
         }
     }
 

@@ -49,6 +49,24 @@ pub const TURN_OVERSHOOT: f64 = 0.01;
 /// when it does not get there); inside, while it closes, the time to close
 /// [`SQUEEZE_CLOSING_SHARE`] of the gap at its speed, and while it moves away but turns
 /// back, the time to the turn and [`TURN_OVERSHOOT`] of it; otherwise unlimited.
+/// Share of the narrowest land the piston may travel in one step with starved inlets.
+const LINER_STEP_TRAVEL: f64 = 0.5;
+
+/// The longest step (s) in which the piston, at `velocity` (m/s), travels
+/// [`LINER_STEP_TRAVEL`] of the narrowest land `land` (m). A ring's inlet reads the film the
+/// ring ahead of it laid one land's travel earlier, and the film is laid at the end of each
+/// accepted step: a step that travelled further would read the film of the pass before,
+/// an error the solver's error estimate cannot see (over 30 cycles at a held 20 bar the
+/// blow-by of 3-cycle communication steps was 1e-3 off that of 1-degree steps).
+pub fn liner_step_limit(land: f64, velocity: f64) -> f64 {
+    let speed = velocity.abs();
+    if speed > 0.0 {
+        LINER_STEP_TRAVEL * land / speed
+    } else {
+        f64::INFINITY
+    }
+}
+
 pub fn oil_layer_step_limit(gap: f64, closing_speed: f64, closing_acceleration: f64, oil_layer: f64) -> f64 {
     let distance = gap - oil_layer;
     if distance <= 0.0 {
@@ -143,8 +161,15 @@ impl<B: Boundary> OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_, B> {
 
     /// Steps that end where a ring enters a flank's oil layer or turns back towards the
     /// flank inside it, and that let a ring inside it close only a share of its gap: see
-    /// [`oil_layer_step_limit`].
-    fn step_limit(&self, _time: f64, core: &CoreState, rates: &CoreState) -> f64 {
+    /// [`oil_layer_step_limit`]. With starved inlets, steps in which the piston travels at
+    /// most half the narrowest land between two rings ([`liner_step_limit`]).
+    fn step_limit(&self, time: f64, core: &CoreState, rates: &CoreState) -> f64 {
+        let liner = if self.constants.starved_inlet {
+            let (_, motion) = self.surroundings_at(time);
+            liner_step_limit(self.constants.liner.narrowest_land(), motion.velocity)
+        } else {
+            f64::INFINITY
+        };
         (0..RING_COUNT)
             .map(|i| {
                 let ring = &self.constants.rings[i];
@@ -157,7 +182,7 @@ impl<B: Boundary> OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_, B> {
                     ring.flank_oil_layer,
                 ))
             })
-            .fold(f64::INFINITY, f64::min)
+            .fold(liner, f64::min)
     }
 
     /// Positive gas masses and films, and each ring within a quarter of its clearance of
@@ -169,8 +194,9 @@ impl<B: Boundary> OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_, B> {
             let lift = core[RING_LIFT[i]];
             lift > -MAX_FLANK_PENETRATION * clearance && lift < (1.0 + MAX_FLANK_PENETRATION) * clearance
         };
+        let film_bound = self.constants.film_bound;
         GAS_MASSES.iter().all(|&state| core[state] > 0.0)
-            && FILM_GAP.iter().all(|&state| core[state] > 0.0)
+            && FILM_GAP.iter().all(|&state| core[state] > film_bound)
             && (0..RING_COUNT).all(in_groove)
     }
 }

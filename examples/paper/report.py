@@ -13,15 +13,15 @@ BAR = study.BAR
 # (case, quantity): (the verdict the paragraph explains, the paragraph)
 EXPLANATIONS = {
     ("reference", "peak_land2_bar"): (
-        "off by -12 %",
-        "Calibrated (calibrate.py), and the target the fit cannot meet: it ends 12 % low with ring 2's "
-        "end-gap depth at its lower bound (0.057 mm against 0.05). What vents land 2 is the second ring: "
-        "it flutters between its flanks for about 70 degrees after firing TDC (inertia lifts it against "
-        "the land-2 pressure and boundary friction keeps it moving; the account after the ring-position "
-        "table below), and around firing TDC it collapses radially (the gas on its face outweighs its "
-        "tension and the pressure behind it) and land 2 leaks across its face into land 3 (0.03 mg a "
-        "cycle). The face leak alone took this peak from 3.59 to 3.39 bar on the set fitted without it. "
-        "Raising it further would take more flow past ring 1, and with it more blow-by."),
+        "agrees (within 10 %)",
+        "Calibrated (calibrate.py): 8 % low, with ring 2's end-gap depth near its lower bound (0.057 mm "
+        "against 0.05). With flooded inlets and the film unbounded below lambda = 0.5 the fit could not "
+        "meet this target (it ended 12 % low); with the starved inlets and the asperity barrier (issue 13) "
+        "it does. What vents land 2 is the second ring: it flutters between its flanks after firing TDC "
+        "(inertia lifts it against the land-2 pressure and boundary friction keeps it moving; the account "
+        "after the ring-position table below), and around firing TDC it collapses radially (the gas on "
+        "its face outweighs its tension and the pressure behind it) and land 2 leaks across its face into "
+        "land 3 (0.007 mg a cycle)."),
     ("reference", "peak_land3_bar"): (
         "agrees (within 10 %)",
         "Calibrated. The third land only stays this low with a large gas path past the oil ring (its "
@@ -47,26 +47,26 @@ EXPLANATIONS = {
         "10 %."),
     ("mod2", "peak_land2_bar"): (
         "direction agrees",
-        "Same direction, three times the size: the wider top gap lifts the land-2 peak to 10.7 bar (paper "
+        "Same direction, three times the size: the wider top gap lifts the land-2 peak to 10.6 bar (paper "
         "6.63 bar). With the higher land-2 pressure the second ring stays on its lower flank all cycle "
         "(no mid-groove crossings; 14 in the reference), its groove holds land 2's pressure behind it so "
         "it does not collapse, and it seals land 2: land 2 fills far further than the extra flow alone "
-        "would make it. The pack is in the reference's second, sealed state (9.61 bar, the periodic "
+        "would make it. The pack is in the reference's second, sealed state (9.56 bar, the periodic "
         "states above), and against that state the rise is +11 %."),
     ("mod2", "peak_land3_bar"): (
         "direction disagrees",
-        "The second ring's flutter is what fills land 3 in our reference. With land 2 at 10.7 bar the ring "
+        "The second ring's flutter is what fills land 3 in our reference. With land 2 at 10.6 bar the ring "
         "is held on its lower flank, its flank path stays closed, and land 3 only gets the flow through "
-        "its (calibrated, small) end gap: the third-land peak falls by a third where the paper has it "
+        "its (calibrated, small) end gap: the third-land peak falls by 38 % where the paper has it "
         "rise by 38 %."),
     ("mod2", "ring1_leakage_mg"): (
-        "direction agrees",
+        "direction agrees, size within a factor 2",
         "More gas passes ring 1 into land 2 (here: the downward part of its end-gap and lower-flank flows "
-        "over a cycle). It is +10 %, the paper +5 %; the paper does not define its groove flow, so the "
+        "over a cycle). It is +8 %, the paper +5 %; the paper does not define its groove flow, so the "
         "sizes compare loosely."),
     ("mod1", "ring1_leakage_mg"): (
         "direction agrees",
-        "The flow past ring 1 falls with its end-gap area, by 23 %: more than the paper's 4-13 %, because "
+        "The flow past ring 1 falls with its end-gap area, by 22 %: more than the paper's 4-13 %, because "
         "in our model the end gap carries most of it once the ring is seated."),
     ("mod3", "ring1_leakage_mg"): (
         "direction agrees",
@@ -74,7 +74,7 @@ EXPLANATIONS = {
     ("mod3", "peak_land2_bar"): (
         "disagrees: above",
         "The smaller second gap holds gas in land 2 while the smaller first gap feeds it less: the land-2 "
-        "peak falls by 10 %, as much as with the first gap alone (modification 1, -11 %), and stays far "
+        "peak falls by 14 %, as much as with the first gap alone (modification 1, -14 %), and stays far "
         "above the paper's 2 bar. Land 2 only falls below 2 bar in our model when ring 1 alone is "
         "tightened."),
     ("mod3", "peak_land3_bar"): (
@@ -83,53 +83,57 @@ EXPLANATIONS = {
     ("mod3", "blowby_mg"): (
         "direction agrees, size within a factor 2",
         "Closing both compression-ring gaps is the change that cuts blow-by most, as the paper finds: "
-        "-27 % against its -37 %. The cold start does not settle in 30 cycles (ring 2's flutter comes and "
-        "goes, the paper's 'unstable' second ring); both kicked starts settle on the state its last "
-        "cycle is within 2 % of."),
+        "-22 % against its -37 %. The cold start settles in 8 cycles, and both kicked starts reach the "
+        "same state; its second ring flutters during combustion (14 mid-groove crossings a cycle), the "
+        "paper's 'unstable' second ring."),
     ("mod4", "peak_land2_bar"): (
-        "direction agrees",
-        "-2.4 % against the paper's -7 %, for another reason than the paper's: it credits heavier rings "
+        "direction agrees, size within a factor 2",
+        "-10.2 % against the paper's -7 %, for another reason than the paper's: it credits heavier rings "
         "with more 'tension'; in the model a ring's mass enters only its inertia (the elastic load is the "
         "tangential force, which the modification does not change). Heavier, the second ring crosses its "
-        "groove less often (6 mid-groove crossings a cycle against 14) and rests longer on its upper "
+        "groove less often (4 mid-groove crossings a cycle against 14) and rests longer on its upper "
         "flank, where its groove joins land 3 and the pressure behind it falls: it collapses radially "
-        "and land 2 leaks across its face into land 3, 0.61 mg a cycle (58 % of what passes ring 2; "
-        "0.03 mg in the reference). That is the paper's own account of this case (collapse of the "
-        "second ring recirculating gas from location 2 to location 3), which our flat verdict does not "
-        "see. In this regime the peak land-2 pressure follows the phase of the flutter and the "
+        "and land 2 leaks across its face into land 3, 0.69 mg a cycle (66 % of the 1.05 mg that passes "
+        "ring 2; 0.007 mg in the reference). That is the paper's own account of this case (collapse of "
+        "the second ring recirculating gas from location 2 to location 3), which our flat verdict does "
+        "not see. In this regime the peak land-2 pressure follows the phase of the flutter and the "
         "collapse, and is not a robust measure of sealing."),
     ("mod4", "peak_land3_bar"): (
         "disagrees: no change (< 1 %)",
-        "-0.4 %, no change: land 3 is set by the oil ring's drain and by the blow-by, which rises by "
-        "2 %; the gas that crosses ring 2's face instead of its flanks reaches land 3 all the same."),
+        "+0.1 %, no change: land 3 is set by the oil ring's drain and by the blow-by, which does not "
+        "change either; the gas that crosses ring 2's face instead of its flanks reaches land 3 all the "
+        "same."),
     ("mod4", "blowby_mg"): (
-        "direction agrees",
-        "Blow-by rises by 2.0 %, as the paper has it rise; the verdict reads a direction into a small "
-        "change. Ring 1 keeps its seat through compression and combustion and most of the blow-by passes "
-        "its end gap, which the mass does not change; past ring 2 the gas takes another path (its face, "
-        "while it collapses: 0.61 of 1.06 mg a cycle) but about as much of it."),
+        "direction disagrees",
+        "Blow-by -0.5 %, no change, where the paper has it rise. Ring 1 keeps its seat through "
+        "compression and combustion and most of the blow-by passes its end gap, which the mass does not "
+        "change (1.231 against 1.233 mg a cycle past ring 1); past ring 2 the gas takes another path (its "
+        "face, while it collapses: 0.69 of 1.05 mg a cycle) but not more of it. The verdict is within "
+        "the numerical change: at rtol 1e-5 the reference settles 4.5 % lower (1.010 mg) and mod 4 "
+        "4.3 % above it (1.054 mg), which would agree with the paper; on the starved-inlet model with "
+        "the first, steeper barrier it was +6.3 %."),
     ("mod5", "blowby_mg"): (
         "direction disagrees",
         "Positive static twist (inner edge up; 0.005 rad on both compression rings, as the paper gives no "
-        "angle) raises our blow-by by 3.8 % where the paper's falls by 7.3 %. What decides it is the flank "
+        "angle) raises our blow-by by 6.6 % where the paper's falls by 7.3 %. What decides it is the flank "
         "gas force, which follows the ring's attitude (MODEL.md 2.5, src/model/flank_gas.rs): a ring "
         "twisted this way seals its lower flank at the outer edge, so the groove pressure acts under "
         "the whole part of the flank inside the groove, and less holds the ring down. The second ring "
-        "lifts more readily and flutters more (26 mid-groove crossings a cycle against 14), vents land "
-        "2 more (-2.4 %) and passes more gas to land 3. The paper's reduction comes with a top ring "
+        "lifts more readily and flutters more (27 mid-groove crossings a cycle against 14), vents land "
+        "2 more (-5.6 %) and passes more gas to land 3. The paper's reduction comes with a top ring "
         "that lifts as a whole during combustion (its Fig. 18a); ours stays seated. Before the flank "
         "force followed the attitude (a flat ring's mean-pressure rule) this case gave +1.2 %, and "
         "before the face leak +8.1 %."),
     ("mod6", "blowby_mg"): (
         "direction disagrees",
-        "Negative twist (inner edge down) lowers our blow-by by 12.6 % where the paper's rises by 16 %. "
+        "Negative twist (inner edge down) lowers our blow-by by 10.1 % where the paper's rises by 16 %. "
         "A ring twisted this way seals its lower flank at the inner edge: the part of the flank inside "
         "the groove sits at the pressure of the land below, the groove pressure no longer pushes it up, "
         "and the land pressure above holds it down harder. The second ring nearly stops fluttering (4 "
         "mid-groove crossings, 14 in the reference), and its groove, sealed from land 2 at the inner "
         "edge, no longer holds land 2's pressure behind it: it collapses radially and most of what "
-        "passes it crosses its face (0.78 of 0.90 mg a cycle). So land 2 does not fill as in the "
-        "reference's sealed state (3.33 bar against that state's 9.61; before the face leak this case "
+        "passes it crosses its face (0.83 of 0.95 mg a cycle). So land 2 does not fill as in the "
+        "reference's sealed state (3.19 bar against that state's 9.56; before the face leak this case "
         "settled in it, at 9.67 bar and -20 % blow-by), and blow-by falls less. The open outer edge "
         "that the paper credits with its rise is open in ours too; the hold-down outweighs it. Whether "
         "the twisted second ring flutters or collapses decides the sign (a flat-ring flank force gave "

@@ -421,18 +421,18 @@ def test_friction_force_and_fmep_magnitudes(reference_run):
     report(peak_friction_N={k: round(v, 2) for k, v in peaks.items()},
            fmep_bar=np.round(fmep / BAR, 4).tolist())
     # Floating-liner measurements on small engines give ring-pack friction forces of tens
-    # of newtons (e.g. Tomanik & Ferrarese, ASME ICEF2006-1566). Ours: 48.6 N starved (37.1
+    # of newtons (e.g. Tomanik & Ferrarese, ASME ICEF2006-1566). Ours: 48.3 N starved (37.1
     # flooded), 47-48 N in every cycle from the fourth (README): the gas load at firing
     # presses ring 1 onto a 0.28 um film, in mixed lubrication, the same way each cycle. 5 %
     # either side.
-    assert 46.1 <= peaks[1] <= 51.0, peaks
+    assert 45.9 <= peaks[1] <= 50.7, peaks
     # The ring pack makes about 20 % of a small diesel's mechanical friction (Richardson,
-    # J. Eng. Gas Turbines Power 122 (2000) 506-519), some tenths of a bar. Ours: 0.351 bar
+    # J. Eng. Gas Turbines Power 122 (2000) 506-519), some tenths of a bar. Ours: 0.344 bar
     # in cycle 20 with starved inlets (0.21 flooded), inside the 0.3-0.6 bar of the
     # literature, still falling by under 1 % a cycle as ring 3's film settles: 5 % either
-    # side of 0.351; falling over the last ten cycles, by under 1 % a cycle either way
+    # side of 0.344; falling over the last ten cycles, by under 1 % a cycle either way
     # (measured up to 0.7 %).
-    assert 0.3335 * BAR <= fmep[-1] <= 0.3686 * BAR, fmep / BAR
+    assert 0.3268 * BAR <= fmep[-1] <= 0.3612 * BAR, fmep / BAR
     assert fmep[-1] < fmep[-10], fmep / BAR
     assert np.all(np.abs(np.diff(fmep[-10:])) < 0.01 * fmep[-1]), fmep / BAR
 

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{e6383e7b-89e0-fefb-5e24-3fab78d0950e}" description="Piston ring pack of a diesel engine: axial motion, twist and ring-liner oil film of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by and ring friction (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{d51d11c9-6f5c-0637-c615-1782ba165da2}" description="Piston ring pack of a diesel engine: axial motion, twist and ring-liner oil film of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by and ring friction (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RingPack" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -812,7 +812,7 @@
       <Real unit="1"/>
     </ScalarVariable>
     <!-- index 180 -->
-    <ScalarVariable name="contact.lambda_bound" valueReference="181" description="Film over composite roughness below which the asperities bound the running-face film (Greenwood-Tripp&apos;s validity, 0.5): the asperity load rises steeply below it instead of extrapolating the model; 0 = Greenwood-Tripp continued to zero gap" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="contact.lambda_bound" valueReference="181" description="Film over composite roughness that the running-face film does not go below (Greenwood-Tripp&apos;s validity, 0.5): from 1.1 times it the asperity load rises steeply, and it diverges at it, instead of the model being extrapolated; 0 = Greenwood-Tripp continued to zero gap" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.5" min="0.0" max="4.0"/>
     </ScalarVariable>
     <!-- index 181 -->

@@ -155,7 +155,7 @@ const BOUND_REACH: f64 = 0.05;
 /// Load scale of the bound's own divergence (N/m): a tenth of a 1 N/mm ring load. Where
 /// Greenwood-Tripp carries next to nothing at the held gap (a bound far above the
 /// roughness, `contact.lambda_bound = 4`), this alone holds the film off the bound: 1e5
-/// N/m within 0.005 % of it.
+/// N/m within 0.004 % of it.
 const BOUND_LOAD: f64 = 100.0;
 /// Width (in `ln x`) over which the divergence blends in.
 const BOUND_WIDTH: f64 = 0.5;
@@ -892,6 +892,82 @@ mod tests {
             let largest = table.gaps[GAP_KNOTS - 1];
             assert!(table.channel_gap(2.0 * largest) > table.channel_gap(largest));
         }
+    }
+
+    /// The asperity load of `table` at `gap` (N/m) and its slope in the gap.
+    fn table_asperity_load(table: &FaceTable, gap: f64) -> (f64, f64) {
+        let log_gap = Dual::<1>::variable(gap, 0).ln();
+        let (index, weight, in_table) = table.locate_log(log_gap);
+        let (load, _) = table.contact_terms(log_gap, index, weight, in_table);
+        (load.value(), load.gradient[0])
+    }
+
+    #[test]
+    fn the_barrier_rises_smoothly_from_its_onset_to_the_bound() {
+        // `barrier_rise` and its slope in the depth `u = ln(h_onset / h)`, by hand: the held
+        // shift is `w t^3 (1 - t/2)` with `t = u / w` up to `w`, then `u - w/2`; the rise 60
+        // times that; the bound's factor `e^R - 1` with `R` the same ramp of
+        // `ln(0.05 / x)`, `x = 0.1 - u`, over 0.5.
+        let at = |u: f64| {
+            let (held, rise, bound) = barrier_rise(Dual::<1>::variable(u, 0));
+            ([held.value(), rise.value(), bound.value()], [held.gradient[0], rise.gradient[0], bound.gradient[0]])
+        };
+        let (values, _) = at(0.025);
+        let t: f64 = 0.5;
+        assert!((values[0] - 0.05 * t.powi(3) * (1.0 - 0.5 * t)).abs() < 1e-15, "{values:?}");
+        assert!((values[1] - 60.0 * values[0]).abs() < 1e-13 && values[2] == 0.0, "{values:?}");
+        // 1 % above the bound: x = 0.01, R = ln 5 - 0.25.
+        let (values, _) = at(0.09);
+        assert!((values[0] - 0.065).abs() < 1e-15 && (values[1] - 3.9).abs() < 1e-12, "{values:?}");
+        assert!((values[2] - (5.0 * (-0.25f64).exp() - 1.0)).abs() < 1e-12, "{values:?}");
+        // Value and slope continuous at every join (the onset, the end of the held ramp, the
+        // bound's reach and the end of its ramp), and the slope is the value's derivative.
+        for join in [0.0, BARRIER_WIDTH, BARRIER_ONSET - BOUND_REACH, BARRIER_ONSET - BOUND_REACH * (-0.5f64).exp()] {
+            let (below, below_slope) = at(join - 1e-9);
+            let (above, above_slope) = at(join + 1e-9);
+            for k in 0..3 {
+                assert!((above[k] - below[k]).abs() < 1e-6, "at {join}: {below:?} against {above:?}");
+                assert!((above_slope[k] - below_slope[k]).abs() < 1e-5, "at {join}: {below_slope:?} {above_slope:?}");
+            }
+            let (left, _) = at(join - 1e-6);
+            let (right, _) = at(join + 1e-6);
+            for k in 0..3 {
+                let secant = (right[k] - left[k]) / 2e-6;
+                assert!(
+                    (secant - above_slope[k]).abs() < 1e-4 * (1.0 + secant.abs()),
+                    "at {join}: {secant} {above_slope:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_barrier_leaves_greenwood_tripp_above_its_onset_and_diverges_at_the_bound() {
+        let bounded = taper();
+        let unbounded = FaceTable::build(FaceKey { lambda_bound: 0.0, ..bounded.key });
+        let sigma = bounded.key.contact.roughness;
+        let bound = GREENWOOD_TRIPP_VALIDITY * sigma;
+        // Above the onset (lambda 0.553) the tables agree exactly.
+        for lambda in [0.56, 0.7, 1.0, 2.0] {
+            assert_eq!(table_asperity_load(&bounded, lambda * sigma), table_asperity_load(&unbounded, lambda * sigma));
+        }
+        // 1 % above the bound: Greenwood-Tripp at the held gap (7.5 % above the bound) times
+        // e^(60 x 0.065), and the bound's own 100 N/m x (5 e^-0.25 - 1) = 289 N/m.
+        let held = table_asperity_load(&unbounded, bound * 0.075f64.exp()).0;
+        let expected = held * 3.9f64.exp() + BOUND_LOAD * (5.0 * (-0.25f64).exp() - 1.0);
+        let (load, _) = table_asperity_load(&bounded, bound * 0.01f64.exp());
+        assert!((load / expected - 1.0).abs() < 1e-9, "{load} against {expected}");
+        // Rising all the way down, steeper than the unbounded table, and past any ring's load
+        // as the film nears the bound (1e5 N/m within 0.004 %).
+        let mut previous = 0.0;
+        for k in (0..=200).rev() {
+            let gap = bound * (1e-5 + 0.2 * k as f64 / 200.0).exp();
+            let (value, slope) = table_asperity_load(&bounded, gap);
+            assert!(value > previous && slope < 0.0, "at {gap:e}: {value} after {previous}, slope {slope}");
+            assert!(slope <= table_asperity_load(&unbounded, gap).1, "at {gap:e}");
+            previous = value;
+        }
+        assert!(table_asperity_load(&bounded, bound * 3.5e-5f64.exp()).0 > 1e5);
     }
 
     #[test]

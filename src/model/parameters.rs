@@ -183,8 +183,9 @@ pub struct ContactParameters {
     pub limiting_shear_stress: f64,
     /// Asperity friction coefficient `zeta`, Eq. 20.
     pub asperity_friction_coefficient: f64,
-    /// `lambda = h / sigma` below which the asperities bound the running-face film (the
-    /// barrier of `crate::model::film`); 0: Greenwood-Tripp continued down to zero gap.
+    /// `lambda = h / sigma` that the running-face film does not go below: the asperity
+    /// barrier of `crate::model::film` rises from 1.1 times it and diverges at it; 0:
+    /// Greenwood-Tripp continued down to zero gap.
     pub lambda_bound: f64,
 }
 

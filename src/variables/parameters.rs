@@ -374,7 +374,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         Dimensionless,
         None,
         (0.0, 4.0),
-        "Film over composite roughness below which the asperities bound the running-face film (Greenwood-Tripp's validity, 0.5): the asperity load rises steeply below it instead of extrapolating the model; 0 = Greenwood-Tripp continued to zero gap",
+        "Film over composite roughness that the running-face film does not go below (Greenwood-Tripp's validity, 0.5): from 1.1 times it the asperity load rises steeply, and it diverges at it, instead of the model being extrapolated; 0 = Greenwood-Tripp continued to zero gap",
         |p| &mut p.contact.lambda_bound,
     );
     t.parameter(132, "contact.zeta", Dimensionless, None, (0.0, 1.0), "Asperity friction coefficient (Eq. 20)", |p| {

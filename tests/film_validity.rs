@@ -85,17 +85,17 @@ fn on_the_readme_reference_the_second_ring_runs_far_below_greenwood_tripp_validi
 #[test]
 fn with_the_asperity_barrier_every_film_stays_at_greenwood_tripp_validity() {
     // Measured in cycles 1-3 at the defaults (the barrier at `contact.lambda_bound = 0.5`,
-    // starved inlets): ring 2 0.561, on the barrier (`ringpack::model::film`: its onset is
-    // at 0.642, and the film reaches 0.5 only at 90 times the held load) on its
-    // down-strokes; ring 1 0.60-0.69 and ring 3 1.10-1.15. No ring runs below
-    // Greenwood-Tripp's validity.
+    // starved inlets): ring 2 0.520-0.521, on the barrier (`ringpack::model::film`: its
+    // onset is at 0.553, and the film comes within 1 % of the bound only at about 50 times
+    // the held load and 289 N/m more) on its down-strokes; ring 1 0.57-0.69 and ring 3
+    // 1.10-1.15. No ring runs below Greenwood-Tripp's validity.
     let (outputs, _) = run(1.0, 3, barrier());
     println!("lambda_min by cycle: {outputs:?}");
     for cycle in &outputs {
         for (ring, &lambda) in cycle.iter().enumerate() {
             assert!(lambda > 0.5, "ring {}: {lambda}", ring + 1);
         }
-        assert!(cycle[1] < 0.642, "ring 2 carried by its asperities: {}", cycle[1]);
+        assert!(cycle[1] < 0.553, "ring 2 carried by its asperities: {}", cycle[1]);
     }
 }
 

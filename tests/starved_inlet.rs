@@ -29,7 +29,7 @@ fn run(starved: bool, cycles: usize, mut watch: impl FnMut(usize, &Simulation)) 
 #[test]
 fn a_starved_pack_runs_thinner_films_with_more_friction_than_a_flooded_one() {
     // Measured in cycle 6, both with the asperity barrier: mean films 0.51 / 0.33 / 0.59 um
-    // starved against 3.83 / 3.22 / 0.60 um flooded, FMEP 0.362 against 0.243 bar (1.49
+    // starved against 3.83 / 3.22 / 0.60 um flooded, FMEP 0.361 against 0.243 bar (1.49
     // times): the starved top and second rings run on a fraction of the flooded films, and
     // the pack's friction rises by more than a third.
     let mean_films = |starved: bool| {

@@ -43,12 +43,6 @@ pub const SQUEEZE_CLOSING_SHARE: f64 = 0.02;
 /// 751-1100 at every step from 1.5 to 12 degrees, 1730 at 0.5. 0 to 0.1 measure the same.
 pub const TURN_OVERSHOOT: f64 = 0.01;
 
-/// Longest step (s) for a flank at `gap` (m) from its ring, closing at `closing_speed` (m/s)
-/// with `closing_acceleration` (m/s2): outside the oil layer `oil_layer`, the time at which
-/// the ring reaches [`OIL_LAYER_ENTRY_DEPTH`] into it at that speed and acceleration (none
-/// when it does not get there); inside, while it closes, the time to close
-/// [`SQUEEZE_CLOSING_SHARE`] of the gap at its speed, and while it moves away but turns
-/// back, the time to the turn and [`TURN_OVERSHOOT`] of it; otherwise unlimited.
 /// Share of the narrowest land the piston may travel in one step with starved inlets.
 const LINER_STEP_TRAVEL: f64 = 0.5;
 
@@ -67,6 +61,12 @@ pub fn liner_step_limit(land: f64, velocity: f64) -> f64 {
     }
 }
 
+/// Longest step (s) for a flank at `gap` (m) from its ring, closing at `closing_speed` (m/s)
+/// with `closing_acceleration` (m/s2): outside the oil layer `oil_layer`, the time at which
+/// the ring reaches [`OIL_LAYER_ENTRY_DEPTH`] into it at that speed and acceleration (none
+/// when it does not get there); inside, while it closes, the time to close
+/// [`SQUEEZE_CLOSING_SHARE`] of the gap at its speed, and while it moves away but turns
+/// back, the time to the turn and [`TURN_OVERSHOOT`] of it; otherwise unlimited.
 pub fn oil_layer_step_limit(gap: f64, closing_speed: f64, closing_acceleration: f64, oil_layer: f64) -> f64 {
     let distance = gap - oil_layer;
     if distance <= 0.0 {
@@ -185,9 +185,10 @@ impl<B: Boundary> OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_, B> {
             .fold(liner, f64::min)
     }
 
-    /// Positive gas masses and films, and each ring within a quarter of its clearance of
-    /// its groove: a trial state further into a flank is far beyond the hard stop, where
-    /// the contact moments are round-off and the step is rejected anyway.
+    /// Positive gas masses, films above the asperity barrier's bound (`lambda_bound sigma`,
+    /// which no finite load reaches: `crate::model::film`), and each ring within a quarter
+    /// of its clearance of its groove: a trial state further into a flank is far beyond the
+    /// hard stop, where the contact moments are round-off and the step is rejected anyway.
     fn admissible(&self, core: &CoreState) -> bool {
         let in_groove = |i: usize| {
             let clearance = self.constants.rings[i].groove_clearance;

@@ -896,7 +896,7 @@ mod tests {
 
     /// The asperity load of `table` at `gap` (N/m) and its slope in the gap.
     fn table_asperity_load(table: &FaceTable, gap: f64) -> (f64, f64) {
-        let log_gap = Dual::<1>::variable(gap, 0).ln();
+        let log_gap = Scalar::ln(Dual::<1>::variable(gap, 0));
         let (index, weight, in_table) = table.locate_log(log_gap);
         let (load, _) = table.contact_terms(log_gap, index, weight, in_table);
         (load.value(), load.gradient[0])
@@ -919,10 +919,10 @@ mod tests {
         // 1 % above the bound: x = 0.01, R = ln 5 - 0.25.
         let (values, _) = at(0.09);
         assert!((values[0] - 0.065).abs() < 1e-15 && (values[1] - 3.9).abs() < 1e-12, "{values:?}");
-        assert!((values[2] - (5.0 * (-0.25f64).exp() - 1.0)).abs() < 1e-12, "{values:?}");
+        assert!((values[2] - (5.0 * math::exp(-0.25) - 1.0)).abs() < 1e-12, "{values:?}");
         // Value and slope continuous at every join (the onset, the end of the held ramp, the
         // bound's reach and the end of its ramp), and the slope is the value's derivative.
-        for join in [0.0, BARRIER_WIDTH, BARRIER_ONSET - BOUND_REACH, BARRIER_ONSET - BOUND_REACH * (-0.5f64).exp()] {
+        for join in [0.0, BARRIER_WIDTH, BARRIER_ONSET - BOUND_REACH, BARRIER_ONSET - BOUND_REACH * math::exp(-0.5)] {
             let (below, below_slope) = at(join - 1e-9);
             let (above, above_slope) = at(join + 1e-9);
             for k in 0..3 {
@@ -953,21 +953,21 @@ mod tests {
         }
         // 1 % above the bound: Greenwood-Tripp at the held gap (7.5 % above the bound) times
         // e^(60 x 0.065), and the bound's own 100 N/m x (5 e^-0.25 - 1) = 289 N/m.
-        let held = table_asperity_load(&unbounded, bound * 0.075f64.exp()).0;
-        let expected = held * 3.9f64.exp() + BOUND_LOAD * (5.0 * (-0.25f64).exp() - 1.0);
-        let (load, _) = table_asperity_load(&bounded, bound * 0.01f64.exp());
+        let held = table_asperity_load(&unbounded, bound * math::exp(0.075)).0;
+        let expected = held * math::exp(3.9) + BOUND_LOAD * (5.0 * math::exp(-0.25) - 1.0);
+        let (load, _) = table_asperity_load(&bounded, bound * math::exp(0.01));
         assert!((load / expected - 1.0).abs() < 1e-9, "{load} against {expected}");
         // Rising all the way down, steeper than the unbounded table, and past any ring's load
         // as the film nears the bound (1e5 N/m within 0.004 %).
         let mut previous = 0.0;
         for k in (0..=200).rev() {
-            let gap = bound * (1e-5 + 0.2 * k as f64 / 200.0).exp();
+            let gap = bound * math::exp(1e-5 + 0.2 * k as f64 / 200.0);
             let (value, slope) = table_asperity_load(&bounded, gap);
             assert!(value > previous && slope < 0.0, "at {gap:e}: {value} after {previous}, slope {slope}");
             assert!(slope <= table_asperity_load(&unbounded, gap).1, "at {gap:e}");
             previous = value;
         }
-        assert!(table_asperity_load(&bounded, bound * 3.5e-5f64.exp()).0 > 1e5);
+        assert!(table_asperity_load(&bounded, bound * math::exp(3.5e-5)).0 > 1e5);
     }
 
     #[test]

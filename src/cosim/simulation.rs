@@ -607,10 +607,10 @@ impl Simulation {
 
     /// Integrate to `time` (an event or the step's end) with the twist's Newton starting
     /// from `twist_start`, and return where it ends. The liner's film, read by the
-    /// right-hand side and laid between steps, is worked on in place while the inlets are
-    /// starved (a failed step is rolled back by [`Self::do_step`] with the rest of the
-    /// state) and not shown to the system at all while they are flooded: copying its 2 kB
-    /// in and out of every step was 1.5 % of the run.
+    /// right-hand side and laid between steps, is worked on in place (a failed step is
+    /// rolled back by [`Self::do_step`] with the rest of the state; flooded, the system
+    /// does not attach it): copying its 2 kB in and out of every step was 1.5 % of the
+    /// run.
     fn advance_segment(
         &mut self,
         ramp: InputRamp,
@@ -619,8 +619,7 @@ impl Simulation {
         time: f64,
     ) -> Result<[f64; RING_COUNT], SolverError> {
         let state = &mut self.state;
-        let system = PackSystem::new(&self.constants, ramp, twist_start);
-        let system = if self.constants.starved_inlet { system.with_liner(state.liner.shared()) } else { system };
+        let system = PackSystem::new(&self.constants, ramp, twist_start).with_liner(state.liner.shared());
         let watched = (&mut state.traverses, &mut state.thinnest_films);
         advance_watching_rings(&mut self.solver, &system, &mut state.integrator, watched, clearances, time)?;
         Ok(system.twist_start.get())

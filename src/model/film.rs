@@ -468,8 +468,9 @@ impl FaceTable {
     /// (`lambda_bound > 0`), below the barrier's onset both are Greenwood-Tripp's at the
     /// held gap and the load rises by the barrier ([`barrier_rise`]).
     fn contact_terms<S: Scalar>(&self, log_gap: S, index: usize, weight: S, in_table: bool) -> (S, S) {
-        let depth = -(log_gap - self.log_barrier_onset);
-        if depth.value() > 0.0 {
+        // Compared in plain numbers: most calls are above the onset (or have no bound).
+        if log_gap.value() < self.log_barrier_onset {
+            let depth = -(log_gap - self.log_barrier_onset);
             let (held, rise, bound) = barrier_rise(depth);
             let log_held = log_gap + held;
             let (index, weight, in_table) = self.locate_log(log_held);

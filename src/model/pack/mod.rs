@@ -69,7 +69,8 @@ pub struct PackSystem<'a, B> {
     /// The surroundings and the piston's motion at the last time asked for.
     instant: Cell<Option<(f64, Surroundings, PistonMotion)>>,
     /// The liner's oil film cells (`crate::model::liner`), which the driver rewrites
-    /// between steps; `None`: every inlet flooded, whatever the parameters say.
+    /// between steps; `None`: every inlet flooded. Attached only where the parameters
+    /// starve the inlets ([`Self::with_liner`]), so this is the one test of it.
     pub liner: Option<&'a [Cell<f64>]>,
 }
 
@@ -78,10 +79,10 @@ impl<'a, B: Boundary> PackSystem<'a, B> {
         Self { constants, boundary, twist_start: Cell::new(twist_start), instant: Cell::new(None), liner: None }
     }
 
-    /// The system with the liner's oil film `cells` feeding the rings' inlets (when the
-    /// parameters starve them).
+    /// The system with the liner's oil film `cells` feeding the rings' inlets, if the
+    /// parameters starve them (flooded, the cells are not attached).
     pub fn with_liner(self, cells: &'a [Cell<f64>]) -> Self {
-        Self { liner: Some(cells), ..self }
+        Self { liner: self.constants.starved_inlet.then_some(cells), ..self }
     }
 
     /// Each ring's inlet film (m) at `motion`, with its rate in time (the pin's motion over
@@ -89,7 +90,7 @@ impl<'a, B: Boundary> PackSystem<'a, B> {
     /// pack for the oil ring on its down-stroke. `None` while the inlets are flooded.
     fn inlet_films<S: Scalar>(&self, motion: &PistonMotion) -> Option<[S; RING_COUNT]> {
         let constants = self.constants;
-        let cells = self.liner.filter(|_| constants.starved_inlet)?;
+        let cells = self.liner?;
         let velocity = motion.velocity;
         Some(std::array::from_fn(|i| {
             if i + 1 == RING_COUNT && velocity < 0.0 {
@@ -110,16 +111,16 @@ impl<'a, B: Boundary> PackSystem<'a, B> {
     /// Nothing while the inlets are flooded.
     pub fn lay_liner_film(&self, (from, start): (f64, &CoreState), (to, end): (f64, &CoreState)) {
         let constants = self.constants;
-        let Some(cells) = self.liner.filter(|_| constants.starved_inlet) else { return };
+        let Some(cells) = self.liner else { return };
         let (_, before) = self.surroundings_at(from);
         let (_, after) = self.surroundings_at(to);
-        let (Some(inlets_before), Some(inlets_after)) =
-            (self.inlet_films::<f64>(&before), self.inlet_films::<f64>(&after))
+        let falling = after.velocity < 0.0;
+        let reversed = (before.velocity < 0.0) != falling;
+        let (Some(inlets_after), inlets_before) =
+            (self.inlet_films::<f64>(&after), if reversed { None } else { self.inlet_films::<f64>(&before) })
         else {
             return;
         };
-        let falling = after.velocity < 0.0;
-        let reversed = (before.velocity < 0.0) != falling;
         let passed = |core: &CoreState, inlets: &[f64; RING_COUNT], i: usize| {
             let gap = core[FILM_GAP[i]];
             inlets[i].min(constants.rings[i].face.flooded_fill(gap, falling) * gap).max(0.0)
@@ -128,7 +129,7 @@ impl<'a, B: Boundary> PackSystem<'a, B> {
             let from_edge = constants.liner.trailing_edge(i, before.position, before.velocity);
             let to_edge = constants.liner.trailing_edge(i, after.position, after.velocity);
             let laid = passed(end, &inlets_after, i);
-            let first = if reversed { laid } else { passed(start, &inlets_before, i) };
+            let first = inlets_before.map_or(laid, |inlets| passed(start, &inlets, i));
             constants.liner.sweep(cells, (from_edge, first), (to_edge, laid));
         }
     }

@@ -161,10 +161,11 @@ impl<B: Boundary> OdeSystem<CORE_STATES, QUADRATURES> for PackSystem<'_, B> {
 
     /// Steps that end where a ring enters a flank's oil layer or turns back towards the
     /// flank inside it, and that let a ring inside it close only a share of its gap: see
-    /// [`oil_layer_step_limit`]. With starved inlets, steps in which the piston travels at
-    /// most half the narrowest land between two rings ([`liner_step_limit`]).
+    /// [`oil_layer_step_limit`]. With the liner's film feeding the inlets, steps in which
+    /// the piston travels at most half the narrowest land between two rings
+    /// ([`liner_step_limit`]).
     fn step_limit(&self, time: f64, core: &CoreState, rates: &CoreState) -> f64 {
-        let liner = if self.constants.starved_inlet {
+        let liner = if self.liner.is_some() {
             let (_, motion) = self.surroundings_at(time);
             liner_step_limit(self.constants.liner.narrowest_land(), motion.velocity)
         } else {

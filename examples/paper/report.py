@@ -14,7 +14,7 @@ BAR = study.BAR
 EXPLANATIONS = {
     ("reference", "peak_land2_bar"): (
         "agrees (within 10 %)",
-        "Calibrated (calibrate.py): 8 % low, with ring 2's end-gap depth near its lower bound (0.057 mm "
+        "Calibrated (calibrate.py): 9 % low, with ring 2's end-gap depth near its lower bound (0.057 mm "
         "against 0.05). With flooded inlets and the film unbounded below lambda = 0.5 the fit could not "
         "meet this target (it ended 12 % low); with the starved inlets and the asperity barrier (issue 13) "
         "it does. What vents land 2 is the second ring: it flutters between its flanks after firing TDC "

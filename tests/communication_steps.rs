@@ -216,16 +216,27 @@ fn step_mean_flows_close_the_mass_and_enthalpy_balances_to_round_off() {
             summed[k] += simulation.step_mean(k) * h;
         }
         sampled_outflow += simulation.evaluate().cylinder_outflow() * h;
-        // Two ways of computing the same flows: ring 1's gap and upper flank make the
-        // cylinder's outflow, ring 3's gap and lower flank the blow-by, and the enthalpy is
-        // c_p T_land times the outflow (T_land held).
+        // Two ways of computing the same flows: ring 1's gap, face and upper flank make the
+        // cylinder's outflow, ring 3's gap, face and lower flank the blow-by, and the
+        // enthalpy is c_p T_land times the outflow (T_land held).
         let mean = |k| simulation.step_mean(k);
         let outflow = mean(CYLINDER_OUTFLOW);
         let scale = outflow.abs().max(1e-9);
-        assert!((mean(RING_GAP_MASS[0]) + mean(RING_UPPER_FLANK_MASS[0]) - outflow).abs() < 1e-9 * scale);
+        let ring_one = mean(RING_GAP_MASS[0]) + mean(RING_FACE_MASS[0]) + mean(RING_UPPER_FLANK_MASS[0]);
+        assert!((ring_one - outflow).abs() < 1e-9 * scale);
         let blowby = mean(BLOWBY_MASS);
+        let ring_three = mean(RING_GAP_MASS[2]) + mean(RING_FACE_MASS[2]) + mean(RING_LOWER_FLANK_MASS[2]);
+        // A step mean is a difference of running totals over the step: its round-off is that
+        // of the totals, not of the mean. Ring 3's gap carries several milligrams back and
+        // forth a cycle, so its total's last bits are worth 2e-17 kg/s of a 5e-9 kg/s mean.
+        let totals = [RING_GAP_MASS[2], RING_FACE_MASS[2], RING_LOWER_FLANK_MASS[2], BLOWBY_MASS]
+            .map(|k| simulation.state.integrator.quadrature[k].abs())
+            .iter()
+            .sum::<f64>();
+        let round_off = 8.0 * f64::EPSILON * totals / h;
         assert!(
-            (mean(RING_GAP_MASS[2]) + mean(RING_LOWER_FLANK_MASS[2]) - blowby).abs() < 1e-9 * blowby.abs().max(1e-9)
+            (ring_three - blowby).abs() < 1e-9 * blowby.abs().max(1e-9) + round_off,
+            "ring 3's paths {ring_three:e} kg/s, blow-by {blowby:e} kg/s"
         );
         assert!((mean(CYLINDER_ENTHALPY_OUTFLOW) - cp_t * outflow).abs() < 1e-9 * cp_t * scale);
     }

@@ -290,9 +290,9 @@ fn reference_case_blowby_land_pressures_and_crevice_return_are_the_measured_ones
     // the geometry with no integration in it, so to round-off: measured 0.311621 g, the
     // reference engine's own figure (tests/test_fmu_physics.py compares the two to 1e-9).
     assert!((trapped / 0.311_621e-3 - 1.0).abs() < 1e-5, "trapped mass {trapped}");
-    // Blow-by over cycles 4-8: measured 1.5374 mg, 0.493 % of the trapped mass, with the
-    // starved inlets and the asperity barrier (1.0187 mg flooded, 1.2206 mg flooded before
-    // the flank gas force followed the ring's attitude and overhang). The settling can move
+    // Blow-by over cycles 4-8: measured 1.5103 mg, 0.485 % of the trapped mass, with the
+    // starved inlets, the asperity barrier and the oil ring's gap 2.5 mm deep (1.5374 mg
+    // with the 0.3 mm of MODEL.md 4; 1.0187 mg flooded). The settling can move
     // by a cycle between tolerances, which moves this five-cycle mean by a few per cent: 7 %
     // either side.
     let fraction = mean / trapped;
@@ -306,21 +306,72 @@ fn reference_case_blowby_land_pressures_and_crevice_return_are_the_measured_ones
         land3_peak * 1e-5,
         crevice * 1e6
     );
-    assert!((0.00459..0.00528).contains(&fraction), "blow-by {:.4} mg/cycle = {:.3} %", mean * 1e6, fraction * 100.0);
-    // Peak second-land pressure over cycles 4-8: measured 4.336 bar, 0.0586 of the 74.0 bar
-    // cylinder peak (4.155 bar flooded). 5 % either side, the spread between
+    assert!((0.00451..0.00519).contains(&fraction), "blow-by {:.4} mg/cycle = {:.3} %", mean * 1e6, fraction * 100.0);
+    // Peak second-land pressure over cycles 4-8: measured 3.605 bar, 0.0487 of the 74.0 bar
+    // cylinder peak (4.336 bar with the oil ring's gap 0.3 mm deep: venting land 3 lowers
+    // land 2). 5 % either side, the spread between
     // communication-step strategies (test_variable_steps_agree_with_fixed_steps).
     let peak = trace.peak();
     let ratio = land2_peak / peak;
-    assert!((0.0557..0.0615).contains(&ratio), "land 2 peak {:.3} bar = {ratio:.4} of p_cyl", land2_peak * 1e-5);
-    // Land 3 fills through ring 2 from land 2: measured 3.480 bar, 0.803 of land 2; 5 %.
-    assert!((3.31e5..3.65e5).contains(&land3_peak), "land 3 peak {:.3} bar", land3_peak * 1e-5);
+    assert!((0.0463..0.0511).contains(&ratio), "land 2 peak {:.3} bar = {ratio:.4} of p_cyl", land2_peak * 1e-5);
+    // Land 3 fills through ring 2 from land 2 and empties through the oil ring: measured
+    // 2.415 bar, 0.670 of land 2 (3.480 bar, 0.803, with the 0.3 mm gap depth); 5 %.
+    assert!((2.29e5..2.54e5).contains(&land3_peak), "land 3 peak {:.3} bar", land3_peak * 1e-5);
     assert!(land3_peak < land2_peak);
     // MODEL.md 2.4: the crevice return is about 15 mg per cycle, ten times the blow-by.
-    // Measured 15.09 mg in cycle 8 (16.04 flooded): the top-land crevice and groove 1 fill
+    // Measured 15.55 mg in cycle 8 (15.09 with the 0.3 mm oil-ring gap depth, 16.04 flooded): the top-land crevice and groove 1 fill
     // to near cylinder pressure and empty back, set by their volumes and the trace, not by
     // ring 2's flutter. 5 % either side.
-    assert!((14.33e-6..15.84e-6).contains(&crevice), "crevice return {crevice}");
+    assert!((14.77e-6..16.33e-6).contains(&crevice), "crevice return {crevice}");
+}
+
+/// Peak land pressures over cycles 3-4 and the oil ring's mean friction force magnitude
+/// over cycle 4, for an oil-ring gap depth.
+fn land_peaks_and_oil_ring_friction(gap_depth: f64) -> (f64, f64, f64) {
+    let mut parameters = Parameters::default();
+    parameters.model.rings[2].gap_depth = gap_depth;
+    let mut simulation = Simulation::new(parameters, Inputs { crank_speed: OMEGA, ..Inputs::default() }, 0.0).unwrap();
+    let (mut land2, mut land3, mut friction, mut samples) = (0f64, 0f64, 0.0, 0);
+    let cycle = 4.0 * std::f64::consts::PI / OMEGA;
+    run_reference(&mut simulation, 4, |s| {
+        if s.time() > 2.0 * cycle {
+            let evaluation = s.evaluate();
+            land2 = land2.max(evaluation.pressures[1]);
+            land3 = land3.max(evaluation.pressures[3]);
+            if s.time() > 3.0 * cycle {
+                friction += evaluation.rings[2].friction_force.abs();
+                samples += 1;
+            }
+        }
+    });
+    (land2, land3, friction / samples as f64)
+}
+
+#[test]
+fn the_oil_rings_deep_gap_vents_the_third_land_and_unloads_the_oil_ring() {
+    // The oil ring's gap path is as deep as its rail is wide, 2.5 mm (its spacer is drained
+    // to the crankcase), not the 0.3 mm land clearance of a compression ring: 8.3 times the
+    // area. Measured, cycles 3-4: land 3 peaks at 2.40 bar, 0.667 of land 2's 3.60 bar,
+    // against 3.47 bar and 0.805 of 4.32 with the 0.3 mm depth; with land 3 and the groove
+    // behind the oil ring lower, less gas presses the oil ring on the liner and its mean
+    // friction over cycle 4 falls (measured 19.6 against 21.3 N). Venting land 3 lowers
+    // land 2 too, by the gas it draws through ring 2.
+    let (deep2, deep3, deep_friction) = land_peaks_and_oil_ring_friction(2.5e-3);
+    let (shallow2, shallow3, shallow_friction) = land_peaks_and_oil_ring_friction(0.3e-3);
+    println!(
+        "2.5 mm: land 2 {:.3} bar, land 3 {:.3} bar ({:.3}), oil ring {:.2} N; 0.3 mm: {:.3}, {:.3} ({:.3}), {:.2} N",
+        deep2 * 1e-5,
+        deep3 * 1e-5,
+        deep3 / deep2,
+        deep_friction,
+        shallow2 * 1e-5,
+        shallow3 * 1e-5,
+        shallow3 / shallow2,
+        shallow_friction
+    );
+    assert!(deep3 / deep2 < 0.72 && shallow3 / shallow2 > 0.76, "{} {}", deep3 / deep2, shallow3 / shallow2);
+    assert!(deep2 < shallow2);
+    assert!(deep_friction < 0.95 * shallow_friction, "{deep_friction} {shallow_friction}");
 }
 
 #[test]

@@ -64,18 +64,20 @@ fn blowby_rises_with_load() {
 
 #[test]
 fn quarter_degree_steps_agree_within_1_and_ten_degree_steps_within_15_percent() {
-    // From the cold start the pack takes about fifteen cycles to settle (the top ring goes
-    // from one lift a cycle to two, and back, until cycle 13; when it does depends on the
-    // step: at the default tolerance the trajectory is sensitive there), so settled cycles
-    // are compared: measured 0.950 mg a cycle at quarter-degree steps, 0.950 at 1-degree,
-    // 0.947 at 5-degree (and 0.951 at rtol 1e-5) in cycles 17-18, each ring crossing its
-    // groove [4, 8, 4] times (`examples/orbit_check.rs`). At 10-degree steps, which cut the
-    // pressure peak, the pack does not settle (0.89-1.27 mg from cycle to cycle); its mean
-    // over ten cycles is compared (measured 1.052 mg, +11 %).
-    let reference = mean_blowby(3600.0, 1.0, 1.0, 0.0, 17..=18);
-    let fine = mean_blowby(3600.0, 1.0, 0.25, 0.0, 17..=18);
+    // From the cold start the pack takes a cycle to settle, but at the default tolerance
+    // the top ring sometimes crosses its groove twice a cycle instead of four times, and
+    // such a cycle loses 2 % of blow-by (`examples/orbit_check.rs`: 1.476-1.515 mg from
+    // cycle 5 on at 1-degree steps, 1.504-1.513 at quarter-degree steps; rtol 1e-5 settles
+    // at 1.614, the tolerance sensitivity the README's Limitations describe). So ten
+    // settled cycles are compared: measured 1.503 mg at 1-degree and 1.509 at
+    // quarter-degree steps in cycles 13-22. At 10-degree steps, which cut the pressure
+    // peak, the pack does not settle; its mean over ten cycles is compared (measured
+    // 1.492 mg, -0.8 %).
+    let reference = mean_blowby(3600.0, 1.0, 1.0, 0.0, 13..=22);
+    let fine = mean_blowby(3600.0, 1.0, 0.25, 0.0, 13..=22);
     let coarse = mean_blowby(3600.0, 1.0, 10.0, 0.0, 11..=20);
     assert!((fine / reference - 1.0).abs() < 0.01, "fine {fine:e} vs {reference:e}");
+    println!("reference {reference:e}, fine {fine:e}, coarse {coarse:e}");
     assert!((coarse / reference - 1.0).abs() < 0.15, "coarse {coarse:e} vs {reference:e}");
 }
 

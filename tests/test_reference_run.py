@@ -65,15 +65,16 @@ def test_the_run_is_the_reference_operating_point(run):
 
 def test_the_pack_fills_over_the_first_cycles(run):
     """The pack starts at crankcase pressure, so the lands fill over the first cycles: the
-    second-land peak and the blow-by rise from cycle 1 to cycle 3 (measured 3.09, 4.00, 4.27
-    bar and 0.79, 1.37, 1.51 mg). The friction mean effective pressure rises in cycle 2,
-    as the rings' films thin onto the oil the rings leave on the liner, and falls from then
-    on as the oil ring's film settles (0.376, 0.388, 0.379, 0.375 bar)."""
+    second-land peak and the blow-by rise from cycle 1 to cycle 2 and are settled from
+    there (measured 2.99, 3.60, 3.60 bar and 1.13, 1.51, 1.51 mg: the oil ring's deep gap
+    vents land 3, so the lands fill within a cycle; with the 0.3 mm gap depth they rose
+    over three, 3.09, 4.00, 4.27 bar). The friction mean effective pressure falls from the
+    first cycle on as the oil ring's film settles (0.371, 0.366, 0.355, 0.346 bar)."""
     land2 = [row.peak_land2_pressure for row in run.summary]
     blowby = [row.blowby_mass for row in run.summary]
     fmep = [row.friction_fmep for row in run.summary]
-    assert land2[0] < land2[1] < land2[2], land2
-    assert blowby[0] < blowby[1] < blowby[2], blowby
+    assert land2[0] < 0.9 * land2[1] and abs(land2[2] / land2[1] - 1.0) < 0.01, land2
+    assert blowby[0] < 0.9 * blowby[1] and abs(blowby[2] / blowby[1] - 1.0) < 0.02, blowby
     assert all(a > b for a, b in zip(fmep[1:], fmep[2:])), fmep
 
 

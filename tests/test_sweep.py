@@ -29,14 +29,16 @@ def test_sweep_over_the_top_ring_gap(fmu_path, tmp_path):
     assert small == {"ring1.end_gap": 0.20e-3} and bad == {"ring1.end_gap": -1e-4}
     assert small_error is None and large_error is None
     small_results = rows[0][1]
-    # A wider top-ring gap lets more gas onto the second land and from there onto the third
-    # (measured over these 4 cycles: 3.65 -> 4.36 bar and 2.93 -> 3.44 bar). Blow-by is not
-    # asserted to rise: it passes ring 2, whose state (fluttering or seated, the reference is
-    # bistable) decides it. Measured 1.12 -> 0.99 mg over 4 cycles, 1.13 -> 1.39 over 12,
-    # and 0.95 at the 0.25 mm between them (flooded inlets; starved, the 0.20 mm gap gives
-    # 0.28 % of the trapped mass over 4 cycles).
+    # A wider top-ring gap lets more gas onto the second land and through the pack
+    # (measured over these 4 cycles: land 2 3.27 -> 4.59 bar, blow-by 1.39 -> 2.15 mg in
+    # cycle 4). The third land's peak falls (2.07 -> 1.71 bar) and is not asserted: with
+    # land 2 higher, ring 2 stays on its lower flank longer (8 groove crossings a cycle
+    # against 10), and land 3, vented by the oil ring's deep gap, peaks lower though more
+    # gas passes it (with the 0.3 mm gap depth and flooded inlets it rose, 2.93 -> 3.44 bar,
+    # and blow-by fell, 1.12 -> 0.99 mg, with ring 2's state).
     assert large_results["land2_peak_bar"] > 1.1 * small_results["land2_peak_bar"]
-    assert large_results["land3_peak_bar"] > 1.1 * small_results["land3_peak_bar"]
+    assert large_results["blowby_mg_per_cycle"] > 1.1 * small_results["blowby_mg_per_cycle"]
+    assert large_results["land3_peak_bar"] < large_results["land2_peak_bar"]
     assert 0.2 < small_results["blowby_percent_trapped"] < 2.0
     # The out-of-range gap is refused by the FMU; the other cases are unaffected.
     assert bad_results is None and "fmi2ExitInitializationMode" in bad_error

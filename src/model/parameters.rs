@@ -245,6 +245,9 @@ impl Default for ModelParameters {
                 // 35 deg after intake BDC, as in examples/reference_engine.py.
                 inlet_valve_closing: 575f64.to_radians(),
                 charge_temperature_at_ivc: 330.0,
+                // MODEL.md 4. A check from the geometry: pi D x land height x the 0.3 mm land
+                // clearance gives 0.29 cm3 over the 4 mm second land and 0.26 cm3 over the
+                // 3.5 mm third, and the ring's end gap and the land chamfers add the rest.
                 land2_volume: 0.40 * CM3,
                 land3_volume: 0.40 * CM3,
                 // Assumed (the paper gives no piston drawing): 2 and 1.75 ring heights, a
@@ -266,7 +269,22 @@ impl Default for ModelParameters {
                 // the free gap is the alternative a user selects with a zero force.
                 ring(2.0e-3, 3.2e-3, 0.25e-3, 0.07e-3, 0.28 * CM3, FaceKind::Barrel, 11.7),
                 ring(2.0e-3, 3.2e-3, 0.40e-3, 0.06e-3, 0.23 * CM3, FaceKind::Taper, 9.4),
-                ring(3.0e-3, 2.5e-3, 0.35e-3, 0.04e-3, 0.25 * CM3, FaceKind::Rails, 20.0),
+                RingParameters {
+                    // The oil ring's gas path through its gap is deeper than a compression
+                    // ring's: a three-piece oil control ring is two thin steel rails on a
+                    // spacer-expander whose open structure communicates with the groove's
+                    // oil-drain holes to the crankcase (Federal-Mogul, Piston Ring Handbook;
+                    // MAHLE, Pistons and engine testing, ch. "Piston rings"). Gas crossing the
+                    // upper rail's gap therefore escapes over the rail's whole radial width,
+                    // not just past the land clearance as under a compression ring: the
+                    // gap's depth is the ring's radial width, 2.5 mm, an area of 0.875 mm2
+                    // with the 0.35 mm gap. The 0.3 mm of MODEL.md 4 gave 0.105 mm2 and put
+                    // land 3's peak at 0.80 of land 2's, where a vented oil ring keeps the
+                    // third land near the crankcase; the paper's calibration, which fits it
+                    // to the paper's land-3 peak, lands at 2.2 mm (examples/paper/calibrated.json).
+                    gap_depth: 2.5e-3,
+                    ..ring(3.0e-3, 2.5e-3, 0.35e-3, 0.04e-3, 0.25 * CM3, FaceKind::Rails, 20.0)
+                },
             ],
             gas: GasParameters {
                 gas_constant: 287.0,

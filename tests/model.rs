@@ -374,6 +374,38 @@ fn the_oil_rings_deep_gap_vents_the_third_land_and_unloads_the_oil_ring() {
     assert!(deep_friction < 0.95 * shallow_friction, "{deep_friction} {shallow_friction}");
 }
 
+/// Mean blow-by (kg a cycle) of the reference case over cycles 3-5 with `solver.order` and
+/// both tolerances at `tolerance`.
+fn reference_blowby_at(order: f64, tolerance: f64) -> f64 {
+    let mut parameters = Parameters::default();
+    parameters.solver.order = order;
+    parameters.solver.relative_tolerance = tolerance;
+    parameters.solver.absolute_tolerance_factor = tolerance;
+    let mut simulation = Simulation::new(parameters, Inputs { crank_speed: OMEGA, ..Inputs::default() }, 0.0).unwrap();
+    let mut blowby = Vec::new();
+    let mut previous = None;
+    run_reference(&mut simulation, 5, |s| {
+        if s.state.last_cycle != previous {
+            previous = s.state.last_cycle;
+            blowby.push(s.state.last_cycle.unwrap().blowby);
+        }
+    });
+    blowby[2..].iter().sum::<f64>() / 3.0
+}
+
+#[test]
+fn at_tight_tolerances_both_integrators_settle_on_the_same_blowby() {
+    // The converged figure of the README's reference: ROS2S and ROS34PW2, each with both
+    // tolerances at 1e-5, settle at 1.613 mg a cycle (measured 1.6134 and 1.6126 over cycles 3-5; 1e-6 gives
+    // 1.613 too, examples/orbit_check.rs). The default tolerance settles 6 % lower, at about
+    // 1.51 mg: its errors in the second ring's states move the top ring's lift-off late in
+    // expansion (README, Limitations). A change here is a change of the physics.
+    let (ros2s, ros34pw2) = (reference_blowby_at(2.0, 1e-5), reference_blowby_at(3.0, 1e-5));
+    println!("1e-5: ROS2S {:.4} mg, ROS34PW2 {:.4} mg", ros2s * 1e6, ros34pw2 * 1e6);
+    assert!((ros2s / ros34pw2 - 1.0).abs() < 2e-3, "{ros2s:e} {ros34pw2:e}");
+    assert!((1.597e-6..1.629e-6).contains(&ros2s), "{ros2s:e}");
+}
+
 #[test]
 fn a_failed_step_leaves_the_state_untouched() {
     let mut parameters = Parameters::default();

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{e12116ec-34e8-e06b-1aeb-88671974b802}" description="Piston ring pack of a diesel engine: axial motion, twist and ring-liner oil film of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by and ring friction (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{f5a78ab0-65a3-b348-1c70-1778d23909b9}" description="Piston ring pack of a diesel engine: axial motion, twist and ring-liner oil film of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by and ring friction (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RingPack" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -818,6 +818,10 @@
     <!-- index 181 -->
     <ScalarVariable name="oil.approach_squeeze_share" valueReference="182" description="Share of full-film squeeze resistance blended into an approaching running-face film, times the approach&apos;s share of the motion: a regularisation of the cavitated diverging wedge (a taper on its down-stroke), 0.3" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="0.3" min="0.0" max="1.0"/>
+    </ScalarVariable>
+    <!-- index 182 -->
+    <ScalarVariable name="oil.flank_layer_seals" valueReference="183" description="1 = each flank&apos;s oil layer takes its part of the flank gap and gas passes only what is left (at least gas.flank_leak_gap); 0 = gas passes the whole gap (the default)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.0" min="0.0" max="1.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -81,14 +81,15 @@ const CANNOT_MOVE: [(&str, &str); 0] = [];
 
 /// The perturbed value: 10 % up (down where up leaves the range or the parameter set is
 /// inconsistent), a small in-range value for a zero default, the other method for the
-/// integer-like `solver.order`, the other inlet for the switch `oil.starved_inlet`.
+/// integer-like `solver.order`, the other setting for the switches `oil.starved_inlet` and
+/// `oil.flank_layer_seals`.
 fn perturbed(variable: &Variable, base: &Parameters) -> (f64, Parameters) {
     let Access::Parameter(field) = &variable.access else { unreachable!("parameters only") };
     let mut copy = *base;
     let value = *field(&mut copy);
     let candidates: Vec<f64> = if variable.name == "solver.order" {
         vec![if value == 2.0 { 3.0 } else { 2.0 }]
-    } else if variable.name == "oil.starved_inlet" {
+    } else if variable.name == "oil.starved_inlet" || variable.name == "oil.flank_layer_seals" {
         vec![1.0 - value]
     } else if variable.name == "solver.max_step" {
         // An upper bound binds only when lowered: the controller may keep every step below

@@ -407,6 +407,38 @@ fn at_tight_tolerances_both_integrators_settle_on_the_same_blowby() {
 }
 
 #[test]
+fn with_sealing_flank_layers_gas_passes_only_what_the_oil_leaves_of_the_gap() {
+    // Ring 2 inside, partly inside and clear of its lower flank's 5 um oil layer, groove 2
+    // at 3 bar and land 3 at 1 bar, the piston at rest at TDC. The twist, and with it the
+    // sealing edge's gap `g` (`twisted_flank_gaps`), does not depend on the flows, so the
+    // lower flank's flow with `oil.flank_layer_seals` = 1 is the one without times
+    // `(max(g - 5 um, 1 um) / max(g, 1 um))^3` while it is laminar (the 1 um leak gap).
+    for lift in [3e-6, 8e-6, 30e-6] {
+        let flow = |seals: f64| {
+            let mut parameters = Parameters::default();
+            parameters.model.oil.flank_layer_seals = seals;
+            let constants = PackConstants::new(&parameters, Inputs::default().land_temperature);
+            let mut core = constants.initial_state(1.013e5, 0.0, 0.004);
+            core[RING_LIFT[1]] = lift;
+            core[GROOVE2_MASS] = 3e5 / constants.pressure_per_mass[GROOVE2_MASS];
+            core[LAND2_MASS] = 3e5 / constants.pressure_per_mass[LAND2_MASS];
+            core[LAND3_MASS] = 1e5 / constants.pressure_per_mass[LAND3_MASS];
+            let ring = PackSystem::new(&constants, tdc_at_rest(), [0.0; 3]).evaluate(0.0, &core).rings[1];
+            let (gap, _) = twisted_flank_gaps(lift, ring.twist, &constants.rings[1]);
+            (ring.lower_flank_flow, gap)
+        };
+        let ((open, gap), (sealed, same_gap)) = (flow(0.0), flow(1.0));
+        assert_eq!(gap, same_gap);
+        let expected = ((gap - 5e-6).max(1e-6) / gap.max(1e-6)).powi(3);
+        println!(
+            "lift {lift:e}: sealing gap {gap:e}, flow {open:e} -> {sealed:e}, ratio {:.5} (by hand {expected:.5})",
+            sealed / open
+        );
+        assert!(open > 0.0 && (sealed / open / expected - 1.0).abs() < 1e-9, "{lift}: {sealed:e} {open:e} {expected}");
+    }
+}
+
+#[test]
 fn a_failed_step_leaves_the_state_untouched() {
     let mut parameters = Parameters::default();
     // Too few steps allowed: the solver must fail on a combustion step.

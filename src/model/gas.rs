@@ -248,6 +248,19 @@ pub fn laminar_flank_flow(p_first: f64, p_second: f64, gap: f64, laminar_coeffic
     laminar_coefficient * gap * gap * gap * (p_first * p_first - p_second * p_second)
 }
 
+/// The part of a flank gap `gap` that gas passes (m): what the flank's oil layer `layer`
+/// leaves of it, at least the leak gap `leak` (the composite flank roughness, through
+/// which a seated ring still leaks). Issue 13 item 2: oil and gas share the gap, the oil
+/// on the flanks (MODEL.md 2.5's layer, the one whose squeeze film holds a ring that
+/// closes on its flank). A layer of 0 gives `max(gap, leak)`, bit for bit the gap without
+/// oil. The choice: the oil stays where it is while gas passes it (no oil is blown out of
+/// the gap), and it does not hold a flank that separates from it (no suction), which is
+/// why `oil.flank_layer_seals` is off by default.
+#[inline]
+pub fn flank_gas_gap<S: Scalar>(gap: S, layer: f64, leak: f64) -> S {
+    (gap - layer).at_least(leak)
+}
+
 /// Flank flow: laminar, capped by the orifice flow of the same area `pi D h` where the
 /// laminar law would exceed it (large gaps, where laminar flow stops holding). On
 /// [`Dual`]s, the partial derivatives are those of [`flank_flow_with_derivatives`].
@@ -303,6 +316,7 @@ pub fn flank_flow_with_derivatives(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::dual::Dual;
 
     #[test]
     fn sutherland_returns_reference_and_air_at_470_k() {
@@ -449,6 +463,42 @@ mod tests {
         let flow = laminar_flank_flow(3e5, 1e5, 10e-6, coefficient);
         assert!((flow - 7.4208e-5).abs() < 2e-9, "{flow}");
         assert_eq!(laminar_flank_flow(2e5, 2e5, 10e-6, coefficient), 0.0);
+    }
+
+    #[test]
+    fn gas_passes_what_the_flank_oil_layer_leaves_at_three_fillings() {
+        // Ring 1's flank (78 mm bore, 2.9 mm of it in the groove), air at 470 K with
+        // mu = 2.55e-5 Pa s, 3 bar to 1 bar, a 5 um oil layer, a 1 um leak gap. By hand,
+        // mdot = pi D h^3 (p1^2 - p2^2) / (24 mu R T L) with h the gas's part of the gap:
+        // pi D / (24 mu R T L) = 0.24504 m / 0.23940 = 1.0236 kg/(s m^3 Pa^2), and
+        // p1^2 - p2^2 = 8e10 Pa^2:
+        // - gap 3 um, inside the layer: filled, the gas passes the 1 um leak gap,
+        //   1.0236 x 1e-18 x 8e10 = 8.189e-8 kg/s, (1/3)^3 of the gap without oil;
+        // - gap 8 um, partly filled: 3 um, 27 x 8.189e-8 = 2.211e-6 kg/s;
+        // - gap 30 um, the layer a sixth of it: 25 um, 15625 x 8.189e-8 = 1.2795e-3 kg/s,
+        //   still below the choked orifice of the same area (0.822 x 6.13e-6 m^2 x 3e5 Pa
+        //   / sqrt(287 x 470) x 0.671 = 2.76e-3 kg/s).
+        let law = OrificeLaw::new(287.0, 470.0, 1.33);
+        let circumference = std::f64::consts::PI * 0.078;
+        let coefficient = circumference / (24.0 * 2.55e-5 * 287.0 * 470.0 * 2.9e-3);
+        assert!((coefficient - 1.0236).abs() < 1e-4, "{coefficient}");
+        let (layer, leak) = (5e-6, 1e-6);
+        for (gap, gas_gap, by_hand) in [(3e-6, 1e-6, 8.189e-8), (8e-6, 3e-6, 2.211e-6), (30e-6, 25e-6, 1.2795e-3)] {
+            let passed = flank_gas_gap(gap, layer, leak);
+            assert!((passed - gas_gap).abs() < 1e-18, "{gap}: {passed}");
+            let flow = flank_flow(3e5, 1e5, passed, circumference, coefficient, &law);
+            assert!((flow / by_hand - 1.0).abs() < 1e-3, "{gap}: {flow:e} against {by_hand:e}");
+            // Laminar at all three: the orifice of the same area would pass more.
+            assert!(flow < law.mass_flow(3e5, 1e5, circumference * passed));
+        }
+        // No layer: the gap itself, floored at the leak gap, bit for bit.
+        for gap in [0.2e-6, 3e-6, 30e-6] {
+            assert_eq!(flank_gas_gap(gap, 0.0, leak), gap.max(leak));
+        }
+        // In dual numbers the gas gap follows the gap one for one above the layer and not
+        // at all inside it.
+        let dual = |gap: f64| flank_gas_gap(Dual::<1>::variable(gap, 0), layer, leak).gradient[0];
+        assert_eq!((dual(8e-6), dual(3e-6)), (1.0, 0.0));
     }
 
     #[test]

@@ -156,6 +156,12 @@ pub struct OilParameters {
     /// times the approach's share of the motion (`crate::model::film`): a regularisation of
     /// the cavitated diverging wedge, not a measured law.
     pub approach_squeeze_share: f64,
+    /// 1: each flank's oil layer (`RingParameters::flank_oil_layer`) takes its part of the
+    /// flank gap and gas passes only what is left, at least the leak gap
+    /// (`gas.flank_leak_gap`); 0 (the default): gas passes the whole gap. Issue 13 item 2,
+    /// half of it: a flank separating from its layer does not feel the film's suction (see
+    /// `crate::model::gas::flank_gas_gap`).
+    pub flank_layer_seals: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -317,6 +323,9 @@ impl Default for ModelParameters {
                 // rejected steps a cycle on the benchmark where 0.1 took 1 775 and 218 (0.2:
                 // 1 188 and 71; 0.5: 1 170 and 84). Pure sliding and pure squeeze are exact.
                 approach_squeeze_share: 0.3,
+                // Off until a separating flank feels its layer's suction: the gas half
+                // alone moves the README reference's blow-by by +24 % (README, Limitations).
+                flank_layer_seals: 0.0,
             },
             contact: ContactParameters {
                 roughness: 0.5e-6,
@@ -369,6 +378,14 @@ impl ModelParameters {
                     "engine.rod_length = {} m must exceed the crank radius plus |pin offset| = {} m",
                     engine.rod_length,
                     crank_radius + engine.pin_offset.abs()
+                ),
+            });
+        }
+        if self.oil.flank_layer_seals != 0.0 && self.oil.flank_layer_seals != 1.0 {
+            return Err(ParameterError::Inconsistent {
+                message: format!(
+                    "oil.flank_layer_seals = {} must be 1 (the flank oil layers take their part of the flank gaps from the gas) or 0 (gas passes the whole gaps)",
+                    self.oil.flank_layer_seals
                 ),
             });
         }

@@ -117,6 +117,15 @@ pub(super) fn declare(t: &mut TableBuilder) {
         "Share of full-film squeeze resistance blended into an approaching running-face film, times the approach's share of the motion: a regularisation of the cavitated diverging wedge (a taper on its down-stroke), 0.3",
         |p| &mut p.oil.approach_squeeze_share,
     );
+    t.parameter(
+        183,
+        "oil.flank_layer_seals",
+        Dimensionless,
+        None,
+        (0.0, 1.0),
+        "1 = each flank's oil layer takes its part of the flank gap and gas passes only what is left (at least gas.flank_leak_gap); 0 = gas passes the whole gap (the default)",
+        |p| &mut p.oil.flank_layer_seals,
+    );
     for i in 0..RING_COUNT {
         let n = i + 1;
         t.parameter(

@@ -36,6 +36,9 @@ pub struct RingConstants {
     /// `pi D L_f^3` of the squeeze film.
     pub squeeze_coefficient: f64,
     pub flank_oil_layer: f64,
+    /// The part of each flank gap the gas does not pass: the flank oil layer with
+    /// `oil.flank_layer_seals` = 1, else 0 ([`crate::model::gas::flank_gas_gap`]).
+    pub flank_gas_layer: f64,
     /// `(a/2) psi0`: inner edge sits this much above the ring's mean lift.
     pub twist_edge_offset: f64,
     /// Static twist `psi0` (rad) and radial width `a` (m).
@@ -170,6 +173,7 @@ impl PackConstants {
                 end_gap_area: ring.end_gap * ring.gap_depth,
                 squeeze_coefficient: circumference * groove_part.powi(3),
                 flank_oil_layer: ring.flank_oil_layer,
+                flank_gas_layer: if parameters.oil.flank_layer_seals == 1.0 { ring.flank_oil_layer } else { 0.0 },
                 twist_edge_offset: 0.5 * ring.radial_width * ring.static_twist,
                 static_twist: ring.static_twist,
                 radial_width: ring.radial_width,

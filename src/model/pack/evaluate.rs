@@ -15,7 +15,7 @@ use super::{Boundary, PackSystem};
 use crate::model::contact::squeeze_force;
 use crate::model::dual::Scalar;
 use crate::model::film::FaceResponse;
-use crate::model::gas::flank_flow;
+use crate::model::gas::{flank_flow, flank_gas_gap};
 use crate::model::parameters::RING_COUNT;
 
 /// Twist below which the sealing edge is taken as smoothly in the middle (rad).
@@ -358,10 +358,13 @@ impl<B: Boundary> PackSystem<'_, B> {
         let (lower_gap, upper_gap) = twisted_flank_gaps(v.lift, twist, ring);
         let leak = constants.flank_leak_gap;
         let (circumference, orifice) = (constants.circumference, &constants.orifice);
+        // Gas passes what the flank oil layers leave of each gap (`oil.flank_layer_seals`).
+        let layer = ring.flank_gas_layer;
+        let (upper_gas, lower_gas) = (flank_gas_gap(upper_gap, layer, leak), flank_gas_gap(lower_gap, layer, leak));
         let upper_flank_flow =
-            flank_flow(v.above, v.groove, upper_gap.at_least(leak), circumference, ring.laminar_coefficient, orifice);
+            flank_flow(v.above, v.groove, upper_gas, circumference, ring.laminar_coefficient, orifice);
         let lower_flank_flow =
-            flank_flow(v.groove, v.below, lower_gap.at_least(leak), circumference, ring.laminar_coefficient, orifice);
+            flank_flow(v.groove, v.below, lower_gas, circumference, ring.laminar_coefficient, orifice);
         let end_gap_flow = orifice.mass_flow(v.above, v.below, ring.end_gap_area);
         let face_flow = self.face_flow(i, v, film);
         // The flanks' pressure fields at the ring's attitude (groove pressure at the inner

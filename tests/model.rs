@@ -439,6 +439,27 @@ fn with_sealing_flank_layers_gas_passes_only_what_the_oil_leaves_of_the_gap() {
 }
 
 #[test]
+fn the_model_switches_take_only_0_or_1_and_say_so() {
+    // `oil.starved_inlet` and `oil.flank_layer_seals` are switches: their ranges allow
+    // 0..1, but a value between is refused with a message naming the switch.
+    for (name, set) in [
+        ("oil.starved_inlet", (|p: &mut Parameters| p.model.oil.starved_inlet = 0.5) as fn(&mut Parameters)),
+        ("oil.flank_layer_seals", |p: &mut Parameters| p.model.oil.flank_layer_seals = 0.5),
+    ] {
+        let mut parameters = Parameters::default();
+        set(&mut parameters);
+        let error = Simulation::new(parameters, Inputs { crank_speed: OMEGA, ..Inputs::default() }, 0.0)
+            .err()
+            .unwrap_or_else(|| panic!("{name} = 0.5 accepted"));
+        let message = format!("{error}");
+        assert!(message.contains(name) && message.contains("must be 1"), "{message}");
+    }
+    let mut parameters = Parameters::default();
+    parameters.model.oil.flank_layer_seals = 1.0;
+    assert!(Simulation::new(parameters, Inputs { crank_speed: OMEGA, ..Inputs::default() }, 0.0).is_ok());
+}
+
+#[test]
 fn a_failed_step_leaves_the_state_untouched() {
     let mut parameters = Parameters::default();
     // Too few steps allowed: the solver must fail on a combustion step.

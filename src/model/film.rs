@@ -326,6 +326,11 @@ fn barrier_rise<S: Scalar>(depth: S) -> (S, S, S) {
     let rise = BARRIER_EXPONENT * held;
     let rise_slope = BARRIER_EXPONENT * held_slope;
     let above_bound = BARRIER_ONSET - u;
+    if above_bound >= BOUND_REACH {
+        // Beyond the bound's reach its load is zero (the ramp of a non-positive `R`): no
+        // logarithm and exponential for it.
+        return (S::chain(held, [depth], [held_slope]), S::chain(rise, [depth], [rise_slope]), S::constant(0.0));
+    }
     let (x, x_slope) = if above_bound > BOUND_FLOOR { (above_bound, -1.0) } else { (BOUND_FLOOR, 0.0) };
     let (diverging, diverging_slope) = smooth_ramp(math::ln(BOUND_REACH / x), BOUND_WIDTH);
     let factor = math::exp(diverging);

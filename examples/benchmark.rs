@@ -34,6 +34,9 @@ struct Run {
     blowby: Vec<f64>,
     first_cycle_land2: Vec<f64>,
     first_cycle_land3: Vec<f64>,
+    /// The piston's lateral displacement at the pin and its tilt at every degree of the
+    /// first cycle, where its secondary motion is on.
+    first_cycle_piston: Vec<(f64, f64)>,
     simulation: Simulation,
 }
 
@@ -43,7 +46,7 @@ fn run(parameters: Parameters, trace: &PressureTrace, cycles: usize, step_degree
     let inputs = Inputs { crank_speed: OMEGA, ..Inputs::default() };
     let mut simulation = Simulation::new(parameters, inputs, 0.0).expect("valid parameters");
     let mut blowby = Vec::new();
-    let (mut first_cycle_land2, mut first_cycle_land3) = (Vec::new(), Vec::new());
+    let (mut first_cycle_land2, mut first_cycle_land3, mut first_cycle_piston) = (Vec::new(), Vec::new(), Vec::new());
     for cycle in 0..cycles {
         for _ in 0..steps_per_cycle {
             trace.set_ramp(&mut simulation, angle, step).unwrap();
@@ -52,11 +55,14 @@ fn run(parameters: Parameters, trace: &PressureTrace, cycles: usize, step_degree
                 let evaluation = simulation.evaluate();
                 first_cycle_land2.push(evaluation.pressures[1]);
                 first_cycle_land3.push(evaluation.pressures[3]);
+                if let Some((position, _)) = simulation.piston_motion() {
+                    first_cycle_piston.push((position.pin, position.tilt));
+                }
             }
         }
         blowby.push(simulation.state.last_cycle.map_or(0.0, |c| c.blowby));
     }
-    Run { blowby, first_cycle_land2, first_cycle_land3, simulation }
+    Run { blowby, first_cycle_land2, first_cycle_land3, first_cycle_piston, simulation }
 }
 
 fn median(mut values: Vec<f64>) -> f64 {
@@ -180,6 +186,16 @@ fn main() {
         per_cycle(statistics.jacobian_evaluations),
         per_cycle(statistics.lu_factorisations)
     );
+    if result.simulation.piston_motion().is_some() {
+        let piston = result.simulation.state.piston.statistics;
+        println!(
+            "piston's solver per cycle: {:.0} accepted steps, {:.0} rejected, {:.0} RHS evaluations, {:.0} Jacobians",
+            per_cycle(piston.accepted_steps),
+            per_cycle(piston.rejected_steps),
+            per_cycle(piston.rhs_evaluations),
+            per_cycle(piston.jacobian_evaluations)
+        );
+    }
     if cycles > 3 {
         let settled = &result.blowby[3..];
         let mean = settled.iter().sum::<f64>() / settled.len() as f64;
@@ -212,6 +228,15 @@ fn main() {
         max_deviation(&result.first_cycle_land3, &reference.first_cycle_land3),
         result.blowby[0] / reference.blowby[0] - 1.0
     );
+    if !result.first_cycle_piston.is_empty() {
+        let column =
+            |run: &Run, pick: fn(&(f64, f64)) -> f64| run.first_cycle_piston.iter().map(pick).collect::<Vec<_>>();
+        println!(
+            "first-cycle accuracy of the piston against rtol 1e-7: pin displacement {:.2e}, tilt {:.2e} of the peak",
+            max_deviation(&column(&result, |p| p.0), &column(&reference, |p| p.0)),
+            max_deviation(&column(&result, |p| p.1), &column(&reference, |p| p.1))
+        );
+    }
 
     let (step, get, set) = bare_call_costs();
     println!("bare fmi2DoStep (1 degree, rings at rest): median {:.2} us", step * 1e-3);

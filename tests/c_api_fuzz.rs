@@ -626,21 +626,21 @@ fn a_state_of_the_previous_format_version_is_refused_with_a_message() {
 }
 
 #[test]
-fn states_of_format_versions_5_to_12_are_refused_with_a_message() {
-    // Versions 5 to 12 share this one's header: only their payloads differ (5 lacked the
+fn states_of_format_versions_5_to_13_are_refused_with_a_message() {
+    // Versions 5 to 13 share this one's header: only their payloads differ (5 lacked the
     // rings' traverse counters, 6 the land clearances and the face-leak masses, 7 the
     // thinnest films, 8 the liner's oil film and the starved inlet's parameters, 9 the
     // approach squeeze share, 10 the flank layers' sealing, 11 the bore's distortion, 12 the
-    // piston's secondary motion), so
+    // piston's secondary motion, 13 the piston integrator's kept Jacobian), so
     // the version word is what tells them apart before the payload is read.
-    assert_eq!(FORMAT_VERSION, 13);
-    for old in [5u32, 6, 7, 8, 9, 10, 11, 12] {
+    assert_eq!(FORMAT_VERSION, 14);
+    for old in [5u32, 6, 7, 8, 9, 10, 11, 12, 13] {
         let (fmu, mut bytes) = running();
         bytes[8..12].copy_from_slice(&old.to_le_bytes());
         fmu.clear();
         assert_eq!(fmu.deserialize(&bytes).0, ERROR);
         let message = &fmu.texts_at_least(ERROR)[0];
-        assert!(message.contains(&format!("version {old}")) && message.contains("version 13"), "{message}");
+        assert!(message.contains(&format!("version {old}")) && message.contains("version 14"), "{message}");
         assert!(message.contains("take the state again with this FMU"), "{message}");
     }
 }
@@ -760,6 +760,13 @@ fn a_state_whose_piston_disagrees_with_its_switch_or_its_clock_is_refused() {
     assert_eq!(fmu.deserialize(&encode(&moved)).0, ERROR);
     assert!(fmu.texts_at_least(ERROR)[0].contains("at rest and centred"), "{:?}", fmu.texts_at_least(ERROR));
     assert_eq!(fmu.deserialize(&encode(&state)).0, OK);
+    // Off, the piston's integrator has never taken a Jacobian: one in the state is foreign.
+    let mut evaluated = state.clone();
+    evaluated.simulation.as_mut().unwrap().jacobian.piston.jacobian_age = 0;
+    fmu.clear();
+    assert_eq!(fmu.deserialize(&encode(&evaluated)).0, ERROR);
+    assert!(fmu.texts_at_least(ERROR)[0].contains("piston's kept Jacobian"), "{:?}", fmu.texts_at_least(ERROR));
+    assert_eq!(fmu.deserialize(&encode(&state)).0, OK);
 
     let on = Fmu::new(false);
     assert_eq!(fmi2SetupExperiment(on.c, 0, 0.0, 0.0, 0, 0.0), OK);
@@ -783,5 +790,11 @@ fn a_state_whose_piston_disagrees_with_its_switch_or_its_clock_is_refused() {
         assert!(on.texts_at_least(ERROR)[0].contains(words), "{:?}", on.texts_at_least(ERROR));
         assert_eq!(on.step(DEGREE), OK);
     }
+    // On, its kept Jacobian travels with the state and must be finite.
+    let mut poisoned = state.clone();
+    poisoned.simulation.as_mut().unwrap().jacobian.piston.linearisation.core_by_core[(2, 0)] = f64::NAN;
+    on.clear();
+    assert_eq!(on.deserialize(&encode(&poisoned)).0, ERROR);
+    assert!(on.texts_at_least(ERROR)[0].contains("piston's kept Jacobian entry"), "{:?}", on.texts_at_least(ERROR));
     assert_eq!(on.deserialize(&encode(&state)).0, OK);
 }

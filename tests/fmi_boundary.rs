@@ -358,7 +358,7 @@ fn a_restored_state_holding_an_impossible_simulation_is_refused() {
         (Box::new(|s| s.simulation.as_mut().unwrap().state.twist_start[0] = 1.0), "ring1 twist start"),
         (Box::new(|s| s.simulation.as_mut().unwrap().state.inputs.liner_temperature = 100.0), "T_liner"),
         (
-            Box::new(|s| s.simulation.as_mut().unwrap().jacobian.linearisation.core_by_core[(3, 4)] = f64::NAN),
+            Box::new(|s| s.simulation.as_mut().unwrap().jacobian.pack.linearisation.core_by_core[(3, 4)] = f64::NAN),
             "Jacobian",
         ),
         (Box::new(|s| s.inputs.crank_speed = -1.0), "omega"),

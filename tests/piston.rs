@@ -75,16 +75,16 @@ fn over_the_reference_cycle_the_piston_slaps_across_its_clearance_at_firing_tdc(
     // Compression pushes it to the anti-thrust side, combustion across to the thrust side:
     // the slap, within 20 degrees of firing TDC (measured -3.4 um at -10, +5.1 um at +20).
     assert!(lateral[tdc - 10] < 0.0 && lateral[tdc + 20] > 0.0);
-    // The skirt's top sweeps across its clearance (measured -10.2 to +23.3 um), its edges
+    // The skirt's top sweeps across its clearance (measured -9.8 to +23.1 um), its edges
     // no further out than the clearance and the barrel (40 um) and the asperities allow.
     let (top_low, top_high) =
         ends[tdc..].iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), e| (a.min(e.0), b.max(e.0)));
     assert!(top_high - top_low > 25e-6, "{top_low} {top_high}");
     assert!(ends.iter().all(|e| e.0.abs() < 41e-6 && e.1.abs() < 41e-6));
-    // The pin moves less (measured -4.2 to +11.1 um): the piston rocks about it.
+    // The pin moves less (measured -3.9 to +10.8 um): the piston rocks about it.
     assert!(high - low > 10e-6 && high - low < top_high - top_low, "{low} {high}");
     // A tilt the skirt's edges allow: at most 2 x (25 + 15) um over 40 mm, 2e-3 rad
-    // (measured 1.37e-3, the pin above the skirt's middle). The paper's authors' own model of
+    // (measured 1.35e-3, the pin above the skirt's middle). The paper's authors' own model of
     // a single-cylinder low-displacement diesel (Duarte Forero et al., Lubricants 8, 97,
     // 2020) tilts at up to 4 rad/s; this one at 1.3 rad/s.
     assert!(largest_tilt > 1e-4 && largest_tilt < 2e-3, "{largest_tilt}");

@@ -12,11 +12,20 @@ use crate::model::oil::{roelands_pressure_coefficient, roelands_viscosity};
 use crate::model::pack::*;
 use crate::model::parameters::{ParameterError, ATMOSPHERIC_PRESSURE, RING_COUNT};
 use crate::model::piston::{PistonConstants, PistonSystem, SkirtLoads, BOTTOM, PISTON_QUADRATURES, PISTON_STATES, TOP};
-use crate::solver::{JacobianCache, OdeSystem, Rosenbrock, SolverError, SolverState, SolverStatistics};
+use crate::solver::{JacobianCache, OdeSystem, Rosenbrock, SolverError, SolverSettings, SolverState, SolverStatistics};
 use nalgebra::SVector;
 
 /// The integrator's kept Jacobian for this model.
 pub type PackJacobian = JacobianCache<CORE_STATES, QUADRATURES>;
+pub type PistonJacobian = JacobianCache<PISTON_STATES, PISTON_QUADRATURES>;
+
+/// The Jacobians the integrators keep between steps: with [`SimulationState`], an FMU state.
+/// The piston's is the default (never evaluated) while its secondary motion is off.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct KeptJacobians {
+    pub pack: PackJacobian,
+    pub piston: PistonJacobian,
+}
 
 pub const FOUR_PI: f64 = 4.0 * std::f64::consts::PI;
 
@@ -328,6 +337,23 @@ pub struct PistonPosition {
 /// The piston's lateral displacements and their rates, and the skirt's friction work.
 pub type PistonState = SolverState<PISTON_STATES, PISTON_QUADRATURES>;
 
+/// The piston integrator's settings: the pack's, with its Jacobian kept through steps
+/// whose error norm is up to [`PISTON_REUSE_FACTOR`] times the pack's threshold.
+fn piston_settings(pack: SolverSettings) -> SolverSettings {
+    SolverSettings { jacobian_reuse_error: PISTON_REUSE_FACTOR * pack.jacobian_reuse_error, ..pack }
+}
+
+/// The piston has no regimes for a kept Jacobian to miss (its skirt's film and asperities
+/// are smooth in its state), and its steps are the communication steps, whose error norms
+/// stay far below 1. Measured on the benchmark (`examples/benchmark.rs
+/// piston.secondary_motion=1`, 10 cycles): at the pack's 0.02 it takes 398 Jacobians (by
+/// forward differences, five right-hand sides each) and 3447 right-hand sides a cycle, its
+/// pin displacement within 6.7e-3 of the peak of an rtol-1e-7 run; at 0.1, 120 and 2068,
+/// within 9.5e-3 (the skirt's discretisation is worth 9e-3: `model::piston`); at 0.3 and
+/// 1, 75 and 49 Jacobians, 1.3e-2 and 1.5e-2. Five times the pack's threshold keeps 0 (a
+/// fresh Jacobian every step) meaning what it says.
+const PISTON_REUSE_FACTOR: f64 = 5.0;
+
 /// Angle within which an event counts as reached at a step's end (rad).
 const EVENT_ANGLE_TOLERANCE: f64 = 1e-9;
 
@@ -336,9 +362,8 @@ pub struct Simulation {
     pub constants: PackConstants,
     pub state: SimulationState,
     solver: Rosenbrock<CORE_STATES, QUADRATURES>,
-    /// The piston's, where its secondary motion is on, and its integrator (a fresh Jacobian
-    /// at every communication step, so that nothing of it lives between steps but the
-    /// state).
+    /// The piston's, where its secondary motion is on, and its integrator (its Jacobian kept
+    /// between steps like the pack's, and saved with it in an FMU state).
     piston: Option<(PistonConstants, Rosenbrock<PISTON_STATES, PISTON_QUADRATURES>)>,
     /// Roelands viscosity at the liner temperature it was computed for: two powers and an
     /// exponential saved per step while the temperature holds.
@@ -396,7 +421,8 @@ impl Simulation {
                 piston: SolverState::new(0.0, SVector::zeros(), SVector::zeros()),
             },
             solver: Rosenbrock::new(parameters.solver),
-            piston: PistonConstants::new(&parameters).map(|constants| (constants, Rosenbrock::new(parameters.solver))),
+            piston: PistonConstants::new(&parameters)
+                .map(|constants| (constants, Rosenbrock::new(piston_settings(parameters.solver)))),
             viscosity_cache: std::cell::Cell::new((f64::NAN, 0.0, 0.0)),
         })
     }
@@ -426,16 +452,22 @@ impl Simulation {
         self.state.integrator.statistics
     }
 
-    /// Replace the evolving state and the kept Jacobian (FMU state restore). The LU is
-    /// rebuilt from the Jacobian, so the continuation repeats bit for bit.
-    pub fn restore(&mut self, state: SimulationState, jacobian: PackJacobian) {
+    /// Replace the evolving state and the kept Jacobians (FMU state restore). The LUs are
+    /// rebuilt from the Jacobians, so the continuation repeats bit for bit.
+    pub fn restore(&mut self, state: SimulationState, jacobians: KeptJacobians) {
         self.state = state;
-        self.solver.restore_cache(jacobian);
+        self.solver.restore_cache(jacobians.pack);
+        if let Some((_, solver)) = &mut self.piston {
+            solver.restore_cache(jacobians.piston);
+        }
     }
 
-    /// The integrator's kept Jacobian (with [`Self::state`], an FMU state).
-    pub fn jacobian(&self) -> PackJacobian {
-        self.solver.cache
+    /// The integrators' kept Jacobians (with [`Self::state`], an FMU state).
+    pub fn jacobian(&self) -> KeptJacobians {
+        KeptJacobians {
+            pack: self.solver.cache,
+            piston: self.piston.as_ref().map_or_else(PistonJacobian::default, |(_, solver)| solver.cache),
+        }
     }
 
     pub fn check_input(input: Input, value: f64) -> Result<(), InputError> {
@@ -564,6 +596,9 @@ impl Simulation {
                 // replaced is evaluated afresh at the next step.
                 self.state = saved;
                 self.solver.invalidate_jacobian();
+                if let Some((_, solver)) = &mut self.piston {
+                    solver.invalidate_jacobian();
+                }
                 Err(StepError::Solver(error))
             }
         }
@@ -635,7 +670,6 @@ impl Simulation {
         }
         self.state.twist_start = self.advance_segment(ramp, twist_start, &clearances, end)?;
         if let Some((constants, solver)) = &mut self.piston {
-            solver.invalidate_jacobian();
             let system = PistonSystem { constants, boundary: &ramp };
             solver.advance_to(&system, &mut self.state.piston, end)?;
         }
@@ -707,7 +741,8 @@ impl Simulation {
         let (constants, _) = self.piston.as_ref()?;
         let core = &self.state.piston.core;
         let ramp = self.ramp();
-        let (loads, ..) = PistonSystem { constants, boundary: &ramp }.evaluate(self.state.integrator.time, core);
+        let (mut loads, ..) = PistonSystem { constants, boundary: &ramp }.evaluate(self.state.integrator.time, core);
+        loads.thinnest = constants.thinnest_film(core);
         let (top, bottom) = (-core[TOP], -core[BOTTOM]);
         let length = constants.piston.skirt_length;
         let position = PistonPosition {

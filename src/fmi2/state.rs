@@ -27,15 +27,16 @@ use serde::{Deserialize, Serialize};
 
 use super::instance::Mode;
 use crate::cosim::flutter::GrooveSide;
-use crate::cosim::simulation::{Input, Inputs, PackJacobian, Simulation, SimulationState, FOUR_PI};
+use crate::cosim::simulation::{Input, Inputs, KeptJacobians, Simulation, SimulationState, FOUR_PI};
 use crate::cosim::Parameters;
 use crate::model::pack::{FILM_GAP, GAS_MASSES, MAX_FLANK_PENETRATION, RING_LIFT, RING_LIFT_RATE};
 use crate::model::parameters::{ParameterError, RING_COUNT};
 use crate::model_description::guid;
+use crate::solver::JacobianCache;
 use crate::variables::{check_parameters, input_value, variables, Access};
 
 pub const MAGIC: &[u8; 8] = b"RPKSTATE";
-/// 13: the piston's secondary motion (its parameters and `SimulationState::piston`) joined the payload. 12: the bore's distortion (`bore.distortion*`) joined the payload. 11: the parameter `oil.flank_layer_seals` joined the payload. 10: the parameter `oil.approach_squeeze_share` joined the payload. 9: the liner's oil film (`SimulationState::liner`) joined the payload, and the
+/// 14: the piston integrator's kept Jacobian joined the payload (`KeptJacobians`). 13: the piston's secondary motion (its parameters and `SimulationState::piston`) joined the payload. 12: the bore's distortion (`bore.distortion*`) joined the payload. 11: the parameter `oil.flank_layer_seals` joined the payload. 10: the parameter `oil.approach_squeeze_share` joined the payload. 9: the liner's oil film (`SimulationState::liner`) joined the payload, and the
 /// parameters of the starved inlet and the land heights. 8: each ring's thinnest film, in
 /// the cycle in progress (`SimulationState::
 /// thinnest_films`) and in each completed cycle (`CycleTotals`), joined the payload. 7 added
@@ -46,7 +47,7 @@ pub const MAGIC: &[u8; 8] = b"RPKSTATE";
 /// hand-written field layout with the GUID in the header: all are refused with a message
 /// (an older blob is also another model description's, whose GUID the new variables
 /// changed).
-pub const FORMAT_VERSION: u32 = 13;
+pub const FORMAT_VERSION: u32 = 14;
 pub const HEADER_LENGTH: usize = 20;
 
 /// Largest |startTime| (s) accepted by `fmi2SetupExperiment` and in a restored state. The
@@ -58,7 +59,7 @@ pub const MAX_START_TIME: f64 = 1e9;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SimulationSnapshot {
     pub state: SimulationState,
-    pub jacobian: PackJacobian,
+    pub jacobian: KeptJacobians,
 }
 
 /// Everything an instance can return to.
@@ -590,7 +591,21 @@ fn check_simulation(parameters: &Parameters, snapshot: &SimulationSnapshot) -> R
             &format!("must name the first {name} at or after the crank angle {} rad", state.theta),
         )?;
     }
-    let jacobian = &snapshot.jacobian;
+    check_kept_jacobian("pack's", &snapshot.jacobian.pack)?;
+    check_kept_jacobian("piston's", &snapshot.jacobian.piston)?;
+    require(
+        parameters.piston.secondary_motion == 1.0 || snapshot.jacobian.piston == Default::default(),
+        "the piston's kept Jacobian's age",
+        snapshot.jacobian.piston.jacobian_age as f64,
+        "must be none (never evaluated) while piston.secondary_motion is 0",
+    )
+}
+
+/// A kept Jacobian's entries are finite and its LU's step is a step.
+fn check_kept_jacobian<const NC: usize, const NQ: usize>(
+    whose: &str,
+    jacobian: &JacobianCache<NC, NQ>,
+) -> Result<(), StateError> {
     let linearisation = &jacobian.linearisation;
     let entries = linearisation
         .core_by_core
@@ -599,11 +614,12 @@ fn check_simulation(parameters: &Parameters, snapshot: &SimulationSnapshot) -> R
         .chain(linearisation.core_by_time.iter())
         .chain(linearisation.quadrature_by_time.iter());
     for (k, value) in entries.enumerate() {
-        finite(format!("kept Jacobian entry {k}"), *value)?;
+        finite(format!("the {whose} kept Jacobian entry {k}"), *value)?;
     }
     require(
-        jacobian.lu_step.is_finite() && jacobian.lu_step >= 0.0,
-        "the kept LU's step",
+        // Not -0: the steps it holds are positive, and 0 (none) is written as +0.
+        jacobian.lu_step.is_finite() && jacobian.lu_step.is_sign_positive(),
+        format!("the {whose} kept LU's step"),
         jacobian.lu_step,
         "must be finite and >= 0 s",
     )?;

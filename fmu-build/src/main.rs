@@ -1,7 +1,12 @@
 //! Builds `target/fmu/RingPack.fmu` in one command:
 //! `cargo run -p fmu-build --release`.
 //!
-//! 1. `cargo build --release -p ringpack --lib` (the cdylib),
+//! 1. the cdylib, linked against glibc 2.17 (`cargo zigbuild --release -p ringpack --lib
+//!    --target x86_64-unknown-linux-gnu.2.17`, with `cargo-zigbuild` and `ziglang` from
+//!    PyPI, which `scripts/python-env.sh` installs into the project's venv), so that it
+//!    loads on any x86-64 Linux from RHEL 7 and Ubuntu 14.04 on; where `cargo-zigbuild` is
+//!    not on the PATH, `cargo build --release -p ringpack --lib` against the host's glibc,
+//!    with a warning (the test suite checks the shipped binary's glibc symbols),
 //! 2. regenerates `modelDescription/modelDescription.xml` from the variable table,
 //! 3. writes `documentation/index.html` (`ringpack::documentation`: the variable table, the
 //!    integrator, how to drive the inputs, the README's scope sections, and a plot of a
@@ -26,16 +31,7 @@ fn main() {
 fn run() -> Result<(), String> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("fmu-build sits in the workspace").to_path_buf();
     let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root.join("target"));
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
-    let status = Command::new(cargo)
-        .args(["build", "--release", "-p", "ringpack", "--lib"])
-        .current_dir(&root)
-        .status()
-        .map_err(|error| format!("cannot run cargo: {error}"))?;
-    if !status.success() {
-        return Err("cargo build of the ringpack cdylib failed".to_string());
-    }
-    let library = target.join("release").join("libringpack.so");
+    let library = build_library(&root, &target)?;
     let binary = std::fs::read(&library).map_err(|error| format!("cannot read {}: {error}", library.display()))?;
 
     let (xml, guid) = model_description();
@@ -68,6 +64,37 @@ fn run() -> Result<(), String> {
     println!("wrote {} (GUID {guid})", fmu_path.display());
     println!("wrote {}", checked_in.display());
     Ok(())
+}
+
+/// The target whose glibc the shipped library is linked against: manylinux2014's floor.
+const PORTABLE_TARGET: &str = "x86_64-unknown-linux-gnu.2.17";
+
+/// Build the cdylib and return its path: portable with `cargo-zigbuild`, else native.
+fn build_library(root: &Path, target: &Path) -> Result<PathBuf, String> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
+    let zigbuild = Command::new("cargo-zigbuild").arg("--version").output().is_ok_and(|output| output.status.success());
+    let (arguments, library) = if zigbuild {
+        (
+            vec!["zigbuild", "--release", "-p", "ringpack", "--lib", "--target", PORTABLE_TARGET],
+            target.join("x86_64-unknown-linux-gnu").join("release").join("libringpack.so"),
+        )
+    } else {
+        eprintln!(
+            "fmu-build: warning: cargo-zigbuild is not on the PATH, so the library is linked against \
+             this machine's glibc and will not load on older ones; scripts/reference.sh and \
+             scripts/test.sh install it (with ziglang) into .venv"
+        );
+        (vec!["build", "--release", "-p", "ringpack", "--lib"], target.join("release").join("libringpack.so"))
+    };
+    let status = Command::new(cargo)
+        .args(&arguments)
+        .current_dir(root)
+        .status()
+        .map_err(|error| format!("cannot run cargo: {error}"))?;
+    if !status.success() {
+        return Err(format!("`cargo {}` of the ringpack cdylib failed", arguments.join(" ")));
+    }
+    Ok(library)
 }
 
 /// The page, with the settled cycle checked in as `examples/figures/settled_cycle.csv`.

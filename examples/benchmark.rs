@@ -9,11 +9,18 @@
 //! default; 720 / D steps a cycle; `name=value` sets a model parameter by its FMU name,
 //! for the run and its accuracy reference alike). A benchmark, not a test: the figures
 //! depend on the machine and its load.
+//!
+//! Then the same trace through the exported C functions as masters drive them, at 0.25, 1
+//! and 5-degree steps: with held inputs (`fmi2SetReal` only, as libcosim, ecospy and
+//! fmpy's `simulate_fmu` do) and interpolated ones (`fmi2SetRealInputDerivatives` too):
+//! the real-time factor of each (medians of `--runs` alternating runs), their ratio, and
+//! the solver's work per cycle, which `fmi2Terminate` logs under `logEvents`.
 
 #[path = "support/cli.rs"]
 mod cli;
 
-use std::ffi::CString;
+use std::cell::RefCell;
+use std::ffi::{c_char, c_void, CStr, CString};
 use std::time::Instant;
 
 use ringpack::cosim::{Inputs, Parameters, Simulation};
@@ -114,6 +121,121 @@ fn bare_call_costs() -> (f64, f64, f64) {
     }
     fmi2FreeInstance(c);
     (median(step_times), median(get_times), median(set_times))
+}
+
+/// The messages an instance logged (its logger's environment).
+#[derive(Default)]
+struct Log(RefCell<Vec<String>>);
+
+/// The logger as the FMU calls it, `logger(env, name, status, category, "%s", text)`: stable
+/// Rust cannot define a C-variadic function, so this takes the one argument the FMU passes
+/// after the format (on x86-64 System V a variadic call with six integer-class arguments
+/// uses the registers of a plain call; `tests/support/harness.rs` does the same).
+unsafe extern "C" fn record(
+    environment: *mut c_void,
+    _instance: *const c_char,
+    _status: fmi2Status,
+    _category: *const c_char,
+    _format: *const c_char,
+    text: *const c_char,
+) {
+    let log = unsafe { &*(environment as *const Log) };
+    log.0.borrow_mut().push(unsafe { CStr::from_ptr(text) }.to_string_lossy().into_owned());
+}
+
+/// Wall time (s) of `cycles` cycles of the reference trace through the C functions at
+/// `step_degrees`, held or interpolated, and the solver's work as `fmi2Terminate` logs it
+/// (accepted, rejected, right-hand sides, Jacobians, LU factorisations).
+fn through_c_functions(trace: &PressureTrace, cycles: usize, step_degrees: f64, held: bool) -> (f64, [u64; 5]) {
+    type Plain =
+        unsafe extern "C" fn(*mut c_void, *const c_char, fmi2Status, *const c_char, *const c_char, *const c_char);
+    let log = Box::<Log>::default();
+    let callbacks = fmi2CallbackFunctions {
+        // SAFETY: see `record`; the two function types differ only in the variadic tail.
+        logger: Some(unsafe { std::mem::transmute::<Plain, _>(record as Plain) }),
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: &*log as *const Log as *mut c_void,
+    };
+    let name = CString::new("benchmark").unwrap();
+    let id = CString::new(guid()).unwrap();
+    let c = fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, id.as_ptr(), std::ptr::null(), &callbacks, 0, 0);
+    let events = CString::new("logEvents").unwrap();
+    assert_eq!(fmi2SetDebugLogging(c, 1, 1, &events.as_ptr()), fmi2Status::fmi2OK);
+    assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status::fmi2OK);
+    assert_eq!(fmi2EnterInitializationMode(c), fmi2Status::fmi2OK);
+    let omega_reference = value_reference("omega").unwrap();
+    assert_eq!(fmi2SetReal(c, &omega_reference, 1, &OMEGA), fmi2Status::fmi2OK);
+    assert_eq!(fmi2ExitInitializationMode(c), fmi2Status::fmi2OK);
+    let p_cyl = value_reference("p_cyl").unwrap();
+    let steps_per_cycle = (720.0 / step_degrees).round() as usize;
+    let (angle, h) = (step_degrees.to_radians(), step_degrees * one_degree());
+    let pressures: Vec<f64> = (0..=steps_per_cycle).map(|k| trace.pressure(k as f64 * angle)).collect();
+    let order = 1;
+    let started = Instant::now();
+    for step in 0..cycles * steps_per_cycle {
+        let k = step % steps_per_cycle;
+        assert_eq!(fmi2SetReal(c, &p_cyl, 1, &pressures[k]), fmi2Status::fmi2OK);
+        if !held {
+            let slope = (pressures[k + 1] - pressures[k]) / h;
+            assert_eq!(fmi2SetRealInputDerivatives(c, &p_cyl, 1, &order, &slope), fmi2Status::fmi2OK);
+        }
+        assert_eq!(fmi2DoStep(c, step as f64 * h, h, 1), fmi2Status::fmi2OK, "{:?}", log.0.borrow());
+    }
+    let wall = started.elapsed().as_secs_f64();
+    log.0.borrow_mut().clear();
+    assert_eq!(fmi2Terminate(c), fmi2Status::fmi2OK);
+    fmi2FreeInstance(c);
+    let messages = log.0.borrow();
+    let text = messages.iter().find(|m| m.starts_with("terminated")).expect("fmi2Terminate's statistics");
+    let numbers: Vec<u64> = text
+        .split("took ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .filter_map(|word| word.trim_end_matches(',').parse().ok())
+        .collect();
+    (wall, numbers[..5].try_into().expect("five counts"))
+}
+
+/// The C functions' table: held against interpolated at 0.25, 1 and 5-degree steps.
+fn c_function_table(trace: &PressureTrace, cycles: usize, runs: usize) {
+    println!(
+        "through the C functions, {cycles} cycles, medians of {runs} alternating runs (held: fmi2SetReal only; \
+         interpolated: with fmi2SetRealInputDerivatives):"
+    );
+    println!(
+        "{:>7}  {:>9} {:>13} {:>6}  {:>27}  {:>27}",
+        "step", "held RTF", "interpolated", "ratio", "held steps+rej/RHS/Jac", "interpolated steps+rej/RHS/Jac"
+    );
+    let simulated = cycles as f64 * 4.0 * std::f64::consts::PI / OMEGA;
+    for step_degrees in [0.25, 1.0, 5.0] {
+        let (mut held_times, mut interpolated_times) = (Vec::new(), Vec::new());
+        let (mut held_counts, mut interpolated_counts) = ([0; 5], [0; 5]);
+        for _ in 0..runs {
+            let (wall, counts) = through_c_functions(trace, cycles, step_degrees, true);
+            held_times.push(wall);
+            held_counts = counts;
+            let (wall, counts) = through_c_functions(trace, cycles, step_degrees, false);
+            interpolated_times.push(wall);
+            interpolated_counts = counts;
+        }
+        let (held, interpolated) = (simulated / median(held_times), simulated / median(interpolated_times));
+        let work = |c: [u64; 5]| {
+            let per = |n: u64| n as f64 / cycles as f64;
+            format!("{:.0}+{:.0} / {:.0} / {:.0}", per(c[0]), per(c[1]), per(c[2]), per(c[3]))
+        };
+        println!(
+            "{:>5} deg  {:>9.1} {:>13.1} {:>6.2}  {:>27}  {:>27}",
+            step_degrees,
+            held,
+            interpolated,
+            held / interpolated,
+            work(held_counts),
+            work(interpolated_counts)
+        );
+    }
 }
 
 fn main() {
@@ -237,6 +359,8 @@ fn main() {
             max_deviation(&column(&result, |p| p.1), &column(&reference, |p| p.1))
         );
     }
+
+    c_function_table(&trace, cycles, runs);
 
     let (step, get, set) = bare_call_costs();
     println!("bare fmi2DoStep (1 degree, rings at rest): median {:.2} us", step * 1e-3);

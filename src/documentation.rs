@@ -506,9 +506,11 @@ there with a message naming it, its value and its range.</p>
 <ul>
 <li>Input derivatives (<code>canInterpolateInputs</code> = {interpolates}): give the cylinder pressure its first time
 derivative with <code>fmi2SetRealInputDerivatives</code> (order 1) before each <code>fmi2DoStep</code>, the slope to the
-next communication point's value; inside the step the FMU then follows the pressure piecewise linearly. Held inputs (no
-derivatives; fmpy's <code>simulate_fmu</code> sends none) make the steep pressure a staircase, and the ring pack's answer
-to it wanders from cycle to cycle by several percent.</li>
+next communication point's value; inside the step the FMU then follows the pressure piecewise linearly. Without
+derivatives (libcosim, ecospy and fmpy's <code>simulate_fmu</code> send none) the cylinder and crankcase pressures are
+continued over the step along the line through their last two communication points' values, over steps of up to 3
+crank degrees while the line stays in range (<code>solver.held_input_extrapolation</code> = 1, the default; 0 holds
+them, a staircase that costs 1.7 times the solver steps at 1-degree steps); longer steps hold them.</li>
 <li id="step-limit">Communication step: at most <strong>{limit} deg</strong> of crank angle (<code>{limit_seconds}</code>
 s at 3600 rpm) for <code>{p_cyl}</code> to be followed closely enough that the settled blow-by stays within 1 % of
 the result at 0.25-degree steps. The step may vary (<code>canHandleVariableCommunicationStepSize</code> =

@@ -626,21 +626,22 @@ fn a_state_of_the_previous_format_version_is_refused_with_a_message() {
 }
 
 #[test]
-fn states_of_format_versions_5_to_13_are_refused_with_a_message() {
-    // Versions 5 to 13 share this one's header: only their payloads differ (5 lacked the
+fn states_of_format_versions_5_to_14_are_refused_with_a_message() {
+    // Versions 5 to 14 share this one's header: only their payloads differ (5 lacked the
     // rings' traverse counters, 6 the land clearances and the face-leak masses, 7 the
     // thinnest films, 8 the liner's oil film and the starved inlet's parameters, 9 the
     // approach squeeze share, 10 the flank layers' sealing, 11 the bore's distortion, 12 the
-    // piston's secondary motion, 13 the piston integrator's kept Jacobian), so
+    // piston's secondary motion, 13 the piston integrator's kept Jacobian, 14 the held inputs'
+    // extrapolation), so
     // the version word is what tells them apart before the payload is read.
-    assert_eq!(FORMAT_VERSION, 14);
-    for old in [5u32, 6, 7, 8, 9, 10, 11, 12, 13] {
+    assert_eq!(FORMAT_VERSION, 15);
+    for old in [5u32, 6, 7, 8, 9, 10, 11, 12, 13, 14] {
         let (fmu, mut bytes) = running();
         bytes[8..12].copy_from_slice(&old.to_le_bytes());
         fmu.clear();
         assert_eq!(fmu.deserialize(&bytes).0, ERROR);
         let message = &fmu.texts_at_least(ERROR)[0];
-        assert!(message.contains(&format!("version {old}")) && message.contains("version 14"), "{message}");
+        assert!(message.contains(&format!("version {old}")) && message.contains("version 15"), "{message}");
         assert!(message.contains("take the state again with this FMU"), "{message}");
     }
 }

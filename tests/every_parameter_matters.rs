@@ -6,7 +6,7 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-use ringpack::cosim::{Inputs, Parameters, Simulation};
+use ringpack::cosim::{Input, Inputs, Parameters, Simulation};
 use ringpack::reference::PressureTrace;
 use ringpack::variables::{check_parameters, variables, Access, Variable};
 
@@ -29,27 +29,33 @@ struct Condition {
     step_degrees: usize,
     /// Crank speed of the run (rad/s).
     crank_speed: f64,
+    /// The cylinder pressure held over each step (no derivatives), as libcosim and ecospy
+    /// give it; otherwise with the trace's slopes.
+    held_inputs: bool,
 }
 
-const CONDITIONS: [Condition; 22] = [
+const CONDITIONS: [Condition; 23] = [
     // The liner's oil film and where the rings meet it act only on starved inlets.
     Condition {
         parameter: "oil.supply_film",
         selectors: &[("oil.starved_inlet", 1.0)],
         step_degrees: 1,
         crank_speed: OMEGA,
+        held_inputs: false,
     },
     Condition {
         parameter: "land2.height",
         selectors: &[("oil.starved_inlet", 1.0)],
         step_degrees: 1,
         crank_speed: OMEGA,
+        held_inputs: false,
     },
     Condition {
         parameter: "land3.height",
         selectors: &[("oil.starved_inlet", 1.0)],
         step_degrees: 1,
         crank_speed: OMEGA,
+        held_inputs: false,
     },
     // A positive tangential force sets the elastic pressure; 0 takes it from the free gap.
     Condition {
@@ -57,18 +63,21 @@ const CONDITIONS: [Condition; 22] = [
         selectors: &[("ring1.tangential_force", 0.0)],
         step_degrees: 1,
         crank_speed: OMEGA,
+        held_inputs: false,
     },
     Condition {
         parameter: "ring2.free_gap",
         selectors: &[("ring2.tangential_force", 0.0)],
         step_degrees: 1,
         crank_speed: OMEGA,
+        held_inputs: false,
     },
     Condition {
         parameter: "ring3.free_gap",
         selectors: &[("ring3.tangential_force", 0.0)],
         step_degrees: 1,
         crank_speed: OMEGA,
+        held_inputs: false,
     },
     // A distortion's phase shapes the bore only beside another order (the rings are closed
     // in the model: one order alone looks the same at every phase), and only where a ring
@@ -78,18 +87,21 @@ const CONDITIONS: [Condition; 22] = [
         selectors: &[("bore.distortion2.amplitude", 20e-6), ("bore.distortion3.amplitude", 10e-6)],
         step_degrees: 1,
         crank_speed: OMEGA,
+        held_inputs: false,
     },
     Condition {
         parameter: "bore.distortion3.phase",
         selectors: &[("bore.distortion2.amplitude", 20e-6), ("bore.distortion3.amplitude", 10e-6)],
         step_degrees: 1,
         crank_speed: OMEGA,
+        held_inputs: false,
     },
     Condition {
         parameter: "bore.distortion4.phase",
         selectors: &[("bore.distortion2.amplitude", 20e-6), ("bore.distortion4.amplitude", 5e-6)],
         step_degrees: 1,
         crank_speed: OMEGA,
+        held_inputs: false,
     },
     // The piston's and its skirt's parameters act only with its secondary motion on; its
     // asperities' only where the skirt's film comes within 2.2 roughnesses of the liner:
@@ -100,77 +112,103 @@ const CONDITIONS: [Condition; 22] = [
         selectors: &[("piston.secondary_motion", 1.0)],
         step_degrees: 1,
         crank_speed: OMEGA,
+        held_inputs: false,
     },
     Condition {
         parameter: "piston.pin_mass",
         selectors: &[("piston.secondary_motion", 1.0)],
         step_degrees: 1,
         crank_speed: OMEGA,
+        held_inputs: false,
     },
     Condition {
         parameter: "piston.inertia",
         selectors: &[("piston.secondary_motion", 1.0)],
         step_degrees: 1,
         crank_speed: OMEGA,
+        held_inputs: false,
     },
     Condition {
         parameter: "piston.skirt_length",
         selectors: &[("piston.secondary_motion", 1.0)],
         step_degrees: 1,
         crank_speed: OMEGA,
+        held_inputs: false,
     },
     Condition {
         parameter: "piston.pin_height",
         selectors: &[("piston.secondary_motion", 1.0)],
         step_degrees: 1,
         crank_speed: OMEGA,
+        held_inputs: false,
     },
     Condition {
         parameter: "piston.gravity_height",
         selectors: &[("piston.secondary_motion", 1.0)],
         step_degrees: 1,
         crank_speed: OMEGA,
+        held_inputs: false,
     },
     Condition {
         parameter: "piston.gravity_offset",
         selectors: &[("piston.secondary_motion", 1.0)],
         step_degrees: 1,
         crank_speed: OMEGA,
+        held_inputs: false,
     },
     Condition {
         parameter: "skirt.clearance",
         selectors: &[("piston.secondary_motion", 1.0)],
         step_degrees: 1,
         crank_speed: OMEGA,
+        held_inputs: false,
     },
     Condition {
         parameter: "skirt.barrel",
         selectors: &[("piston.secondary_motion", 1.0)],
         step_degrees: 1,
         crank_speed: OMEGA,
+        held_inputs: false,
     },
     Condition {
         parameter: "skirt.half_arc",
         selectors: &[("piston.secondary_motion", 1.0)],
         step_degrees: 1,
         crank_speed: OMEGA,
+        held_inputs: false,
     },
     Condition {
         parameter: "skirt.sigma",
         selectors: &[("piston.secondary_motion", 1.0), ("skirt.sigma", 3e-6)],
         step_degrees: 1,
         crank_speed: OMEGA,
+        held_inputs: false,
     },
     Condition {
         parameter: "skirt.E",
         selectors: &[("piston.secondary_motion", 1.0), ("skirt.sigma", 3e-6)],
         step_degrees: 1,
         crank_speed: OMEGA,
+        held_inputs: false,
     },
     // The largest internal step (1 ms, 21.6 degrees at 3600 rpm) binds only where the error
     // control would take longer steps: at the reference speed it keeps them shorter even
     // inside long communication steps, at 100 rpm it does not.
-    Condition { parameter: "solver.max_step", selectors: &[], step_degrees: 73, crank_speed: 100.0 * PI / 30.0 },
+    Condition {
+        parameter: "solver.max_step",
+        selectors: &[],
+        step_degrees: 73,
+        crank_speed: 100.0 * PI / 30.0,
+        held_inputs: false,
+    },
+    // Held inputs' extrapolation acts only where the master gives no derivatives.
+    Condition {
+        parameter: "solver.held_input_extrapolation",
+        selectors: &[],
+        step_degrees: 1,
+        crank_speed: OMEGA,
+        held_inputs: true,
+    },
 ];
 
 /// Parameters that cannot move an output, with the reason. Empty: every one can.
@@ -186,8 +224,13 @@ fn perturbed(variable: &Variable, base: &Parameters) -> (f64, Parameters) {
     let value = *field(&mut copy);
     let candidates: Vec<f64> = if variable.name == "solver.order" {
         vec![if value == 2.0 { 3.0 } else { 2.0 }]
-    } else if ["oil.starved_inlet", "oil.flank_layer_seals", "piston.secondary_motion"]
-        .contains(&variable.name.as_str())
+    } else if [
+        "oil.starved_inlet",
+        "oil.flank_layer_seals",
+        "piston.secondary_motion",
+        "solver.held_input_extrapolation",
+    ]
+    .contains(&variable.name.as_str())
     {
         vec![1.0 - value]
     } else if variable.name == "solver.max_step" {
@@ -212,14 +255,18 @@ fn perturbed(variable: &Variable, base: &Parameters) -> (f64, Parameters) {
 }
 
 /// Every output of the table after the run at communication steps of `step_degrees`.
-fn run(parameters: Parameters, step_degrees: usize, crank_speed: f64) -> Vec<f64> {
+fn run(parameters: Parameters, step_degrees: usize, crank_speed: f64, held_inputs: bool) -> Vec<f64> {
     let trace = PressureTrace::reference().expect("reference trace");
     let inputs = Inputs { crank_speed, ..Inputs::default() };
     let mut simulation = Simulation::new(parameters, inputs, 0.0).expect("a consistent parameter set");
     let angle = (step_degrees as f64).to_radians();
     let step = angle / crank_speed;
     for _ in 0..RUN_DEGREES / step_degrees {
-        trace.set_ramp(&mut simulation, angle, step).unwrap();
+        if held_inputs {
+            simulation.set_input(Input::CylinderPressure, trace.pressure(simulation.state.theta)).unwrap();
+        } else {
+            trace.set_ramp(&mut simulation, angle, step).unwrap();
+        }
         simulation.do_step(simulation.time(), step).expect("the step succeeds");
     }
     let outputs = simulation.outputs();
@@ -250,7 +297,7 @@ fn every_parameter_moves_some_output() {
 
     // The cases: each parameter against its own base run (the default at 1-degree steps,
     // or its condition's).
-    let mut bases: Vec<(Parameters, usize, f64)> = vec![(Parameters::default(), 1, OMEGA)];
+    let mut bases: Vec<(Parameters, usize, f64, bool)> = vec![(Parameters::default(), 1, OMEGA, false)];
     let mut cases: Vec<(&Variable, usize, f64, Parameters)> = Vec::new();
     for variable in &parameters {
         if CANNOT_MOVE.iter().any(|(name, _)| *name == variable.name) {
@@ -263,7 +310,7 @@ fn every_parameter_moves_some_output() {
                     set(&mut base, selector, value);
                 }
                 check_parameters(&base).expect("the condition's base is valid");
-                bases.push((base, condition.step_degrees, condition.crank_speed));
+                bases.push((base, condition.step_degrees, condition.crank_speed, condition.held_inputs));
                 bases.len() - 1
             }
             None => 0,
@@ -273,8 +320,11 @@ fn every_parameter_moves_some_output() {
     }
 
     // Bases first, then the cases, on every core.
-    let jobs: Vec<(Parameters, usize, f64)> =
-        bases.iter().copied().chain(cases.iter().map(|case| (case.3, bases[case.1].1, bases[case.1].2))).collect();
+    let jobs: Vec<(Parameters, usize, f64, bool)> = bases
+        .iter()
+        .copied()
+        .chain(cases.iter().map(|case| (case.3, bases[case.1].1, bases[case.1].2, bases[case.1].3)))
+        .collect();
     let results: Vec<Mutex<Vec<f64>>> = jobs.iter().map(|_| Mutex::new(Vec::new())).collect();
     let next = AtomicUsize::new(0);
     let workers = std::thread::available_parallelism().map_or(2, |n| n.get());
@@ -282,8 +332,8 @@ fn every_parameter_moves_some_output() {
         for _ in 0..workers {
             scope.spawn(|| loop {
                 let job = next.fetch_add(1, Ordering::Relaxed);
-                let Some(&(parameters, step_degrees, crank_speed)) = jobs.get(job) else { break };
-                *results[job].lock().unwrap() = run(parameters, step_degrees, crank_speed);
+                let Some(&(parameters, step_degrees, crank_speed, held)) = jobs.get(job) else { break };
+                *results[job].lock().unwrap() = run(parameters, step_degrees, crank_speed, held);
             });
         }
     });

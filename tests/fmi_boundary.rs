@@ -356,6 +356,14 @@ fn a_restored_state_holding_an_impossible_simulation_is_refused() {
         (Box::new(|s| s.simulation.as_mut().unwrap().state.next_inlet_valve_closing -= 1), "inlet valve closing"),
         (Box::new(|s| s.simulation.as_mut().unwrap().state.trapped_mass = -1.0), "trapped mass"),
         (Box::new(|s| s.simulation.as_mut().unwrap().state.twist_start[0] = 1.0), "ring1 twist start"),
+        (
+            Box::new(|s| s.simulation.as_mut().unwrap().state.previous_cylinder_pressure = -1.0),
+            "previous cylinder pressure",
+        ),
+        (
+            Box::new(|s| s.simulation.as_mut().unwrap().state.previous_crankcase_pressure = f64::NAN),
+            "previous crankcase pressure",
+        ),
         (Box::new(|s| s.simulation.as_mut().unwrap().state.inputs.liner_temperature = 100.0), "T_liner"),
         (
             Box::new(|s| s.simulation.as_mut().unwrap().jacobian.pack.linearisation.core_by_core[(3, 4)] = f64::NAN),
@@ -520,8 +528,11 @@ fn input_derivatives_that_ramp_an_input_out_of_range_are_refused() {
         let message = &fmu.texts_at_least(ERROR)[0];
         assert!(message.contains(expected) && message.contains("derivative"), "{message}");
         assert!(same_bits(&fmu.get_all().1, &before), "{name}: the refused step left the outputs");
-        // The derivative holds until a step takes it; taken back, the run goes on as before.
+        // The derivative holds until a step takes it; taken back, the run goes on as before
+        // (a derivative of 0 given to both: a given one, even 0, replaces the held inputs'
+        // extrapolation for its step).
         assert_eq!(fmi2SetRealInputDerivatives(fmu.c, &vr(name), 1, &1, &0.0), OK);
+        assert_eq!(fmi2SetRealInputDerivatives(untouched.c, &vr(name), 1, &1, &0.0), OK);
         assert!(same_bits(&continue_reference(fmu.c, 120, 30), &continue_reference(untouched.c, 120, 30)));
     }
 }
@@ -599,4 +610,41 @@ fn a_parameter_the_model_cannot_be_built_with_reads_back_in_initialization_mode(
     assert_eq!(fmi2SetReal(fmu.c, &vr("solver.order"), 1, &order), OK);
     assert_eq!(fmi2ExitInitializationMode(fmu.c), OK);
     assert!(get(fmu.c, "land2.p") > 0.0);
+}
+
+#[test]
+fn terminate_logs_the_solvers_work_as_the_rlib_counts_it() {
+    // The same run through the C functions (held p_cyl, as libcosim and ecospy drive it)
+    // and through the rlib: fmi2Terminate's logEvents message gives the rlib's counts.
+    let trace = PressureTrace::reference().unwrap();
+    let omega = 3600.0 * std::f64::consts::PI / 30.0;
+    let step = 1f64.to_radians() / omega;
+    let fmu = harness::Fmu::new(false);
+    let events = CString::new("logEvents").unwrap();
+    assert_eq!(fmi2SetDebugLogging(fmu.c, 1, 1, &events.as_ptr()), OK);
+    assert_eq!(fmi2SetupExperiment(fmu.c, 0, 0.0, 0.0, 0, 0.0), OK);
+    assert_eq!(fmi2EnterInitializationMode(fmu.c), OK);
+    assert_eq!(fmi2SetReal(fmu.c, &harness::vr("omega"), 1, &omega), OK);
+    assert_eq!(fmi2ExitInitializationMode(fmu.c), OK);
+    let inputs = ringpack::cosim::Inputs { crank_speed: omega, ..ringpack::cosim::Inputs::default() };
+    let mut simulation = ringpack::cosim::Simulation::new(ringpack::cosim::Parameters::default(), inputs, 0.0).unwrap();
+    for k in 0..720 {
+        let pressure = trace.pressure(k as f64 * 1f64.to_radians());
+        assert_eq!(fmi2SetReal(fmu.c, &harness::vr("p_cyl"), 1, &pressure), OK);
+        assert_eq!(fmi2DoStep(fmu.c, k as f64 * step, step, 1), OK);
+        simulation.set_input(ringpack::cosim::Input::CylinderPressure, pressure).unwrap();
+        simulation.do_step(k as f64 * step, step).unwrap();
+    }
+    fmu.clear();
+    assert_eq!(fmi2Terminate(fmu.c), OK);
+    let s = simulation.statistics();
+    let expected = format!(
+        "the rings' solver took {} accepted and {} rejected steps, {} right-hand sides, {} Jacobians and {} LU \
+         factorisations",
+        s.accepted_steps, s.rejected_steps, s.rhs_evaluations, s.jacobian_evaluations, s.lu_factorisations
+    );
+    let messages = fmu.messages();
+    assert!(messages.iter().any(|m| m.category == "logEvents" && m.text.ends_with(&expected)), "{messages:?}");
+    // Every communication step is at least one solver step, each with two right-hand sides.
+    assert!(s.accepted_steps >= 720 && s.rhs_evaluations >= 2 * s.accepted_steps, "{s:?}");
 }

@@ -338,6 +338,9 @@ fn distinct_values(settable: &[&ringpack::variables::Variable]) -> Vec<f64> {
             let value = match v.name.as_str() {
                 "solver.order" => 5.0 - start,
                 "oil.starved_inlet" => 1.0 - start,
+                // On by default, at its range's top: read back below it (this test reads
+                // values back, it does not run them).
+                "solver.held_input_extrapolation" => start - 0.5 - fraction,
                 _ => start + fraction * (v.max - start),
             };
             assert!(v.in_range(value) && value != start, "{}: {value}", v.name);

@@ -47,6 +47,14 @@ impl Parameters {
                 message: format!("solver.order = {} must be 2 (ROS2S) or 3 (ROS34PW2)", self.solver.order),
             });
         }
+        if self.solver.held_input_extrapolation != 0.0 && self.solver.held_input_extrapolation != 1.0 {
+            return Err(ParameterError::Inconsistent {
+                message: format!(
+                    "solver.held_input_extrapolation = {} must be 1 (extrapolate held pressures) or 0 (hold them)",
+                    self.solver.held_input_extrapolation
+                ),
+            });
+        }
         if self.solver.relative_tolerance <= 0.0 || self.solver.max_step <= 0.0 {
             return Err(ParameterError::Inconsistent {
                 message: "solver tolerances and max step must be positive".to_string(),

@@ -251,6 +251,16 @@ pub struct StepReport {
 /// communication points only: beyond this step the shell warns once per instance.
 pub const COMMUNICATION_STEP_LIMIT_DEG: f64 = 6.0;
 
+/// Longest communication step (crank degrees) over which held pressures are extrapolated
+/// (`solver.held_input_extrapolation`). Measured on the reference (`examples/held_inputs.rs`,
+/// 20-40 cycles, against the same steps with the trace's slopes given): at 1, 2 and 3
+/// degrees extrapolation brings the first cycle's land-2 pressure 1.5, 5 and 4 times closer
+/// than holding (2.1e-2, 6.5e-3, 1.6e-2 of the peak), the settled blow-by within 0.5 % (as
+/// holding) and 1.05 times the interpolated run's solver steps (holding: 1.7); at 4 degrees
+/// both are 1-2 % off; at 5 and 10 degrees the line continued across the combustion peak
+/// overshoots it, +5.8 % and +30 % blow-by against +1.2 % and +8.7 % held.
+pub const HELD_INPUT_EXTRAPOLATION_LIMIT_DEG: f64 = 3.0;
+
 /// Totals over one completed 720-degree cycle.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CycleTotals {
@@ -299,6 +309,10 @@ pub struct SimulationState {
     /// Crank speed at the previous communication point and the step since, for the
     /// crank-acceleration estimate when no derivative is given.
     pub previous_crank_speed: f64,
+    /// The cylinder and crankcase pressures at the previous communication point, for the
+    /// extrapolation of held inputs (`solver.held_input_extrapolation`).
+    pub previous_cylinder_pressure: f64,
+    pub previous_crankcase_pressure: f64,
     pub previous_step: f64,
     pub cycle_mark: Option<CycleMark>,
     pub last_cycle: Option<CycleTotals>,
@@ -408,6 +422,8 @@ impl Simulation {
                 step_start_quadrature: QuadratureState::zeros(),
                 theta,
                 previous_crank_speed: inputs.crank_speed,
+                previous_cylinder_pressure: inputs.cylinder_pressure,
+                previous_crankcase_pressure: inputs.crankcase_pressure,
                 previous_step: 0.0,
                 cycle_mark,
                 last_cycle: None,
@@ -508,8 +524,40 @@ impl Simulation {
         }
     }
 
-    /// Input ramp for a step starting now.
+    /// The slopes a step of length `step` gives the held pressures (`None`: held), where
+    /// `solver.held_input_extrapolation` is on: each pressure whose derivative the master
+    /// did not give follows the line through its values at the previous communication point
+    /// and this one, continued over the step, when the step covers at most
+    /// [`HELD_INPUT_EXTRAPOLATION_LIMIT_DEG`] of crank angle and the line stays in the
+    /// input's range to the step's end. Only inside the step: the input keeps the value the
+    /// master set, and a pressure the master sets no more is held.
+    fn extrapolated_pressure_rates(&self, step: f64) -> [Option<f64>; 2] {
+        let state = &self.state;
+        let on = self.parameters.solver.held_input_extrapolation == 1.0
+            && state.previous_step > 0.0
+            && state.inputs.crank_speed * step <= HELD_INPUT_EXTRAPOLATION_LIMIT_DEG.to_radians();
+        let extrapolate = |input: Input, previous: f64| {
+            let value = input.value(&state.inputs);
+            let slope = (value - previous) / state.previous_step;
+            let (min, max) = input.range();
+            let end = value + slope * step;
+            (on && !state.input_rates_given[input as usize] && slope.is_finite() && (min..=max).contains(&end))
+                .then_some(slope)
+        };
+        [
+            extrapolate(Input::CylinderPressure, state.previous_cylinder_pressure),
+            extrapolate(Input::CrankcasePressure, state.previous_crankcase_pressure),
+        ]
+    }
+
+    /// Input ramp from now with the inputs held where the master gave no derivative.
     fn ramp(&self) -> InputRamp {
+        self.ramp_with([None, None])
+    }
+
+    /// Input ramp for a step starting now, the held pressures given `extrapolated` slopes
+    /// (cylinder, crankcase) where they are `Some`.
+    fn ramp_with(&self, extrapolated: [Option<f64>; 2]) -> InputRamp {
         let state = &self.state;
         let omega_rate = self.input_rate(Input::CrankSpeed);
         let kinematic_omega_rate = if state.input_rates_given[Input::CrankSpeed as usize] {
@@ -523,9 +571,9 @@ impl Simulation {
         InputRamp {
             start_time: state.integrator.time,
             cylinder_pressure: state.inputs.cylinder_pressure,
-            cylinder_pressure_rate: self.input_rate(Input::CylinderPressure),
+            cylinder_pressure_rate: extrapolated[0].unwrap_or_else(|| self.input_rate(Input::CylinderPressure)),
             crankcase_pressure: state.inputs.crankcase_pressure,
-            crankcase_pressure_rate: self.input_rate(Input::CrankcasePressure),
+            crankcase_pressure_rate: extrapolated[1].unwrap_or_else(|| self.input_rate(Input::CrankcasePressure)),
             theta: state.theta,
             omega: state.inputs.crank_speed,
             omega_rate,
@@ -575,7 +623,7 @@ impl Simulation {
                 return Err(StepError::RampLeavesRange { input, start, rate, end, step });
             }
         }
-        let ramp = self.ramp();
+        let ramp = self.ramp_with(self.extrapolated_pressure_rates(step));
         let cycles = (ramp.theta_at(self.elapsed() + step) - ramp.theta) / FOUR_PI;
         if cycles > MAX_CYCLES_PER_STEP {
             return Err(StepError::TooManyCycles { step, cycles });
@@ -585,6 +633,8 @@ impl Simulation {
         match result {
             Ok(()) => {
                 self.state.previous_crank_speed = saved.inputs.crank_speed;
+                self.state.previous_cylinder_pressure = saved.inputs.cylinder_pressure;
+                self.state.previous_crankcase_pressure = saved.inputs.crankcase_pressure;
                 self.state.previous_step = step;
                 self.state.step_start_quadrature = saved.integrator.quadrature;
                 self.apply_input_ramps(step);

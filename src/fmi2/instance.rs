@@ -253,8 +253,27 @@ impl Instance {
         Ok(fmi2Status::fmi2OK)
     }
 
+    /// End the run; with `logEvents` on, say what the solver did over it (the figures the
+    /// benchmark reads through the C functions, and what a user asks first of a slow run).
     pub fn terminate(&mut self) -> Outcome {
         self.mode = Mode::Terminated;
+        if let Some(simulation) = &self.simulation {
+            let s = simulation.statistics();
+            self.log(
+                fmi2Status::fmi2OK,
+                EVENTS,
+                &format!(
+                    "terminated at t = {} s; the rings' solver took {} accepted and {} rejected steps, {} \
+                     right-hand sides, {} Jacobians and {} LU factorisations",
+                    simulation.time(),
+                    s.accepted_steps,
+                    s.rejected_steps,
+                    s.rhs_evaluations,
+                    s.jacobian_evaluations,
+                    s.lu_factorisations
+                ),
+            );
+        }
         Ok(fmi2Status::fmi2OK)
     }
 

@@ -36,7 +36,9 @@ use crate::solver::JacobianCache;
 use crate::variables::{check_parameters, input_value, variables, Access};
 
 pub const MAGIC: &[u8; 8] = b"RPKSTATE";
-/// 14: the piston integrator's kept Jacobian joined the payload (`KeptJacobians`). 13: the piston's secondary motion (its parameters and `SimulationState::piston`) joined the payload. 12: the bore's distortion (`bore.distortion*`) joined the payload. 11: the parameter `oil.flank_layer_seals` joined the payload. 10: the parameter `oil.approach_squeeze_share` joined the payload. 9: the liner's oil film (`SimulationState::liner`) joined the payload, and the
+/// 15: the parameter `solver.held_input_extrapolation` and the pressures at the previous
+/// communication point (`SimulationState::previous_cylinder_pressure`, `..._crankcase_...`)
+/// joined the payload. 14: the piston integrator's kept Jacobian joined the payload (`KeptJacobians`). 13: the piston's secondary motion (its parameters and `SimulationState::piston`) joined the payload. 12: the bore's distortion (`bore.distortion*`) joined the payload. 11: the parameter `oil.flank_layer_seals` joined the payload. 10: the parameter `oil.approach_squeeze_share` joined the payload. 9: the liner's oil film (`SimulationState::liner`) joined the payload, and the
 /// parameters of the starved inlet and the land heights. 8: each ring's thinnest film, in
 /// the cycle in progress (`SimulationState::
 /// thinnest_films`) and in each completed cycle (`CycleTotals`), joined the payload. 7 added
@@ -47,7 +49,7 @@ pub const MAGIC: &[u8; 8] = b"RPKSTATE";
 /// hand-written field layout with the GUID in the header: all are refused with a message
 /// (an older blob is also another model description's, whose GUID the new variables
 /// changed).
-pub const FORMAT_VERSION: u32 = 14;
+pub const FORMAT_VERSION: u32 = 15;
 pub const HEADER_LENGTH: usize = 20;
 
 /// Largest |startTime| (s) accepted by `fmi2SetupExperiment` and in a restored state. The
@@ -530,6 +532,18 @@ fn check_simulation(parameters: &Parameters, snapshot: &SimulationSnapshot) -> R
         state.previous_crank_speed,
         "must be finite and >= 0 rad/s",
     )?;
+    for (name, value, input) in [
+        ("previous cylinder pressure", state.previous_cylinder_pressure, Input::CylinderPressure),
+        ("previous crankcase pressure", state.previous_crankcase_pressure, Input::CrankcasePressure),
+    ] {
+        let (min, max) = input.range();
+        require(
+            value.is_finite() && (min..=max).contains(&value),
+            name,
+            value,
+            &format!("must be a value of {} in [{min}, {max}]", input.name()),
+        )?;
+    }
     require(
         state.previous_step.is_finite() && state.previous_step >= 0.0,
         "previous step",

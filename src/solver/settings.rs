@@ -70,6 +70,13 @@ pub struct SolverSettings {
     pub lu_reuse_ratio: f64,
     /// Steps allowed inside one `advance_to` before it reports failure.
     pub max_steps_per_call: u32,
+    /// 1: a cylinder or crankcase pressure the master holds over a step (no derivative) is
+    /// continued along the line through its last two communication points' values, over
+    /// steps of up to 3 crank degrees (`cosim::simulation::HELD_INPUT_EXTRAPOLATION_LIMIT_DEG`,
+    /// where its figures are); 0: held. Not the integrator's, but the co-simulation's
+    /// numerics: held inputs cost the solver 1.7 times the steps of interpolated ones at
+    /// 1-degree steps, extrapolated ones 1.05 times.
+    pub held_input_extrapolation: f64,
 }
 
 impl Default for SolverSettings {
@@ -84,6 +91,7 @@ impl Default for SolverSettings {
             jacobian_reuse_error: 0.02,
             lu_reuse_ratio: 1.0 + 1e-7,
             max_steps_per_call: 200_000,
+            held_input_extrapolation: 1.0,
         }
     }
 }

@@ -533,4 +533,13 @@ pub(super) fn declare(t: &mut TableBuilder) {
         "Keep the Jacobian for the next step only while the error norm is below this and the regime (contacts, directions) is unchanged (0 = a fresh one every step)",
         |p| &mut p.solver.jacobian_reuse_error,
     );
+    t.parameter(
+        216,
+        "solver.held_input_extrapolation",
+        Dimensionless,
+        None,
+        (0.0, 1.0),
+        "1 = a cylinder or crankcase pressure given without its derivative is continued over the step along the line through its last two communication points' values (steps of up to 3 crank degrees; the default); 0 = held over the step",
+        |p| &mut p.solver.held_input_extrapolation,
+    );
 }

@@ -1,5 +1,6 @@
 //! The piston's secondary motion (issue 14, item 3; `ringpack::model::piston`): a symmetric
-//! piston under a symmetric load stays centred, a pin offset tilts it, over the reference
+//! piston under a symmetric load stays centred, a pin offset tilts it, a skirt without
+//! clearance holds it still, over the reference
 //! cycle it crosses the clearance at firing TDC (piston slap) within what the skirt's
 //! clearance and barrel allow, and it leaves the rings as they were (one-way: they do not
 //! feel it yet).
@@ -44,6 +45,31 @@ fn a_centred_pin_under_a_held_crank_at_tdc_keeps_the_piston_centred_and_an_offse
     );
     assert!(outputs.piston_lateral.abs() > 1e-6 && outputs.piston_tilt.abs() > 1e-6);
     assert!(outputs.skirt_thinnest_film < 25e-6);
+}
+
+#[test]
+fn a_centred_pin_in_a_skirt_without_clearance_does_not_move() {
+    // The skirt a plain cylinder at the least clearance the range allows (1 um, the
+    // roughness) with the pin and the centre of gravity on the axis: over the reference
+    // cycles the film and the asperities leave the piston no room (measured: the skirt's
+    // ends within 8.8 nm of the axis over these three cycles, 13.5 nm in the sixth, the film
+    // at least 0.99 um), where the default skirt sweeps across its 25 um (the next test).
+    let mut simulation = with_piston(
+        |p| {
+            p.piston.clearance = 1e-6;
+            p.piston.barrel = 0.0;
+        },
+        Inputs { crank_speed: OMEGA, ..Inputs::default() },
+    );
+    let (mut largest, mut thinnest) = (0f64, f64::INFINITY);
+    run_reference(&mut simulation, 3, |s| {
+        let o = s.outputs();
+        largest = largest.max(o.piston_top.abs()).max(o.piston_bottom.abs());
+        thinnest = thinnest.min(o.skirt_thinnest_film);
+    });
+    println!("largest displacement {:.2} nm, thinnest film {:.3} um", largest * 1e9, thinnest * 1e6);
+    assert!(largest < 0.02e-6, "{largest}");
+    assert!(thinnest > 0.95e-6, "{thinnest}");
 }
 
 #[test]

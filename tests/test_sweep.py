@@ -9,6 +9,7 @@ import pathlib
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 
 import pytest
@@ -90,11 +91,20 @@ def test_speed_and_load_are_levels_a_case_sets(fmu_path, tmp_path):
     assert float(rows[(3600.0, 1.0)]["land2_peak_bar"]) > float(rows[(3600.0, 0.6)]["land2_peak_bar"])
 
 
+def extractions():
+    """The FMU extractions of sweeps under the temporary directory (Dask's scratch space is
+    there too)."""
+    return sorted(str(path) for path in pathlib.Path(tempfile.gettempdir()).rglob("ringpack-fmu-*"))
+
+
 def test_an_lhs_on_a_local_cluster_equals_a_serial_run_bit_for_bit(fmu_path, tmp_path):
     cases = sweep.design("lhs", {"ring1.end_gap": "0.15e-3:0.35e-3", "ring2.mass": "0.008:0.012",
                                  "speed_rpm": "2500:4000", "load": "0.7:1.0"}, {}, samples=20, seed=7)
+    before = extractions()
     serial = sweep.sweep(cases, fmu_path, tmp_path / "serial.csv", QUICK, serial=True, progress=False)
     cluster = sweep.sweep(cases, fmu_path, tmp_path / "cluster.csv", QUICK, workers=2, progress=False)
+    # Each run's extractions (one in this process, one per worker) are gone with it.
+    assert extractions() == before
     assert cluster == serial
     assert (tmp_path / "cluster.csv").read_bytes() == (tmp_path / "serial.csv").read_bytes()
     rows = read(tmp_path / "serial.csv")
@@ -103,6 +113,16 @@ def test_an_lhs_on_a_local_cluster_equals_a_serial_run_bit_for_bit(fmu_path, tmp
     assert len({r["blowby_mg_per_cycle"] for r in rows}) == 20, "every case its own result"
     # Each written number reads back as the case's own value, bit for bit.
     assert all(float(r["ring1.end_gap"]) == case["ring1.end_gap"] for r, case in zip(rows, cases))
+
+
+def test_a_sobol_design_runs_on_a_local_cluster(fmu_path, tmp_path):
+    cases = sweep.design("sobol", {"ring2.end_gap": "0.3e-3:0.5e-3", "p_crankcase": "0.9e5:1.2e5"}, {},
+                         samples=8, seed=2)
+    rows = sweep.sweep(cases, fmu_path, tmp_path / "sobol.csv", QUICK, workers=2, progress=False)
+    table = read(tmp_path / "sobol.csv")
+    assert len(rows) == 8 and all(r["status"] == "ok" for r in table)
+    assert [float(r["p_crankcase"]) for r in table] == [case["p_crankcase"] for case in cases]
+    assert len({r["blowby_mg_per_cycle"] for r in table}) == 8
 
 
 def test_a_killed_sweep_resumed_writes_the_same_file_as_an_unbroken_one(fmu_path, tmp_path):

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{46c6c5a5-a786-10ea-8ae1-6ec560e2f36b}" description="Piston ring pack of a diesel engine: axial motion, twist and ring-liner oil film of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by and ring friction (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RingPack" guid="{f596fd72-a556-996b-87d9-f51958965c7c}" description="Piston ring pack of a diesel engine: axial motion, twist and ring-liner oil film of two compression rings and the oil ring, gas flows between cylinder, lands, grooves and crankcase, blow-by and ring friction (after Hernandez-Comas et al., Lubricants 2021, 9, 25)" author="RingPack developers" version="0.1.0" license="MIT" generationTool="RingPack fmu-build" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RingPack" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -959,7 +959,7 @@
       <Real unit="m" displayUnit="um" start="1.5e-5" min="0.0" max="0.0002"/>
     </ScalarVariable>
     <!-- index 215 -->
-    <ScalarVariable name="solver.held_input_extrapolation" valueReference="216" description="1 = a cylinder or crankcase pressure given without its derivative is continued over the step along the line through its last two communication points&apos; values (steps of up to 3 crank degrees; the default); 0 = held over the step" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="solver.held_input_extrapolation" valueReference="216" description="1 = a cylinder or crankcase pressure given without its derivative is continued over the step along the line through its last two communication points&apos; values (over steps of up to 3 crank degrees and twice the previous step; the default); 0 = held over the step" causality="parameter" variability="fixed" initial="exact">
       <Real unit="1" start="1.0" min="0.0" max="1.0"/>
     </ScalarVariable>
   </ModelVariables>

@@ -509,7 +509,7 @@ derivative with <code>fmi2SetRealInputDerivatives</code> (order 1) before each <
 next communication point's value; inside the step the FMU then follows the pressure piecewise linearly. Without
 derivatives (libcosim, ecospy and fmpy's <code>simulate_fmu</code> send none) the cylinder and crankcase pressures are
 continued over the step along the line through their last two communication points' values, over steps of up to 3
-crank degrees while the line stays in range (<code>solver.held_input_extrapolation</code> = 1, the default; 0 holds
+crank degrees and twice the step before while the line stays in range (<code>solver.held_input_extrapolation</code> = 1, the default; 0 holds
 them, a staircase that costs 1.7 times the solver steps at 1-degree steps); longer steps hold them.</li>
 <li id="step-limit">Communication step: at most <strong>{limit} deg</strong> of crank angle (<code>{limit_seconds}</code>
 s at 3600 rpm) for <code>{p_cyl}</code> to be followed closely enough that the settled blow-by stays within 1 % of

@@ -2,7 +2,7 @@
 //! derivative, as libcosim, ecospy and fmpy's `simulate_fmu` do, is continued over the step
 //! along the line through its last two communication points' values
 //! (`solver.held_input_extrapolation`, on by default), over steps of up to 3 crank degrees
-//! and while the line stays in range; otherwise held.
+//! and twice the step before, while the line stays in range; otherwise held.
 
 use ringpack::cosim::simulation::HELD_INPUT_EXTRAPOLATION_LIMIT_DEG;
 use ringpack::cosim::{Input, Inputs, Parameters, Simulation};
@@ -66,7 +66,7 @@ fn a_held_pressure_is_run_as_if_its_backward_slope_were_given() {
 }
 
 #[test]
-fn a_line_that_leaves_the_range_or_a_step_beyond_three_degrees_is_held() {
+fn a_line_that_leaves_the_range_or_a_step_beyond_three_degrees_or_twice_the_last_is_held() {
     // 50 bar, then 1 bar: the line continued would end at -48 bar, below the range: held.
     let falling = [50e5, 50e5, 1e5, 1e5, 1e5];
     let on = run_held(&mut simulation(true), &falling, 1.0);
@@ -81,6 +81,23 @@ fn a_line_that_leaves_the_range_or_a_step_beyond_three_degrees_is_held() {
     assert!(run_held(&mut simulation(true), &coarse, 4.0) == run_held(&mut simulation(false), &coarse, 4.0));
     let three = reference_pressures(3.0, 240);
     assert!(run_held(&mut simulation(true), &three, 3.0) != run_held(&mut simulation(false), &three, 3.0));
+    // With the crank stopped the angle bounds nothing: steps as long as the one the slope
+    // came from are extrapolated, a step more than twice as long is held (1 s after 1 ms,
+    // from 20 to 21 bar, would otherwise ramp the pressure to 1021 bar).
+    let stopped = |extrapolate: bool, steps: &[(f64, f64)]| {
+        let mut parameters = Parameters::default();
+        parameters.solver.held_input_extrapolation = if extrapolate { 1.0 } else { 0.0 };
+        let mut s = Simulation::new(parameters, Inputs { crank_speed: 0.0, ..Inputs::default() }, 0.0).unwrap();
+        for &(pressure, step) in steps {
+            s.set_input(Input::CylinderPressure, pressure).unwrap();
+            s.do_step(s.time(), step).unwrap();
+        }
+        bits(&s)
+    };
+    let equal = [(20e5, 1e-3), (21e5, 1e-3)];
+    assert!(stopped(true, &equal) != stopped(false, &equal));
+    let long = [(20e5, 1e-3), (21e5, 1.0)];
+    assert!(stopped(true, &long) == stopped(false, &long));
 }
 
 #[test]

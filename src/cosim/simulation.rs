@@ -528,14 +528,17 @@ impl Simulation {
     /// `solver.held_input_extrapolation` is on: each pressure whose derivative the master
     /// did not give follows the line through its values at the previous communication point
     /// and this one, continued over the step, when the step covers at most
-    /// [`HELD_INPUT_EXTRAPOLATION_LIMIT_DEG`] of crank angle and the line stays in the
-    /// input's range to the step's end. Only inside the step: the input keeps the value the
+    /// [`HELD_INPUT_EXTRAPOLATION_LIMIT_DEG`] of crank angle, is at most twice the previous
+    /// step, and the line stays in the input's range to the step's end. Only inside the step: the input keeps the value the
     /// master set, and a pressure the master sets no more is held.
     fn extrapolated_pressure_rates(&self, step: f64) -> [Option<f64>; 2] {
         let state = &self.state;
         let on = self.parameters.solver.held_input_extrapolation == 1.0
             && state.previous_step > 0.0
-            && state.inputs.crank_speed * step <= HELD_INPUT_EXTRAPOLATION_LIMIT_DEG.to_radians();
+            && state.inputs.crank_speed * step <= HELD_INPUT_EXTRAPOLATION_LIMIT_DEG.to_radians()
+            // The slope is the last step's: continued over at most twice its length (with
+            // the crank stopped, the angle above bounds nothing).
+            && step <= 2.0 * state.previous_step;
         let extrapolate = |input: Input, previous: f64| {
             let value = input.value(&state.inputs);
             let slope = (value - previous) / state.previous_step;

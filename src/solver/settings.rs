@@ -73,7 +73,7 @@ pub struct SolverSettings {
     /// 1: a cylinder or crankcase pressure the master holds over a step (no derivative) is
     /// continued along the line through its last two communication points' values, over
     /// steps of up to 3 crank degrees (`cosim::simulation::HELD_INPUT_EXTRAPOLATION_LIMIT_DEG`,
-    /// where its figures are); 0: held. Not the integrator's, but the co-simulation's
+    /// where its figures are) and twice the step before; 0: held. Not the integrator's, but the co-simulation's
     /// numerics: held inputs cost the solver 1.7 times the steps of interpolated ones at
     /// 1-degree steps, extrapolated ones 1.05 times.
     pub held_input_extrapolation: f64,

@@ -539,7 +539,7 @@ pub(super) fn declare(t: &mut TableBuilder) {
         Dimensionless,
         None,
         (0.0, 1.0),
-        "1 = a cylinder or crankcase pressure given without its derivative is continued over the step along the line through its last two communication points' values (steps of up to 3 crank degrees; the default); 0 = held over the step",
+        "1 = a cylinder or crankcase pressure given without its derivative is continued over the step along the line through its last two communication points' values (over steps of up to 3 crank degrees and twice the previous step; the default); 0 = held over the step",
         |p| &mut p.solver.held_input_extrapolation,
     );
 }

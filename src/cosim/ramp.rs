@@ -5,7 +5,9 @@ use crate::math;
 use crate::model::pack::{Boundary, Surroundings};
 
 /// Inputs over one communication step, linear in time from `start_time` (the master's
-/// first-order input derivatives, or zero-order hold when none were given).
+/// first-order input derivatives; where none were given, zero-order hold, or for the
+/// pressures the line through their last two communication points' values,
+/// `Simulation::extrapolated_pressure_rates`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct InputRamp {
     pub start_time: f64,

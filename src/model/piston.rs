@@ -78,6 +78,10 @@ pub struct PistonConstants {
     /// The cosine of each slice's mid-angle, thrust side first: `psi = side - half_arc +
     /// (slice + 1/2) width` with `width = 2 half_arc / SLICES_PER_ARC`.
     pub slice_cosines: [f64; 2 * SLICES_PER_ARC],
+    /// The centred skirt's gap at each point along it (m): the clearance and the barrel.
+    pub rest_gap: [f64; NODES_ALONG],
+    /// Each point's height above the pin (m): its lever about the pin.
+    pub arm: [f64; NODES_ALONG],
 }
 
 impl PistonConstants {
@@ -93,6 +97,12 @@ impl PistonConstants {
             let side = if n < SLICES_PER_ARC { 0.0 } else { std::f64::consts::PI };
             math::cos(side - piston.half_arc + ((n % SLICES_PER_ARC) as f64 + 0.5) * width)
         });
+        let spacing = piston.skirt_length / (NODES_ALONG - 1) as f64;
+        let rest_gap = std::array::from_fn(|k| {
+            let share = k as f64 / (NODES_ALONG - 1) as f64;
+            piston.clearance + piston.barrel * (2.0 * share - 1.0) * (2.0 * share - 1.0)
+        });
+        let arm = std::array::from_fn(|k| k as f64 * spacing - piston.pin_height);
         Some(Self {
             piston: *piston,
             crank: CrankGeometry {
@@ -113,6 +123,8 @@ impl PistonConstants {
             ),
             asperity_friction: contact.asperity_friction_coefficient,
             slice_cosines,
+            rest_gap,
+            arm,
         })
     }
 }
@@ -201,13 +213,12 @@ impl PistonConstants {
         };
         let floor = 0.01 * self.contact.roughness;
         let onset = self.contact.onset_gap();
-        let (mut lateral, mut lateral_rate, mut profile) = ([0.0; NODES_ALONG], [0.0; NODES_ALONG], [0.0; NODES_ALONG]);
+        let (mut lateral, mut lateral_rate) = ([0.0; NODES_ALONG], [0.0; NODES_ALONG]);
         let mut weight = [1.0; NODES_ALONG];
         (weight[0], weight[NODES_ALONG - 1]) = (0.5, 0.5);
-        let arm: [f64; NODES_ALONG] = std::array::from_fn(|k| k as f64 * spacing - self.piston.pin_height);
+        let (profile, arm) = (&self.rest_gap, &self.arm);
         for k in 0..NODES_ALONG {
             let share = k as f64 / (NODES_ALONG - 1) as f64;
-            profile[k] = self.piston.clearance + self.piston.barrel * (2.0 * share - 1.0) * (2.0 * share - 1.0);
             lateral[k] = core[BOTTOM] + (core[TOP] - core[BOTTOM]) * share;
             lateral_rate[k] = core[BOTTOM_RATE] + (core[TOP_RATE] - core[BOTTOM_RATE]) * share;
         }
@@ -245,10 +256,9 @@ impl PistonConstants {
     pub fn thinnest_film(&self, core: &SVector<f64, PISTON_STATES>) -> f64 {
         let mut thinnest = f64::INFINITY;
         for &cos in &self.slice_cosines {
-            for k in 0..NODES_ALONG {
+            for (k, gap) in self.rest_gap.iter().enumerate() {
                 let share = k as f64 / (NODES_ALONG - 1) as f64;
-                let profile = self.piston.clearance + self.piston.barrel * (2.0 * share - 1.0) * (2.0 * share - 1.0);
-                thinnest = thinnest.min(profile - (core[BOTTOM] + (core[TOP] - core[BOTTOM]) * share) * cos);
+                thinnest = thinnest.min(gap - (core[BOTTOM] + (core[TOP] - core[BOTTOM]) * share) * cos);
             }
         }
         thinnest

@@ -91,7 +91,8 @@ use std::sync::Arc;
 use super::contact::{f_two, AsperityContact};
 use super::dual::{Dual, Scalar};
 use super::lubrication::{
-    asperity_load, shear_flow_factor, solve_film, solve_wetted_film, FaceProfile, FilmConditions, FilmSolution,
+    asperity_load, shear_flow_factor, solve_cells, solve_film, solve_wetted_film, FaceProfile, FilmCells,
+    FilmConditions, FilmSolution,
 };
 use crate::math;
 
@@ -287,7 +288,7 @@ impl FaceResponse {
 }
 
 /// Distinct ring faces whose tables the process keeps. A table is about 150 kB
-/// (`2 x 96 x 49` load and friction knots, five 96-knot columns) and costs about 150 ms to
+/// (`2 x 96 x 49` load and friction knots, five 96-knot columns) and costs about 25 ms to
 /// build (release, `examples/face_cache_memory.rs`); 64 faces keep at most 10 MB, and a
 /// sweep that comes back to a face it evicted pays one rebuild. An instance holds its
 /// tables itself (an [`Arc`]), so eviction never touches a running simulation: the cache
@@ -353,6 +354,12 @@ impl FaceTable {
     }
 
     pub fn build(key: FaceKey) -> FaceTable {
+        Self::build_started(key, true)
+    }
+
+    /// [`FaceTable::build`], each motion's active set started from the previous angle's
+    /// (`warm`) or from no cavitation: the same table either way, which the tests check.
+    fn build_started(key: FaceKey, warm: bool) -> FaceTable {
         let sigma = key.contact.roughness;
         let width = key.width;
         let log_smallest = math::ln(SMALLEST_GAP_RATIO * sigma);
@@ -373,12 +380,14 @@ impl FaceTable {
         let mut load = vec![0.0; 2 * GAP_KNOTS * ANGLE_KNOTS];
         let mut friction = vec![0.0; 2 * GAP_KNOTS * ANGLE_KNOTS];
         for (i, &gap) in gaps.iter().enumerate() {
+            // The cells depend on the gap alone: made once for its 99 solves.
+            let cells = FilmCells::<TABLE_NODES>::of_face(&base(gap));
             // Unit pressure difference, no cavitation: the gas-driven field.
-            let gas = solve_film::<TABLE_NODES>(&FilmConditions {
-                pressure_upper: 1.0,
-                cavitation_pressure: f64::NEG_INFINITY,
-                ..base(gap)
-            });
+            let gas = solve_cells(
+                &FilmConditions { pressure_upper: 1.0, cavitation_pressure: f64::NEG_INFINITY, ..base(gap) },
+                &cells,
+                &[false; TABLE_NODES],
+            );
             gas_weight.push(gas.load / width);
             gas_shear.push(gas.viscous_friction);
             // Greenwood-Tripp at every gap; the barrier is applied where the table is read.
@@ -390,12 +399,28 @@ impl FaceTable {
             for side in 0..2 {
                 let direction = if side == 0 { 1.0 } else { -1.0 };
                 let mut full_film_squeeze = 0.0;
+                // Each angle's active set starts from the one before it (it moves a few
+                // nodes from angle to angle): 10.9 iterations a solve became 2.1, and a
+                // face's build 4.4 times faster.
+                let mut cavitated = [false; TABLE_NODES];
                 for j in 0..ANGLE_KNOTS {
-                    let solution = solve_film::<TABLE_NODES>(&FilmConditions {
+                    let motion = FilmConditions {
                         sliding_velocity: direction * angle_cos[j],
                         squeeze_rate: angle_sin[j] / scale,
                         ..base(gap)
-                    });
+                    };
+                    // Pure sliding starts cold: a flat part of a face (a rail) generates no
+                    // pressure there, so its nodes sit at exactly the cavitation pressure
+                    // (the edges' here), where both states of a node solve the problem; the
+                    // cold start leaves them in the film (and their shear in the friction),
+                    // a warm one would not.
+                    if angle_sin[j] == 0.0 {
+                        cavitated = [false; TABLE_NODES];
+                    }
+                    let solution = solve_cells(&motion, &cells, &cavitated);
+                    if warm {
+                        cavitated = solution.cavitated;
+                    }
                     let mut g = solution.load / (scale * scale);
                     if j == 0 {
                         full_film_squeeze = g;
@@ -414,7 +439,7 @@ impl FaceTable {
                 }
             }
         }
-        let (flooded_fill, starved_fill, starvation) = starvation_tables(&key, &gaps);
+        let (flooded_fill, starved_fill, starvation) = starvation_tables(&key, &gaps, warm);
         FaceTable {
             key,
             flooded_fill,
@@ -761,7 +786,7 @@ fn unit_conditions(key: &FaceKey, gap: f64) -> FilmConditions {
 /// wetted part `[x_in, outlet]` with the meniscus `x_in` stepped from the inlet edge to
 /// the minimum gap. A side whose inlet edge is its minimum gap (a taper sliding towards
 /// its narrow edge, a flat rail) has no converging inlet to starve: its ratio is 1.
-fn starvation_tables(key: &FaceKey, gaps: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+fn starvation_tables(key: &FaceKey, gaps: &[f64], warm: bool) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let (width, sigma) = (key.width, key.contact.roughness);
     // Where each side's minimum gap is: the first minimum from the upper edge (sliding
     // along +x, inlet at x = 0), the last from it (sliding along -x, inlet at x = width).
@@ -796,10 +821,16 @@ fn starvation_tables(key: &FaceKey, gaps: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f6
             }
             // (fill, load ratio) from the flooded inlet inwards, the fill falling.
             let mut points = vec![(flooded_fill[row], 1.0)];
+            // Each meniscus position's active set starts from the one before it (node by
+            // node, the nodes spread over a part a sixteenth shorter).
+            let mut cavitated = if warm { flooded.cavitated } else { [false; TABLE_NODES] };
             for m in 1..MENISCUS_POSITIONS {
                 let meniscus = inlet + (minimum_at[side] - inlet) * m as f64 / MENISCUS_POSITIONS as f64;
                 let wetted = if side == 0 { (meniscus, width) } else { (0.0, meniscus) };
-                let solution = solve_wetted_film::<TABLE_NODES>(&conditions(direction), wetted);
+                let solution = solve_wetted_film::<TABLE_NODES>(&conditions(direction), wetted, &cavitated);
+                if warm {
+                    cavitated = solution.cavitated;
+                }
                 let (previous_fill, previous_ratio) = points[points.len() - 1];
                 // Kept monotone against the discretisation's wobble.
                 points.push((inflow(&solution).min(previous_fill), (solution.load / flooded.load).min(previous_ratio)));
@@ -872,6 +903,26 @@ mod tests {
             lambda_bound: GREENWOOD_TRIPP_VALIDITY,
             approach_squeeze_share: 0.3,
         })
+    }
+
+    #[test]
+    fn warm_started_active_sets_build_the_cold_table_bit_for_bit() {
+        // Each angle's active set starts from the previous angle's; the cold build starts
+        // every solve with no cavitation. The problem has one solution, so every entry of
+        // the table must come out the same, bits included (PartialEq over all of it), for
+        // the three kinds of face, a rough and a smooth one, with and without the bound.
+        let smooth = AsperityContact::new(1e-9, 0.04, 0.001, equivalent_modulus(110e9, 0.3, 110e9, 0.3), 10.0);
+        let keys = [
+            barrel().key,
+            rails().key,
+            FaceKey { profile: FaceProfile::Taper { angle: 1f64.to_radians() }, ..barrel().key },
+            FaceKey { contact: smooth, lambda_bound: 0.0, ..barrel().key },
+        ];
+        let constants = crate::model::pack::PackConstants::new(&crate::cosim::Parameters::default().model, 430.0);
+        for key in keys.into_iter().chain(constants.rings.iter().map(|ring| ring.face.key)) {
+            let (warm, cold) = (FaceTable::build_started(key, true), FaceTable::build_started(key, false));
+            assert!(warm == cold, "{:?}: the warm-started table differs", key.profile);
+        }
     }
 
     #[test]

@@ -207,27 +207,73 @@ pub fn solve_film<const N: usize>(conditions: &FilmConditions) -> FilmSolution<N
 /// width`), its `N` nodes spread over that part and the edge pressures at its ends: a
 /// starved face whose inlet meniscus stands at `from` (sliding towards `+x`) or at `to`
 /// (towards `-x`), the gap outside dry (`crate::model::film`).
-pub fn solve_wetted_film<const N: usize>(conditions: &FilmConditions, (from, to): (f64, f64)) -> FilmSolution<N> {
+/// The active set starts from `start` ([`solve_cells`]).
+pub fn solve_wetted_film<const N: usize>(
+    conditions: &FilmConditions,
+    (from, to): (f64, f64),
+    start: &[bool; N],
+) -> FilmSolution<N> {
     let spacing = (to - from) / (N - 1) as f64;
     let gap = std::array::from_fn(|i| {
         conditions.minimum_gap + conditions.profile.at(from + i as f64 * spacing, conditions.width)
     });
-    solve_on_nodes(conditions, &gap, spacing)
+    solve_cells(conditions, &FilmCells::new(conditions, &gap, spacing), start)
 }
 
 fn solve_on_nodes<const N: usize>(conditions: &FilmConditions, gap: &[f64; N], spacing: f64) -> FilmSolution<N> {
-    assert!(N >= 3, "at least one interior node");
-    let sigma = conditions.roughness;
-    let twelve_eta = 12.0 * conditions.viscosity;
-    // Face coefficients k_{i+1/2} / dx and the transported gap g = h + sigma phi_s.
-    let mut conductance = [0.0; N];
-    let mut transported = [0.0; N];
-    for i in 0..N - 1 {
-        let h = 0.5 * (gap[i] + gap[i + 1]);
-        let (phi_x, phi_s) = if sigma > 0.0 { flow_factors(h / sigma) } else { (1.0, 0.0) };
-        conductance[i] = phi_x * h * h * h / twelve_eta / spacing;
-        transported[i] = h + sigma * phi_s;
+    solve_cells(conditions, &FilmCells::new(conditions, gap, spacing), &[false; N])
+}
+
+/// The parts of a film's discrete Reynolds problem that depend only on its gap and its oil
+/// (the width, viscosity and roughness of [`FilmConditions`]), not on the motion or the edge
+/// pressures: the nodes' gaps, the face coefficients `k_{i+1/2} / dx` and the transported gap
+/// `g = h + sigma phi_s` of each cell, with the flow factors in them. A face table solves 98
+/// motions over each of its gaps: it makes these once a gap ([`solve_cells`]).
+#[derive(Clone, Copy, Debug)]
+pub struct FilmCells<const N: usize> {
+    gap: [f64; N],
+    spacing: f64,
+    conductance: [f64; N],
+    transported: [f64; N],
+}
+
+impl<const N: usize> FilmCells<N> {
+    fn new(conditions: &FilmConditions, gap: &[f64; N], spacing: f64) -> Self {
+        assert!(N >= 3, "at least one interior node");
+        let sigma = conditions.roughness;
+        let twelve_eta = 12.0 * conditions.viscosity;
+        let mut conductance = [0.0; N];
+        let mut transported = [0.0; N];
+        for i in 0..N - 1 {
+            let h = 0.5 * (gap[i] + gap[i + 1]);
+            let (phi_x, phi_s) = if sigma > 0.0 { flow_factors(h / sigma) } else { (1.0, 0.0) };
+            conductance[i] = phi_x * h * h * h / twelve_eta / spacing;
+            transported[i] = h + sigma * phi_s;
+        }
+        Self { gap: *gap, spacing, conductance, transported }
     }
+
+    /// The cells of the whole face on `N` uniform nodes, as [`solve_film`] takes them.
+    pub fn of_face(conditions: &FilmConditions) -> Self {
+        let (gap, spacing) = gaps::<N>(conditions);
+        Self::new(conditions, &gap, spacing)
+    }
+}
+
+/// [`solve_film`] on cells made once ([`FilmCells::of_face`] of conditions with the same
+/// gap, width, viscosity and roughness), the active set started from `start` (the
+/// cavitated nodes of a neighbouring solution; all `false` is the cold start). The
+/// complementarity problem has one solution (its matrix is an M-matrix), so the active
+/// set it ends on, and the pressures solved on it, do not depend on the start: a start
+/// near the answer only saves iterations (a face table's builds are compared bit for bit
+/// in the tests of `crate::model::film`).
+pub fn solve_cells<const N: usize>(
+    conditions: &FilmConditions,
+    cells: &FilmCells<N>,
+    start: &[bool; N],
+) -> FilmSolution<N> {
+    let FilmCells { gap, spacing, conductance, transported } = cells;
+    let (gap, spacing) = (gap, *spacing);
     // Row i (interior): c_{i-1} p_{i-1} - (c_{i-1} + c_i) p_i + c_i p_{i+1} = rhs_i.
     let half_u = 0.5 * conditions.sliding_velocity;
     let mut rhs = [0.0; N];
@@ -235,12 +281,14 @@ fn solve_on_nodes<const N: usize>(conditions: &FilmConditions, gap: &[f64; N], s
         rhs[i] = half_u * (transported[i] - transported[i - 1]) + conditions.squeeze_rate * spacing;
     }
     let p_cav = conditions.cavitation_pressure;
-    let mut cavitated = [false; N];
+    let mut cavitated = *start;
+    cavitated[0] = false;
+    cavitated[N - 1] = false;
     let mut pressure = [0.0; N];
     let mut iterations = 0;
     loop {
         iterations += 1;
-        solve_tridiagonal(&conductance, &rhs, &cavitated, conditions, &mut pressure);
+        solve_tridiagonal(conductance, &rhs, &cavitated, conditions, &mut pressure);
         let mut changed = false;
         for i in 1..N - 1 {
             if !cavitated[i] && pressure[i] < p_cav {

@@ -57,7 +57,6 @@ import functools
 import pathlib
 
 import numpy as np
-from scipy.optimize import brentq
 
 # Engine geometry and operating point (Table 2 of the paper, project data).
 BORE = 0.078                      # m
@@ -183,6 +182,8 @@ def trapped_mass():
 @functools.lru_cache(maxsize=None)
 def tuned_parameters():
     """(net heat release in J, premixed fraction) meeting the IMEP and peak-pressure targets."""
+    from scipy.optimize import brentq  # here, not at the top: importing it takes 0.6 s
+
     theta = _crank_angles(TUNING_STEP)
 
     def heat_for_imep(premixed_fraction):

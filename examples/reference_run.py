@@ -193,23 +193,45 @@ def load_parameters(path):
         raise ReferenceRunError(f"cannot read parameters from {path}: {error}") from error
 
 
+# Extracted FMUs of this process: (path, mtime, size) -> (directory, model description).
+_EXTRACTED = {}
+
+
+def extracted(fmu_path):
+    """The FMU unzipped once per process (into a temporary directory removed at exit) and
+    its model description. fmpy's `extract` makes a new directory at every call, and each
+    new directory's binary is a new library to the dynamic loader, with its own empty
+    face-table cache (src/model/film.rs, FACE_CACHE): every instance paid the build of the
+    ring faces' film tables (0.4 s then; 0.09 s since their active sets start warm)."""
+    from fmpy import extract, read_model_description
+    fmu_path = pathlib.Path(fmu_path).resolve()
+    status = fmu_path.stat()
+    key = (str(fmu_path), status.st_mtime_ns, status.st_size)
+    if key not in _EXTRACTED:
+        import atexit
+        import shutil
+        directory = extract(str(fmu_path))
+        atexit.register(shutil.rmtree, directory, ignore_errors=True)
+        _EXTRACTED[key] = (directory, read_model_description(directory))
+    return _EXTRACTED[key]
+
+
 def open_slave(fmu_path, parameters=None, instance_name="reference_run"):
     """The FMU instantiated at the reference operating point (omega, p_crankcase, T_liner)
     with `parameters` as start values, out of initialization mode; returns (slave,
     value references by name). The caller frees the slave."""
-    from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
 
     fmu_path = pathlib.Path(fmu_path)
     if not fmu_path.is_file():
         raise ReferenceRunError(f"FMU not found: {fmu_path} (build it with "
                                 "`cargo run --release -p fmu-build` or pass --fmu PATH)")
-    description = read_model_description(str(fmu_path))
+    directory, description = extracted(fmu_path)
     references = {variable.name: variable.valueReference for variable in description.modelVariables}
     unknown = sorted(set(parameters or {}) - set(references))
     if unknown:
         raise ReferenceRunError(f"{fmu_path} has no variable named {', '.join(map(repr, unknown))}")
-    slave = FMU2Slave(guid=description.guid, unzipDirectory=extract(str(fmu_path)),
+    slave = FMU2Slave(guid=description.guid, unzipDirectory=directory,
                       modelIdentifier=description.coSimulation.modelIdentifier, instanceName=instance_name)
     try:
         slave.instantiate()
@@ -226,6 +248,71 @@ def open_slave(fmu_path, parameters=None, instance_name="reference_run"):
     return slave, references
 
 
+class Stepper:
+    """One communication step of an open FMU2Slave: `fmi2SetReal` and
+    `fmi2SetRealInputDerivatives` (order 1) of the inputs, `fmi2DoStep`, `fmi2GetReal` of
+    the outputs, through ctypes function pointers of the slave's library with arrays made
+    once. fmpy's FMU2Slave methods build new ctypes arrays and Python lists at every call:
+    a 1-degree cycle of the reference case takes 8 % longer through them
+    (examples/stepper_cost.py: 20.7 against 19.1 ms, of which 11.0 ms are the bare
+    fmi2DoStep and fmi2GetReal calls). Statuses above fmi2Warning raise fmpy's
+    FMICallException, as its methods do.
+
+    `outputs` is a NumPy view of the values read by the last `step` or `read`: copy what
+    must outlive the next call."""
+
+    def __init__(self, slave, inputs, outputs):
+        from ctypes import POINTER, c_size_t
+        from fmpy.fmi2 import fmi2Boolean, fmi2Component, fmi2Integer, fmi2Real, fmi2ValueReference
+
+        self._component = slave.component
+        references = POINTER(fmi2ValueReference)
+
+        def function(name, *argtypes):
+            pointer = slave.dll[name]  # a new pointer: fmpy's own keeps its argtypes
+            pointer.argtypes = (fmi2Component, *argtypes)
+            pointer.restype = fmi2Integer
+            return pointer
+
+        self._set_real = function("fmi2SetReal", references, c_size_t, POINTER(fmi2Real))
+        self._set_derivatives = function("fmi2SetRealInputDerivatives", references, c_size_t,
+                                         POINTER(fmi2Integer), POINTER(fmi2Real))
+        self._do_step = function("fmi2DoStep", fmi2Real, fmi2Real, fmi2Boolean)
+        self._get_real = function("fmi2GetReal", references, c_size_t, POINTER(fmi2Real))
+        self._inputs = (fmi2ValueReference * len(inputs))(*inputs)
+        self._values = (fmi2Real * len(inputs))()
+        self._orders = (fmi2Integer * len(inputs))(*[1] * len(inputs))
+        self._slopes = (fmi2Real * len(inputs))()
+        self._outputs = (fmi2ValueReference * len(outputs))(*outputs)
+        self._read = (fmi2Real * len(outputs))()
+        self.outputs = np.ctypeslib.as_array(self._read)
+
+    def _check(self, name, status):
+        from fmpy.fmi1 import FMICallException
+        if status > 1:  # fmi2Discard, fmi2Error, fmi2Fatal
+            raise FMICallException(function=name, status=status)
+
+    def read(self):
+        """The outputs now (a view, see the class)."""
+        self._check("fmi2GetReal", self._get_real(self._component, self._outputs, len(self._outputs), self._read))
+        return self.outputs
+
+    def step(self, time, size, values, slopes=None):
+        """Set the inputs to `values` (with `slopes` as their first derivatives, or none
+        given: held inputs), step from `time` by `size`, and return the outputs."""
+        for k, value in enumerate(values):
+            self._values[k] = value
+        count = len(self._inputs)
+        self._check("fmi2SetReal", self._set_real(self._component, self._inputs, count, self._values))
+        if slopes is not None:
+            for k, slope in enumerate(slopes):
+                self._slopes[k] = slope
+            self._check("fmi2SetRealInputDerivatives",
+                        self._set_derivatives(self._component, self._inputs, count, self._orders, self._slopes))
+        self._check("fmi2DoStep", self._do_step(self._component, time, size, 1))
+        return self.read()
+
+
 def simulate(fmu_path, cycles, step_degrees, parameters=None):
     """Run the FMU for `cycles` cycles; returns a structured array (time, OUTPUTS...)
     with one row at the start and one after every communication step. `parameters`
@@ -238,16 +325,17 @@ def simulate(fmu_path, cycles, step_degrees, parameters=None):
     output_references = [references[name] for name in OUTPUTS]
     result = np.zeros(signals.size, dtype=[("time", np.float64)] + [(name, np.float64) for name in OUTPUTS])
     try:
-        p_cyl = references["p_cyl"]
-        result[0] = (0.0, *slave.getReal(output_references))
+        stepper = Stepper(slave, [references["p_cyl"]], output_references)
+        values = np.zeros((signals.size, len(OUTPUTS)))
+        values[0] = stepper.read()
+        times, pressures = signals["time"].tolist(), signals["p_cyl"].tolist()
         for k in range(signals.size - 1):
-            time = float(signals["time"][k])
-            slave.setReal([p_cyl], [float(signals["p_cyl"][k])])
-            slope = (float(signals["p_cyl"][k + 1]) - float(signals["p_cyl"][k])) / step
-            slave.setRealInputDerivatives([p_cyl], [1], [slope])
-            slave.doStep(currentCommunicationPoint=time, communicationStepSize=step)
-            result[k + 1] = (float(signals["time"][k + 1]), *slave.getReal(output_references))
+            slope = (pressures[k + 1] - pressures[k]) / step
+            values[k + 1] = stepper.step(times[k], step, (pressures[k],), (slope,))
         slave.terminate()
+        result["time"] = signals["time"]
+        for column, name in enumerate(OUTPUTS):
+            result[name] = values[:, column]
     except Exception as error:  # fmpy raises plain Exceptions for FMI errors
         raise ReferenceRunError(f"simulation of {fmu_path} failed: {error}") from error
     finally:

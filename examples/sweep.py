@@ -220,6 +220,7 @@ def run_case(directory, index, case, settings):
     """Run case `index` on the FMU extracted in `directory`; returns its row (a dict)."""
     from ctypes import byref
     from fmpy import read_model_description
+    import fmpy.logging
     from fmpy.logging import addLoggerProxy
     from fmpy.fmi2 import (FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE,
                            fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, calloc, free)
@@ -239,6 +240,12 @@ def run_case(directory, index, case, settings):
     callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
     callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
     addLoggerProxy(byref(callbacks))  # fmpy's C proxy formats the logger's printf arguments
+    # The proxy holds one logger for the whole process, the last one given to it, and every
+    # instance that fmpy's default callbacks made logs through it too: this one must outlive
+    # the case, or the next message of any instance in the process calls a freed function (a
+    # segmentation fault, found by tests/test_stepper.py after a serial sweep). It is kept
+    # on fmpy's own module, which every process has once, until the next case replaces it.
+    fmpy.logging.ringpack_sweep_callbacks = callbacks
     description = read_model_description(directory)
     references = {variable.name: variable.valueReference for variable in description.modelVariables}
     slave = FMU2Slave(guid=description.guid, unzipDirectory=directory,
@@ -264,14 +271,13 @@ def run_case(directory, index, case, settings):
         p_cyl = references["p_cyl"]
         cycles, time = [], 0.0
         start = dict(zip(TRACED, slave.getReal(traced)))
+        stepper = reference_run.Stepper(slave, [p_cyl], traced[:2])
+        slopes = [(pressure[k + 1] - pressure[k]) / step for k in range(STEPS_PER_CYCLE)]
         for cycle in range(1, settings.max_cycles + 1):
             peaks = [0.0, 0.0]
             for k in range(STEPS_PER_CYCLE):
-                slave.setReal([p_cyl], [pressure[k]])
-                slave.setRealInputDerivatives([p_cyl], [1], [(pressure[k + 1] - pressure[k]) / step])
-                slave.doStep(currentCommunicationPoint=time, communicationStepSize=step)
+                land2, land3 = stepper.step(time, step, (pressure[k],), (slopes[k],)).tolist()
                 time = ((cycle - 1) * STEPS_PER_CYCLE + k + 1) * step
-                land2, land3 = slave.getReal(traced[:2])
                 peaks = [max(peaks[0], land2), max(peaks[1], land3)]
             end = dict(zip(TRACED, slave.getReal(traced)))
             cycles.append(CycleFigures(end["blowby.mass"] - start["blowby.mass"], max(peaks[0], start["land2.p"]),

@@ -181,3 +181,25 @@ def test_a_refused_case_records_the_fmus_reason_and_the_others_run(fmu_path, tmp
     assert "fmi2ExitInitializationMode" in rows[2]["reason"]
     assert all(r["blowby_mg_per_cycle"] == "" for r in rows[1:])
     assert "speed_rpm" in rows[1]["reason"] or "omega" in rows[1]["reason"]
+
+
+def test_a_serial_sweep_leaves_no_freed_logger_behind(fmu_path, tmp_path):
+    # Regression: fmpy's logger proxy keeps one logger for the whole process, the last one
+    # registered. A serial case registered its own and let it be freed, so the next message
+    # of any instance made with fmpy's default callbacks (here a refused fmi2DoStep) called
+    # freed memory and killed the process with a segmentation fault.
+    import math
+
+    import reference_run
+    from fmpy.fmi1 import FMICallException
+
+    sweep.sweep([{"load": 0.8}], fmu_path, tmp_path / "one.csv", QUICK, serial=True, progress=False)
+    slave, references = reference_run.open_slave(fmu_path, instance_name="after_sweep")
+    step = math.radians(1.0) / reference_run.CRANK_SPEED
+    try:
+        slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=step)
+        with pytest.raises(FMICallException):
+            slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=step)  # logs its refusal
+    finally:
+        slave.freeInstance()
+    assert read(tmp_path / "one.csv")[0]["status"] == "ok"

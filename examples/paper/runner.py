@@ -113,37 +113,45 @@ def cycle_metrics(number, samples):
     )
 
 
+def reference_pressure():
+    """The reference cylinder pressure (Pa) at the runs' communication points of a cycle,
+    0 to 720 degrees: what `run_case` drives the FMU with. A study computes it once and
+    hands it to its worker processes, which then need neither the engine model's tuning
+    nor scipy (0.8 s of each worker's start)."""
+    angles = np.arange(SAMPLES_PER_CYCLE + 1) * STEP_DEGREES
+    return reference_run.reference_engine.cylinder_pressure(angles)
+
+
 def run_case(parameters, fmu_path=DEFAULT_FMU, max_cycles=30, min_cycles=8, tolerance=0.005,
-             progress=None, pressure_kick=None):
+             progress=None, pressure_kick=None, cylinder_pressure=None):
     """Run one case until periodic (see the module docstring). `parameters` maps FMU
     variable names to start values. `progress(cycle)` is called after every cycle.
     `pressure_kick` = (scale, cycles) starts the run with the cylinder pressure scaled by
     `scale` for its first `cycles` cycles, another way into the periodic state (or into
-    another one); periodicity is then judged from the third cycle after the kick on."""
+    another one); periodicity is then judged from the third cycle after the kick on.
+    `cylinder_pressure`: the samples of `reference_pressure()`, if already computed."""
     try:
         slave, references = reference_run.open_slave(fmu_path, parameters, instance_name="paper")
     except reference_run.ReferenceRunError as error:
         raise RunnerError(str(error)) from error
     outputs = [references[name] for name in TRACE_OUTPUTS]
     angles = np.arange(SAMPLES_PER_CYCLE + 1) * STEP_DEGREES
-    p_cyl = reference_run.reference_engine.cylinder_pressure(angles)
+    p_cyl = reference_pressure() if cylinder_pressure is None else np.asarray(cylinder_pressure, dtype=float)
     slopes = np.diff(p_cyl) / STEP
     cycles, periodic = [], False
     kick_scale, kick_cycles = pressure_kick or (1.0, 0)
     min_cycles = max(min_cycles, kick_cycles + 3)
     try:
-        p_reference = references["p_cyl"]
+        stepper = reference_run.Stepper(slave, [references["p_cyl"]], outputs)
         rows = np.zeros((SAMPLES_PER_CYCLE + 1, len(outputs)))
-        rows[0] = slave.getReal(outputs)
+        rows[0] = stepper.read()
         time = 0.0
         for number in range(1, max_cycles + 1):
             scale = kick_scale if number <= kick_cycles else 1.0
+            pressures, rates = (scale * p_cyl).tolist(), (scale * slopes).tolist()
             for k in range(SAMPLES_PER_CYCLE):
-                slave.setReal([p_reference], [scale * float(p_cyl[k])])
-                slave.setRealInputDerivatives([p_reference], [1], [scale * float(slopes[k])])
-                slave.doStep(currentCommunicationPoint=time, communicationStepSize=STEP)
+                rows[k + 1] = stepper.step(time, STEP, (pressures[k],), (rates[k],))
                 time = (number - 1) * CYCLE_DURATION + (k + 1) * STEP
-                rows[k + 1] = slave.getReal(outputs)
             samples = {name: rows[:, column].copy() for column, name in enumerate(TRACE_OUTPUTS)}
             cycles.append(cycle_metrics(number, samples))
             if progress:

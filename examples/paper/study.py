@@ -244,11 +244,12 @@ def settled_metrics(cycle):
 def run_one(arguments):
     """One run in a worker process: (job, record or None, error text or None, trace or
     None); progress goes to `queue` as (job, cycles so far), and (job, None) at the end."""
-    job, parameters, fmu_path, max_cycles, min_cycles, queue = arguments
+    job, parameters, fmu_path, max_cycles, min_cycles, queue, pressure = arguments
     key = job[0]
     try:
         run = runner.run_case(parameters, fmu_path=fmu_path, max_cycles=max_cycles, min_cycles=min_cycles,
-                              progress=lambda cycle: queue.put((job, cycle)), pressure_kick=STARTS.get(job[1]))
+                              progress=lambda cycle: queue.put((job, cycle)), pressure_kick=STARTS.get(job[1]),
+                              cylinder_pressure=pressure)
     except runner.RunnerError as error:
         queue.put((job, None))
         return job, None, str(error).splitlines()[0], None
@@ -294,15 +295,17 @@ def run_study(base, fmu_path=runner.DEFAULT_FMU, max_cycles=30, min_cycles=8, wo
     queue = manager.Queue()
     tight = {"solver.order": TIGHT_ORDER, "solver.relative_tolerance": TIGHT_TOLERANCE,
              "solver.absolute_tolerance_factor": TIGHT_TOLERANCE}
+    pressure = runner.reference_pressure()
     jobs = []
     for key in RUNS:
         parameters = case_parameters(key, base, defaults)
-        jobs.append(((key, "default"), parameters, str(fmu_path), max_cycles, min_cycles, queue))
+        jobs.append(((key, "default"), parameters, str(fmu_path), max_cycles, min_cycles, queue, pressure))
         if key in CASES:
-            jobs.append(((key, "tight"), {**parameters, **tight}, str(fmu_path), max_cycles, min_cycles, queue))
+            jobs.append(((key, "tight"), {**parameters, **tight}, str(fmu_path), max_cycles, min_cycles, queue,
+                         pressure))
             for start in STARTS:
                 if STARTS[start] is not None:
-                    jobs.append(((key, start), parameters, str(fmu_path), max_cycles, min_cycles, queue))
+                    jobs.append(((key, start), parameters, str(fmu_path), max_cycles, min_cycles, queue, pressure))
     workers = max(1, min(workers or os.cpu_count() or 1, len(jobs)))
     cycles_done, finished = {}, 0
     with context.Pool(workers) as pool:

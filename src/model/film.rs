@@ -918,7 +918,7 @@ mod tests {
             FaceKey { profile: FaceProfile::Taper { angle: 1f64.to_radians() }, ..barrel().key },
             FaceKey { contact: smooth, lambda_bound: 0.0, ..barrel().key },
         ];
-        let constants = crate::model::pack::PackConstants::new(&crate::cosim::Parameters::default().model, 430.0);
+        let constants = crate::model::pack::PackConstants::new(&crate::model::ModelParameters::default(), 430.0);
         for key in keys.into_iter().chain(constants.rings.iter().map(|ring| ring.face.key)) {
             let (warm, cold) = (FaceTable::build_started(key, true), FaceTable::build_started(key, false));
             assert!(warm == cold, "{:?}: the warm-started table differs", key.profile);

@@ -253,10 +253,9 @@ class Stepper:
     `fmi2SetRealInputDerivatives` (order 1) of the inputs, `fmi2DoStep`, `fmi2GetReal` of
     the outputs, through ctypes function pointers of the slave's library with arrays made
     once. fmpy's FMU2Slave methods build new ctypes arrays and Python lists at every call:
-    a 1-degree cycle of the reference case takes 8 % longer through them
-    (examples/stepper_cost.py: 20.7 against 19.1 ms, of which 11.0 ms are the bare
-    fmi2DoStep and fmi2GetReal calls). Statuses above fmi2Warning raise fmpy's
-    FMICallException, as its methods do.
+    a 1-degree cycle of the reference case takes 4-8 % longer through them
+    (examples/stepper_cost.py). Statuses above fmi2Warning raise fmpy's FMICallException,
+    as its methods do.
 
     `outputs` is a NumPy view of the values read by the last `step` or `read`: copy what
     must outlive the next call."""

@@ -4,8 +4,9 @@ ways, in alternating cycles of one instance (after 10 cycles to settle), medians
 * examples/reference_run.py's Stepper (ctypes function pointers, arrays made once): p_cyl
   with its derivative, fmi2DoStep, six outputs read;
 * the same calls through fmpy's FMU2Slave methods (new ctypes arrays and lists each call);
-* bare fmi2DoStep and fmi2GetReal through the Stepper's pointers, the input held: what the
-  calls themselves cost with the FMU's work.
+* the Stepper with the input held (fmi2SetReal, no derivative): against
+  examples/benchmark.rs's held figure through the same C functions from Rust, what Python
+  adds.
 
 A benchmark, not a test: the figures depend on the machine and its load.
 Usage: python examples/stepper_cost.py [--fmu PATH]
@@ -54,17 +55,16 @@ def main(argv=None):
             slave.getReal(outputs)
             k += 1
 
-    def bare_cycle():
+    def held_cycle():
         nonlocal k
         for _ in range(720):
-            stepper._do_step(stepper._component, k * step, step, 1)
-            stepper._get_real(stepper._component, stepper._outputs, len(outputs), stepper._read)
+            stepper.step(k * step, step, (pressure[k % 720],))
             k += 1
 
     try:
         for _ in range(10):
             stepper_cycle()
-        ways = {"Stepper": stepper_cycle, "fmpy's methods": fmpy_cycle, "bare fmi2DoStep + fmi2GetReal": bare_cycle}
+        ways = {"Stepper": stepper_cycle, "fmpy's methods": fmpy_cycle, "Stepper, held input": held_cycle}
         times = {name: [] for name in ways}
         for _ in range(12):
             for name, cycle in ways.items():

@@ -99,3 +99,20 @@ def test_the_fmu_is_extracted_once_and_every_instance_loads_its_library(fmu_path
         slave.freeInstance()
     assert libraries[0] == libraries[1]
     assert libraries[0].is_relative_to(pathlib.Path(first).resolve())
+
+
+def extraction_directory(fmu_path):
+    """In a worker: where this process extracted the FMU."""
+    return reference_run.extracted(fmu_path)[0]
+
+
+def test_a_worker_pool_leaves_no_extraction_behind(fmu_path):
+    # The study's pools let their workers exit (close, join) instead of terminating them,
+    # so that each worker's exit handler removes the FMU it extracted.
+    sys.path.insert(0, str(ROOT / "examples" / "paper"))
+    import runner
+
+    with runner.worker_pool(2) as pool:
+        directories = pool.map(extraction_directory, [str(fmu_path)] * 4, chunksize=1)
+        assert all(pathlib.Path(directory, "binaries").is_dir() for directory in directories)
+    assert directories and not any(pathlib.Path(directory).exists() for directory in directories)

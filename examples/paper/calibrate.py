@@ -32,7 +32,6 @@ examples/reference_run.py take it with --parameters.
 import argparse
 import json
 import math
-import multiprocessing
 import os
 import pathlib
 import sys
@@ -147,7 +146,7 @@ def calibrate(fmu_path=runner.DEFAULT_FMU, workers=None, verbose=True, start=Non
     lower = np.array([math.log(low / default) for _, default, low, _ in rows])
     upper = np.array([math.log(high / default) for _, default, _, high in rows])
     workers = max(1, min(workers or os.cpu_count() or 1, len(rows) + 1))
-    with multiprocessing.get_context("spawn").Pool(workers) as pool:
+    with runner.worker_pool(workers) as pool:
         problem = Problem(rows, fmu_path, pool, verbose)
         x0 = np.array([math.log((start or {}).get(name, default) / default) for name, default, _, _ in rows])
         x0 = np.clip(x0, lower, upper)

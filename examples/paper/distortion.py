@@ -13,7 +13,6 @@ Usage: python examples/paper/distortion.py [--workers N] [--report-only]
 """
 import argparse
 import json
-import multiprocessing
 import pathlib
 import sys
 
@@ -119,8 +118,7 @@ def main(argv=None):
         defaults = runner.start_values()
         round_results = json.loads((HERE / "results.json").read_text())["cases"]
         jobs = [(key, {**study.case_parameters(key, base, defaults), **DISTORTION}) for key in study.CASES]
-        context = multiprocessing.get_context("spawn")
-        with context.Pool(arguments.workers) as pool:
+        with runner.worker_pool(arguments.workers) as pool:
             distorted = dict(pool.map(run_one, jobs))
         results = {"distortion": DISTORTION,
                    "cases": {key: {"round": settled(round_results[key]["cycles"][-1]),

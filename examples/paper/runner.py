@@ -11,8 +11,10 @@ third-land pressures each changed by less than `tolerance` (relative) over each 
 two cycles. The settled values are those of the last cycle. A case that is not periodic by
 `max_cycles` is reported as such, with its last cycle's values.
 """
+import contextlib
 import dataclasses
 import math
+import multiprocessing
 import pathlib
 import sys
 
@@ -111,6 +113,21 @@ def cycle_metrics(number, samples):
         blowback=float(samples["blowback.per_cycle"][-1]),
         crevice_return=float(samples["crevice.per_cycle"][-1]),
     )
+
+
+@contextlib.contextmanager
+def worker_pool(workers):
+    """A pool of `workers` spawned processes that, when the block ends normally, lets them
+    finish and exit (close, join) instead of killing them (a Pool's own `with` terminates
+    it): a worker that exits runs its exit handlers, which remove the FMU it extracted
+    (`reference_run.extracted`). On an error the pool is terminated."""
+    pool = multiprocessing.get_context("spawn").Pool(workers)
+    try:
+        yield pool
+        pool.close()
+        pool.join()
+    finally:
+        pool.terminate()
 
 
 def reference_pressure():

@@ -308,7 +308,7 @@ def run_study(base, fmu_path=runner.DEFAULT_FMU, max_cycles=30, min_cycles=8, wo
                     jobs.append(((key, start), parameters, str(fmu_path), max_cycles, min_cycles, queue, pressure))
     workers = max(1, min(workers or os.cpu_count() or 1, len(jobs)))
     cycles_done, finished = {}, 0
-    with context.Pool(workers) as pool:
+    with runner.worker_pool(workers) as pool:
         pending = pool.map_async(run_one, jobs)
         while finished < len(jobs):
             job, cycle = queue.get()

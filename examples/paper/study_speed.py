@@ -11,7 +11,6 @@ Usage: python examples/paper/study_speed.py [--workers 2] [--repeat 5] [--fmu PA
 """
 import argparse
 import json
-import multiprocessing
 import pathlib
 import statistics
 import sys
@@ -35,7 +34,7 @@ def run_one(arguments):
 def one_study(jobs, workers):
     """(wall seconds, results) of the cases on a fresh spawn pool."""
     start = time.perf_counter()
-    with multiprocessing.get_context("spawn").Pool(workers) as pool:
+    with runner.worker_pool(workers) as pool:
         results = pool.map(run_one, jobs, chunksize=1)
     return time.perf_counter() - start, results
 

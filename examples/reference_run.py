@@ -253,7 +253,7 @@ class Stepper:
     `fmi2SetRealInputDerivatives` (order 1) of the inputs, `fmi2DoStep`, `fmi2GetReal` of
     the outputs, through ctypes function pointers of the slave's library with arrays made
     once. fmpy's FMU2Slave methods build new ctypes arrays and Python lists at every call:
-    a 1-degree cycle of the reference case takes 4-8 % longer through them
+    a 1-degree cycle of the reference case takes 1.3 times as long through them
     (examples/stepper_cost.py). Statuses above fmi2Warning raise fmpy's FMICallException,
     as its methods do.
 
@@ -262,6 +262,7 @@ class Stepper:
 
     def __init__(self, slave, inputs, outputs):
         from ctypes import POINTER, c_size_t
+        from fmpy.fmi1 import FMICallException
         from fmpy.fmi2 import fmi2Boolean, fmi2Component, fmi2Integer, fmi2Real, fmi2ValueReference
 
         self._component = slave.component
@@ -284,31 +285,38 @@ class Stepper:
         self._slopes = (fmi2Real * len(inputs))()
         self._outputs = (fmi2ValueReference * len(outputs))(*outputs)
         self._read = (fmi2Real * len(outputs))()
+        self._input_count, self._output_count = len(inputs), len(outputs)
         self.outputs = np.ctypeslib.as_array(self._read)
+        self._exception = FMICallException
 
-    def _check(self, name, status):
-        from fmpy.fmi1 import FMICallException
-        if status > 1:  # fmi2Discard, fmi2Error, fmi2Fatal
-            raise FMICallException(function=name, status=status)
+    def _fail(self, name, status):
+        raise self._exception(function=name, status=status)
 
     def read(self):
         """The outputs now (a view, see the class)."""
-        self._check("fmi2GetReal", self._get_real(self._component, self._outputs, len(self._outputs), self._read))
+        status = self._get_real(self._component, self._outputs, self._output_count, self._read)
+        if status > 1:  # fmi2Discard, fmi2Error, fmi2Fatal
+            self._fail("fmi2GetReal", status)
         return self.outputs
 
     def step(self, time, size, values, slopes=None):
         """Set the inputs to `values` (with `slopes` as their first derivatives, or none
         given: held inputs), step from `time` by `size`, and return the outputs."""
+        component, inputs, count = self._component, self._inputs, self._input_count
         for k, value in enumerate(values):
             self._values[k] = value
-        count = len(self._inputs)
-        self._check("fmi2SetReal", self._set_real(self._component, self._inputs, count, self._values))
+        status = self._set_real(component, inputs, count, self._values)
+        if status > 1:
+            self._fail("fmi2SetReal", status)
         if slopes is not None:
             for k, slope in enumerate(slopes):
                 self._slopes[k] = slope
-            self._check("fmi2SetRealInputDerivatives",
-                        self._set_derivatives(self._component, self._inputs, count, self._orders, self._slopes))
-        self._check("fmi2DoStep", self._do_step(self._component, time, size, 1))
+            status = self._set_derivatives(component, inputs, count, self._orders, self._slopes)
+            if status > 1:
+                self._fail("fmi2SetRealInputDerivatives", status)
+        status = self._do_step(component, time, size, 1)
+        if status > 1:
+            self._fail("fmi2DoStep", status)
         return self.read()
 
 

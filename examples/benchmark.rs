@@ -14,7 +14,9 @@
 //! and 5-degree steps: with held inputs (`fmi2SetReal` only, as libcosim, ecospy and
 //! fmpy's `simulate_fmu` do) and interpolated ones (`fmi2SetRealInputDerivatives` too):
 //! the real-time factor of each (medians of `--runs` alternating runs), their ratio, and
-//! the solver's work per cycle, which `fmi2Terminate` logs under `logEvents`.
+//! the solver's work per cycle, which `fmi2Terminate` logs under `logEvents`; and at 1
+//! degree with every output read after each step (one `fmi2GetReal`), against the same
+//! runs without.
 
 #[path = "support/cli.rs"]
 mod cli;
@@ -144,9 +146,17 @@ unsafe extern "C" fn record(
 }
 
 /// Wall time (s) of `cycles` cycles of the reference trace through the C functions at
-/// `step_degrees`, held or interpolated, and the solver's work as `fmi2Terminate` logs it
-/// (accepted, rejected, right-hand sides, Jacobians, LU factorisations).
-fn through_c_functions(trace: &PressureTrace, cycles: usize, step_degrees: f64, held: bool) -> (f64, [u64; 5]) {
+/// `step_degrees`, held or interpolated, with every output read after each step
+/// (`read_outputs`: one `fmi2GetReal`, as fmpy's `simulate_fmu` and libcosim read them) or
+/// none, and the solver's work as `fmi2Terminate` logs it (accepted, rejected, right-hand
+/// sides, Jacobians, LU factorisations).
+fn through_c_functions(
+    trace: &PressureTrace,
+    cycles: usize,
+    step_degrees: f64,
+    held: bool,
+    read_outputs: bool,
+) -> (f64, [u64; 5]) {
     type Plain =
         unsafe extern "C" fn(*mut c_void, *const c_char, fmi2Status, *const c_char, *const c_char, *const c_char);
     let log = Box::<Log>::default();
@@ -173,6 +183,12 @@ fn through_c_functions(trace: &PressureTrace, cycles: usize, step_degrees: f64, 
     let (angle, h) = (step_degrees.to_radians(), step_degrees * one_degree());
     let pressures: Vec<f64> = (0..=steps_per_cycle).map(|k| trace.pressure(k as f64 * angle)).collect();
     let order = 1;
+    let outputs: Vec<u32> = if read_outputs {
+        (0..variables().len() as u32).filter(|&k| variables()[k as usize].causality() == Causality::Output).collect()
+    } else {
+        Vec::new()
+    };
+    let mut values = vec![0.0; outputs.len()];
     let started = Instant::now();
     for step in 0..cycles * steps_per_cycle {
         let k = step % steps_per_cycle;
@@ -182,6 +198,9 @@ fn through_c_functions(trace: &PressureTrace, cycles: usize, step_degrees: f64, 
             assert_eq!(fmi2SetRealInputDerivatives(c, &p_cyl, 1, &order, &slope), fmi2Status::fmi2OK);
         }
         assert_eq!(fmi2DoStep(c, step as f64 * h, h, 1), fmi2Status::fmi2OK, "{:?}", log.0.borrow());
+        if read_outputs {
+            assert_eq!(fmi2GetReal(c, outputs.as_ptr(), outputs.len(), values.as_mut_ptr()), fmi2Status::fmi2OK);
+        }
     }
     let wall = started.elapsed().as_secs_f64();
     log.0.borrow_mut().clear();
@@ -214,10 +233,10 @@ fn c_function_table(trace: &PressureTrace, cycles: usize, runs: usize) {
         let (mut held_times, mut interpolated_times) = (Vec::new(), Vec::new());
         let (mut held_counts, mut interpolated_counts) = ([0; 5], [0; 5]);
         for _ in 0..runs {
-            let (wall, counts) = through_c_functions(trace, cycles, step_degrees, true);
+            let (wall, counts) = through_c_functions(trace, cycles, step_degrees, true, false);
             held_times.push(wall);
             held_counts = counts;
-            let (wall, counts) = through_c_functions(trace, cycles, step_degrees, false);
+            let (wall, counts) = through_c_functions(trace, cycles, step_degrees, false, false);
             interpolated_times.push(wall);
             interpolated_counts = counts;
         }
@@ -236,6 +255,23 @@ fn c_function_table(trace: &PressureTrace, cycles: usize, runs: usize) {
             work(interpolated_counts)
         );
     }
+    // What a master that reads the outputs once a step gets: the same 1-degree runs with one
+    // fmi2GetReal of every output after each fmi2DoStep, alternating with runs without.
+    let (mut with, mut without) = ([Vec::new(), Vec::new()], [Vec::new(), Vec::new()]);
+    for _ in 0..runs {
+        for (k, held) in [true, false].into_iter().enumerate() {
+            without[k].push(through_c_functions(trace, cycles, 1.0, held, false).0);
+            with[k].push(through_c_functions(trace, cycles, 1.0, held, true).0);
+        }
+    }
+    let [held_with, interpolated_with] = with.map(|times| simulated / median(times));
+    let [held_without, interpolated_without] = without.map(|times| simulated / median(times));
+    println!(
+        "    1 deg, every output read after each step: held RTF {held_with:.1} ({:.2} of {held_without:.1} \
+         without), interpolated {interpolated_with:.1} ({:.2} of {interpolated_without:.1})",
+        held_with / held_without,
+        interpolated_with / interpolated_without
+    );
 }
 
 fn main() {

@@ -199,8 +199,7 @@ fn gaps<const N: usize>(conditions: &FilmConditions) -> ([f64; N], f64) {
 /// `d/dx (phi_x h^3/(12 eta) dp/dx) = (U/2) d/dx (h + sigma phi_s) + dh/dt`
 /// with the edge pressures as boundary conditions and `p >= p_cav`.
 pub fn solve_film<const N: usize>(conditions: &FilmConditions) -> FilmSolution<N> {
-    let (gap, spacing) = gaps::<N>(conditions);
-    solve_on_nodes(conditions, &gap, spacing)
+    solve_cells(conditions, &FilmCells::of_face(conditions), &[false; N])
 }
 
 /// [`solve_film`] on the wetted part `[from, to]` of the face only (`0 <= from < to <=
@@ -218,10 +217,6 @@ pub fn solve_wetted_film<const N: usize>(
         conditions.minimum_gap + conditions.profile.at(from + i as f64 * spacing, conditions.width)
     });
     solve_cells(conditions, &FilmCells::new(conditions, &gap, spacing), start)
-}
-
-fn solve_on_nodes<const N: usize>(conditions: &FilmConditions, gap: &[f64; N], spacing: f64) -> FilmSolution<N> {
-    solve_cells(conditions, &FilmCells::new(conditions, gap, spacing), &[false; N])
 }
 
 /// The parts of a film's discrete Reynolds problem that depend only on its gap and its oil
@@ -273,7 +268,7 @@ pub fn solve_cells<const N: usize>(
     start: &[bool; N],
 ) -> FilmSolution<N> {
     let FilmCells { gap, spacing, conductance, transported } = cells;
-    let (gap, spacing) = (gap, *spacing);
+    let spacing = *spacing;
     // Row i (interior): c_{i-1} p_{i-1} - (c_{i-1} + c_i) p_i + c_i p_{i+1} = rhs_i.
     let half_u = 0.5 * conditions.sliding_velocity;
     let mut rhs = [0.0; N];
